@@ -1,0 +1,2 @@
+add_library(advroad_safeset discriminating_domain.cpp)
+target_link_libraries(advroad_safeset PUBLIC advroad_model)

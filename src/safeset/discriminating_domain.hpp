@@ -1,0 +1,48 @@
+#pragma once
+// Analytical discriminating domain Z_DD (SPEC section 4, Theorem 1 and the
+// steering-rate proposition).
+#include <cmath>
+
+#include "model/curvilinear.hpp"
+#include "model/road_constraint.hpp"
+#include "model/vehicle.hpp"
+
+namespace advroad {
+
+// The largest |d| the road constraint allows at mu = 0.
+double dd_max_offset(const VehicleParams& car, const LaneWidths& lane);
+
+// Largest kmax for which the steady-state policy respects the steering limit
+// everywhere in Z_DD: tan(delta_max) / (L + d_max tan(delta_max)). (The paper
+// prints the inequality the other way round; its proof needs kmax <= bound.)
+double dd_kmax_bound(const VehicleParams& car, const LaneWidths& lane);
+
+// Velocity bound of Z_DD at offset d: min(v_bar, sqrt(a_max (1 - |d kmax|) / kmax));
+// kmax = 0 gives v_bar.
+double dd_speed_bound(double d, double kmax, double v_bar, const VehicleParams& car);
+
+// The steady-state policy of the proof: delta = atan(kappa L / (1 - d kappa)), a = 0.
+Input<double> steady_state_policy(double d, double kappa, const VehicleParams& car);
+
+// Largest curvature change per step the steering-rate proposition allows for a
+// steering-rate limit d_delta per step: tan(d_delta) (1 - d_max kmax) / L.
+double dd_curvature_rate_bound(double d_delta, double kmax, const VehicleParams& car, const LaneWidths& lane);
+
+// Z_DD with its parameters bound, for membership tests.
+struct DiscriminatingDomain {
+  VehicleParams car;
+  LaneWidths lane;
+  double kmax = 0.0;
+  double v_bar = 35.0;
+
+  double d_min() const { return -(lane.right - car.half_width()); }
+  double d_max() const { return lane.left - car.half_width(); }
+  double speed_bound(double d) const { return dd_speed_bound(d, kmax, v_bar, car); }
+  // tol widens every bound, for states that come out of a numerical solver.
+  bool contains(const ReducedState<double>& z, double tol = 0.0) const;
+};
+
+// Throws InputError unless kmax is in (0, dd_kmax_bound] and the lane fits the car.
+void check_dd_parameters(double kmax, const VehicleParams& car, const LaneWidths& lane);
+
+}  // namespace advroad
