@@ -28,6 +28,11 @@ Input<double> steady_state_policy(double d, double kappa, const VehicleParams& c
 }
 
 double dd_curvature_rate_bound(double d_delta, double kmax, const VehicleParams& car, const LaneWidths& lane) {
+  const double slack = 1.0 - dd_max_offset(car, lane) * kmax;
+  return d_delta * slack * slack / car.wheelbase;
+}
+
+double dd_curvature_rate_bound_as_printed(double d_delta, double kmax, const VehicleParams& car, const LaneWidths& lane) {
   return std::tan(d_delta) * (1.0 - dd_max_offset(car, lane) * kmax) / car.wheelbase;
 }
 

@@ -24,9 +24,15 @@ double dd_speed_bound(double d, double kmax, double v_bar, const VehicleParams& 
 // The steady-state policy of the proof: delta = atan(kappa L / (1 - d kappa)), a = 0.
 Input<double> steady_state_policy(double d, double kappa, const VehicleParams& car);
 
-// Largest curvature change per step the steering-rate proposition allows for a
-// steering-rate limit d_delta per step: tan(d_delta) (1 - d_max kmax) / L.
+// Largest curvature change per step that keeps the steady-state policy within a
+// steering-rate limit d_delta per step, so Z_DD stays a discriminating domain.
+// The paper states tan(d_delta) (1 - d_max kmax) / L, but its proof keeps the
+// denominator 1 - d kappa fixed while kappa changes; the policy's slope is
+// L / (1 - d kappa)^2, so the bound that holds is d_delta (1 - d_max kmax)^2 / L
+// (atan is 1-Lipschitz). This returns the one that holds.
 double dd_curvature_rate_bound(double d_delta, double kmax, const VehicleParams& car, const LaneWidths& lane);
+// The bound as the paper prints it (slightly too large, kept for comparison).
+double dd_curvature_rate_bound_as_printed(double d_delta, double kmax, const VehicleParams& car, const LaneWidths& lane);
 
 // Z_DD with its parameters bound, for membership tests.
 struct DiscriminatingDomain {
