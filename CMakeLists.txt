@@ -32,7 +32,7 @@ pkg_check_modules(IPOPT IMPORTED_TARGET ipopt)
 set(ADVROAD_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/config")
 
 add_subdirectory(src)
-if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/sumo_nets/CMakeLists.txt")
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/sumo_nets/CMakeLists.txt" AND NOT "sumo_nets" IN_LIST ADVROAD_SKIP)
   add_subdirectory(sumo_nets)
 endif()
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/plugin/CMakeLists.txt")

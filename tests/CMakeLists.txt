@@ -11,7 +11,7 @@ function(advroad_add_test name)
 endfunction()
 
 foreach(area model road safeset mpc sim plot learn plugin cli)
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt")
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt" AND NOT area IN_LIST ADVROAD_SKIP)
     add_subdirectory(${area})
   endif()
 endforeach()
