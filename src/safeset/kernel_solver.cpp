@@ -256,6 +256,62 @@ class KernelSolver {
     return false;
   }
 
+  // Safe d-index extent [lo, hi] of every (mu, v) row, refreshed before each pass.
+  // Rows only lose cells, so a stale extent is a superset: pruning stays sound.
+  void refresh_row_extents() {
+    const std::int64_t rows = std::int64_t(spec_.mu.n) * spec_.v.n;
+    row_lo_.resize(rows);
+    row_hi_.resize(rows);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t row = 0; row < rows; ++row) {
+      int lo = spec_.d.n, hi = -1;
+      for (int id = 0; id < spec_.d.n; ++id)
+        if (safe_[row * spec_.d.n + id]) lo = std::min(lo, id), hi = id;
+      row_lo_[row] = lo;
+      row_hi_[row] = hi;
+    }
+  }
+
+  // Grid indices [first, last] that nearest() can give for x in [lo, hi], clamped
+  // to the axis; empty (first > last) when the interval rounds off the grid.
+  static std::pair<int, int> index_range(const Axis& axis, double lo, double hi) {
+    const double t_lo = (lo - axis.start) / axis.step(), t_hi = (hi - axis.start) / axis.step();
+    return {std::max(0, static_cast<int>(std::floor(t_lo + 0.5))), std::min(axis.n - 1, static_cast<int>(std::floor(t_hi + 0.5)))};
+  }
+
+  // A cheap, rigorous proof that no input keeps the cell safe against any
+  // curvature: an interval enclosure of every RK4 stage and of the successor
+  // (rates bounded by the largest speed, steering and curvature), checked against
+  // the safe d-extent of every row the successor could land in. The margin of
+  // 1e-9 dwarfs the rounding error of the stage arithmetic (~1e-15).
+  bool provably_unsafe(std::int64_t cell) const {
+    const ReducedState<double> z = spec_.cell_state(cell);
+    const double margin = 1e-9, ts = spec_.ts;
+    const double v_lo = z.v + ts * std::min(0.0, spec_.car.accel_min), v_hi = z.v + ts * std::max(0.0, spec_.car.accel_max);
+    const double speed = std::max(std::abs(v_lo), std::abs(v_hi));
+    const double d_reach = std::abs(z.d) + ts * speed;
+    const double denom = 1.0 - d_reach * spec_.kappa_max;
+    if (denom <= 0.1) return false;
+    const double rate = speed * std::tan(spec_.steer_limit(z.v)) / spec_.car.wheelbase + spec_.kappa_max * speed / denom;
+    const double spread = ts * rate + margin;
+    const double mu_lo = z.mu - spread, mu_hi = z.mu + spread;
+    if (mu_lo < -1.5 || mu_hi > 1.5) return false;  // keep sin monotone
+    const double s_lo = std::sin(mu_lo), s_hi = std::sin(mu_hi);
+    const double corners[] = {v_lo * s_lo, v_lo * s_hi, v_hi * s_lo, v_hi * s_hi};
+    const double p_lo = *std::min_element(std::begin(corners), std::end(corners));
+    const double p_hi = *std::max_element(std::begin(corners), std::end(corners));
+    const auto [id_first, id_last] = index_range(spec_.d, z.d + ts * p_lo - margin, z.d + ts * p_hi + margin);
+    if (id_first > id_last) return true;
+    const auto [imu_first, imu_last] = index_range(spec_.mu, mu_lo, mu_hi);
+    const auto [iv_first, iv_last] = index_range(spec_.v, v_lo - margin, v_hi + margin);
+    for (int iv = iv_first; iv <= iv_last; ++iv)
+      for (int imu = imu_first; imu <= imu_last; ++imu) {
+        const std::int64_t row = imu + std::int64_t(spec_.mu.n) * iv;
+        if (row_lo_[row] <= id_last && row_hi_[row] >= id_first) return false;
+      }
+    return true;
+  }
+
   // Re-examines one live cell; returns false when it turned out unsafe.
   bool examine(std::int64_t cell, bool first, std::int64_t& evaluations) {
     const std::size_t base = static_cast<std::size_t>(cell) * spec_.n_kappa;
@@ -263,11 +319,17 @@ class KernelSolver {
       bool holds = !first;
       for (int k = 0; k < spec_.n_kappa && holds; ++k) holds = is_safe(witness_[base + k]);
       if (holds) return true;
+      if (provably_unsafe(cell)) return false;
       if (!first) ++cursor_[base];  // the old witness input lost a successor
       return find_robust_witness(cell, evaluations);
     }
+    bool pruning_tried = false;
     for (int k = 0; k < spec_.n_kappa; ++k) {
       if (!first && is_safe(witness_[base + k])) continue;
+      if (!pruning_tried) {
+        pruning_tried = true;
+        if (provably_unsafe(cell)) return false;
+      }
       if (!first) ++cursor_[base + k];
       if (!find_witness(cell, k, evaluations)) return false;
     }
@@ -277,6 +339,7 @@ class KernelSolver {
   bool pass(const std::vector<std::int64_t>& live, bool first, std::int64_t& evaluations) {
     bool changed = false;
     std::int64_t evals = 0;
+    refresh_row_extents();
     const std::int64_t count = static_cast<std::int64_t>(live.size());
 #pragma omp parallel for schedule(dynamic, 256) reduction(|| : changed) reduction(+ : evals)
     for (std::int64_t i = 0; i < count; ++i) {
@@ -296,6 +359,7 @@ class KernelSolver {
   std::vector<double> kappa_, sin_mu_, cos_mu_;
   std::vector<std::int32_t> witness_;
   std::vector<std::uint16_t> cursor_;
+  std::vector<int> row_lo_, row_hi_;
 };
 
 }  // namespace

@@ -1,0 +1,49 @@
+# Builds the SUMO networks of the two test roads from their committed plain-XML
+# sources (written by make_roads.py) into this folder of the build tree, next to
+# copies of the route files and .sumocfg, so that `sumo-gui -c <net>.sumocfg` works
+# there. Other parts of the build find them through ADVROAD_SUMO_NET_DIR.
+find_program(ADVROAD_NETCONVERT netconvert)
+if(NOT ADVROAD_NETCONVERT)
+  message(WARNING "netconvert not found: the SUMO networks (target sumo_nets) are not built")
+  return()
+endif()
+
+# netconvert validates its inputs against the XML schemas under $SUMO_HOME/data/xsd
+# and, without SUMO_HOME, tries to fetch them from the web and fails offline.
+if(DEFINED ENV{SUMO_HOME})
+  set(ADVROAD_SUMO_HOME "$ENV{SUMO_HOME}" CACHE PATH "SUMO installation (data/xsd, tools)")
+else()
+  set(ADVROAD_SUMO_HOME "/usr/share/sumo" CACHE PATH "SUMO installation (data/xsd, tools)")
+endif()
+
+set(ADVROAD_SUMO_NET_DIR "${CMAKE_CURRENT_BINARY_DIR}" CACHE INTERNAL "Folder of the generated SUMO networks")
+set(ADVROAD_SUMO_NETS country city CACHE INTERNAL "Names of the SUMO networks")
+# Keep internal junction lanes; 6 decimals so the ~1 m arc samples keep their
+# curvature (the default of 2 decimals quantises them to 1 cm); keep the authored
+# coordinates (no shift of the lower-left corner to the origin).
+set(ADVROAD_NETCONVERT_OPTIONS --precision 6 --no-turnarounds true --offset.disable-normalization true
+    CACHE INTERNAL "netconvert options of the SUMO networks")
+
+set(outputs)
+foreach(net IN LISTS ADVROAD_SUMO_NETS)
+  set(src "${CMAKE_CURRENT_SOURCE_DIR}/${net}")
+  set(dst "${CMAKE_CURRENT_BINARY_DIR}/${net}")
+  add_custom_command(
+    OUTPUT "${dst}.net.xml"
+    COMMAND ${CMAKE_COMMAND} -E env SUMO_HOME=${ADVROAD_SUMO_HOME}
+            ${ADVROAD_NETCONVERT} --node-files "${src}.nod.xml" --edge-files "${src}.edg.xml"
+            --output-file "${dst}.net.xml" ${ADVROAD_NETCONVERT_OPTIONS}
+    DEPENDS "${src}.nod.xml" "${src}.edg.xml"
+    COMMENT "netconvert: ${net}.net.xml"
+    VERBATIM)
+  foreach(ext rou.xml sumocfg)
+    add_custom_command(
+      OUTPUT "${dst}.${ext}"
+      COMMAND ${CMAKE_COMMAND} -E copy_if_different "${src}.${ext}" "${dst}.${ext}"
+      DEPENDS "${src}.${ext}"
+      VERBATIM)
+    list(APPEND outputs "${dst}.${ext}")
+  endforeach()
+  list(APPEND outputs "${dst}.net.xml")
+endforeach()
+add_custom_target(sumo_nets ALL DEPENDS ${outputs})
