@@ -1,7 +1,8 @@
 # Builds the SUMO networks of the two test roads from their committed plain-XML
-# sources (written by make_roads.py) into this folder of the build tree, next to
-# copies of the route files and .sumocfg, so that `sumo-gui -c <net>.sumocfg` works
-# there. Other parts of the build find them through ADVROAD_SUMO_NET_DIR.
+# sources (written by make_roads.py) into this folder, beside their sources, the
+# route files and the .sumocfg (the layout keeps "the nets built from them" here,
+# so scenario files can name them relative to themselves and `sumo-gui -c
+# sumo_nets/<net>.sumocfg` works). The built nets are not committed (.gitignore).
 find_program(ADVROAD_NETCONVERT netconvert)
 if(NOT ADVROAD_NETCONVERT)
   message(WARNING "netconvert not found: the SUMO networks (target sumo_nets) are not built")
@@ -16,7 +17,7 @@ else()
   set(ADVROAD_SUMO_HOME "/usr/share/sumo" CACHE PATH "SUMO installation (data/xsd, tools)")
 endif()
 
-set(ADVROAD_SUMO_NET_DIR "${CMAKE_CURRENT_BINARY_DIR}" CACHE INTERNAL "Folder of the generated SUMO networks")
+set(ADVROAD_SUMO_NET_DIR "${CMAKE_CURRENT_SOURCE_DIR}" CACHE INTERNAL "Folder of the generated SUMO networks")
 set(ADVROAD_SUMO_NETS country city CACHE INTERNAL "Names of the SUMO networks")
 # Keep internal junction lanes; 6 decimals so the ~1 m arc samples keep their
 # curvature (the default of 2 decimals quantises them to 1 cm); keep the authored
@@ -27,7 +28,7 @@ set(ADVROAD_NETCONVERT_OPTIONS --precision 6 --no-turnarounds true --offset.disa
 set(outputs)
 foreach(net IN LISTS ADVROAD_SUMO_NETS)
   set(src "${CMAKE_CURRENT_SOURCE_DIR}/${net}")
-  set(dst "${CMAKE_CURRENT_BINARY_DIR}/${net}")
+  set(dst "${CMAKE_CURRENT_SOURCE_DIR}/${net}")
   add_custom_command(
     OUTPUT "${dst}.net.xml"
     COMMAND ${CMAKE_COMMAND} -E env SUMO_HOME=${ADVROAD_SUMO_HOME}
@@ -36,14 +37,6 @@ foreach(net IN LISTS ADVROAD_SUMO_NETS)
     DEPENDS "${src}.nod.xml" "${src}.edg.xml"
     COMMENT "netconvert: ${net}.net.xml"
     VERBATIM)
-  foreach(ext rou.xml sumocfg)
-    add_custom_command(
-      OUTPUT "${dst}.${ext}"
-      COMMAND ${CMAKE_COMMAND} -E copy_if_different "${src}.${ext}" "${dst}.${ext}"
-      DEPENDS "${src}.${ext}"
-      VERBATIM)
-    list(APPEND outputs "${dst}.${ext}")
-  endforeach()
   list(APPEND outputs "${dst}.net.xml")
 endforeach()
 add_custom_target(sumo_nets ALL DEPENDS ${outputs})

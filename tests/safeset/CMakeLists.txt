@@ -1,5 +1,6 @@
 advroad_add_test(test_safeset SOURCES test_discriminating_domain.cpp test_kernel.cpp test_kernel_io.cpp LIBS advroad_safeset)
 advroad_add_test(test_kernel_full SOURCES test_kernel_full.cpp LIBS advroad_safeset LABELS slow)
+advroad_add_test(test_nn_kernel SOURCES test_nn_kernel.cpp LIBS advroad_safeset)
 
 add_executable(bench_kernel bench_kernel.cpp)
 target_link_libraries(bench_kernel PRIVATE advroad_safeset)

@@ -1,3 +1,11 @@
-add_executable(advroad main.cpp cmd_kernel.cpp)
-target_link_libraries(advroad PRIVATE advroad_safeset CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(advroad main.cpp cmd_kernel.cpp cmd_run.cpp cmd_stress.cpp)
+target_link_libraries(advroad PRIVATE advroad_safeset advroad_plugin CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_sources(advroad PRIVATE cmd_plot.cpp)
+target_link_libraries(advroad PRIVATE advroad_plot)
 target_include_directories(advroad PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# advroad train only when libtorch was found (src/learn builds advroad_learn).
+if(TARGET advroad_learn)
+  target_sources(advroad PRIVATE cmd_train.cpp)
+  target_link_libraries(advroad PRIVATE advroad_learn)
+  target_compile_definitions(advroad PRIVATE ADVROAD_HAVE_LEARN=1)
+endif()

@@ -18,6 +18,10 @@ enum Exit : int {
 using Action = std::function<int()>;
 
 void add_kernel_command(CLI::App& app, Action& action);
+void add_plot_command(CLI::App& app, Action& action);
+void add_run_command(CLI::App& app, Action& action);
+void add_stress_command(CLI::App& app, Action& action);
+void add_train_command(CLI::App& app, Action& action);  // only with libtorch (ADVROAD_HAVE_LEARN)
 
 // Whether stderr is a terminal (live progress lines) or a log (plain lines).
 bool stderr_is_terminal();

@@ -17,6 +17,12 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   Action action;
   add_kernel_command(app, action);
+  add_plot_command(app, action);
+  add_run_command(app, action);
+  add_stress_command(app, action);
+#ifdef ADVROAD_HAVE_LEARN
+  add_train_command(app, action);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,136 @@
+# Path-following MPC (SPEC sections 3 and 5). Every value below is also the built-in
+# default (src/mpc/mpc_config.hpp); a test checks that the two agree. Unknown keys
+# (and unknown Ipopt options) are errors.
+#
+# Measurements quoted below: this 2-core machine, shared with other builds and a
+# training job (expect +-20 % noise, CPU times), warm solves of tests/mpc/bench_mpc.cpp
+# (alternating R = 60 m / R = 30 m bends, limit 15 m/s, dd-adaptive) unless stated.
+# With everything below, median warm solve N = 40 / 180 / 280: 3.2 / 13.2 / 16.5 ms
+# wall at load ~3.9 (3.8 / 16.9 / 22.1 ms at load ~4.5), 3.1 / 3.9 / 3.8 Ipopt
+# iterations on average, no fallbacks.
+mpc:
+  horizon_s: 2.0          # prediction horizon [s]; N = horizon_s / ts (paper: 2, 9, 14 s)
+  ts: 0.05                # sampling time [s] (SPEC: 0.05)
+  terminal: dd-adaptive   # none | zero-velocity | dd-fixed | dd-adaptive | nndk-adaptive
+
+  # Z_DD's v_bar = min(v_cap, lowest speed limit in Algorithm 1's look-ahead window),
+  # so that the terminal state also respects limits beyond the horizon; false: v_cap.
+  terminal_speed_from_limits: true
+  speed_limit_sample_step: 1.0   # [m] sampling of the (piecewise-constant) limit
+
+  # A converged point is accepted only if every bound and constraint holds within this
+  # absolute tolerance (checked by the controller, not taken from Ipopt); otherwise
+  # the fallback (shifted plan, then fail-safe policy) applies.
+  feasibility_tol: 1e-5
+
+  # Speed bounds (per-node limits, Z_DD's v_bar and kmax) are never set below
+  # v_0 - b t, b = fraction * a_max. A tighter bound than braking within the horizon
+  # can reach (a bend entering the look-ahead at speed: with one-sided kmax the Z_DD
+  # speed drops at once) would make the NLP infeasible and hand control to the
+  # fallback; relaxed, the MPC brakes as hard as b allows (result.terminal_relaxed)
+  # until the true bound is reachable. 0.8 leaves a fifth of the budget for steering.
+  # Measured, N = 40: 14 fallbacks in 48 steps without it, none with it.
+  feasibility_brake_fraction: 0.8
+
+  # Warm start (one step after a solve): the previous solution without its first stage,
+  # plus one new stage. Up to this horizon the new stage is inserted before the plan's
+  # final braking phase (shaped by the terminal set, it follows the end of the
+  # horizon); for longer horizons it is appended at the end (the plan's braking there
+  # follows the road). Iterations per solve, appended -> inserted: N = 40 3.8 -> 3.2;
+  # N = 180 3.7 -> 5.5, N = 280 3.7 -> 4.8 (hence the limit).
+  warm_start_insertion_max_horizon_s: 4.0
+
+  # Road rows of nodes whose car corners keep more than this margin [m] to the lane
+  # edges at the warm start are left out of the NLP; at the solution they must still
+  # hold with 1 cm to spare, else they are added and the solve repeated (exact: an
+  # omitted row that holds strictly has a zero multiplier). Same iterations, CPU per
+  # solve: N = 40 5.4 -> 3.6 ms, N = 180 19.2 -> 11.7 ms, N = 280 31.6 -> 19.7 ms.
+  # 0 keeps all rows.
+  road_screening_margin: 0.3
+
+  # glibc M_TOP_PAD [MB], process-wide: MUMPS frees its workspace after every
+  # factorisation and glibc trims the heap, so each factorisation page-faults it back
+  # in. N = 280: 54,600 -> 1,900 page faults per 100 solves, about 20 % less CPU.
+  # 0 leaves malloc alone.
+  malloc_top_pad_mb: 16
+
+  # The paper gives no weights. Chosen for smooth path following at 20 Hz:
+  # - q_progress 10 on s_{N+1} dominates the comfort terms, so the car drives at the
+  #   speed limit / the Z_DD speed / U(v) (a maximum-progress planner, as in the paper);
+  # - q_d 10 keeps the corner cutting that the progress reward favours (ds grows with
+  #   d kappa) to about 0.2 m in an R = 30 m bend at 10 m/s;
+  # - the steering-rate weight dominates (500: 0.01 rad per step costs 0.05), the
+  #   acceleration-rate weight is low enough (2) for the zero-velocity baseline to reach
+  #   2.7 m/s of its theoretical 3.2 m/s with a 2 s horizon (q_da 5: 2.5 m/s);
+  # - q_lat, q_long small: U(v) bounds the accelerations, these only break ties;
+  # - terminal weights 10x the stage weights (paper: "increased").
+  weights:
+    q_d: 10.0             # d^2 [1/m^2]
+    q_mu: 10.0            # mu^2 [1/rad^2]
+    q_lat: 0.01           # (v^2 tan(delta)/L)^2
+    q_long: 0.01          # a^2
+    q_ddelta: 500.0       # (delta_k - delta_{k-1})^2
+    q_da: 2.0             # (a_k - a_{k-1})^2
+    q_progress: 10.0      # -s_{N+1}
+    q_d_terminal: 100.0   # d_{N+1}^2
+    q_mu_terminal: 100.0  # mu_{N+1}^2 (mu_{N+1} = 0 in Z_DD)
+
+  # Algorithm 1: kmax = max |kappa| over [s_T, s_T + factor * s_stop(v_T)].
+  adaptive_kmax:
+    lambda: 0.02                # weight of the new value per step: decay time constant
+                                # ts / lambda = 2.5 s after a bend has left the window
+    stop_distance_factor: 1.5   # the paper's 1.5
+    # one-sided: rise at once to a larger kmax, decay with lambda (never below the true
+    #            maximum ahead: conservative, SPEC section 5).
+    # paper:     kmax_t = (1 - lambda) kmax_{t-1} + lambda kmax in both directions.
+    smoothing: one-sided
+    # The NLP's kmax follows the smoothed value up at once but down only in steps of
+    # this relative size (never below it): a terminal set that moves every step costs
+    # Ipopt iterations every step.
+    decay_quantum: 0.05
+
+  nndk:
+    network_file: ""      # e.g. models/nndk_elu_3x16.json; empty: nndk-adaptive is
+                          # refused ("no network file given")
+    cutoff: 0.25          # h_nn >= cutoff
+    kmax_min: 0.001       # the network's kmax range (SPEC 5): a smaller kmax is raised
+    kmax_max: 0.1         # to kmax_min, above kmax_max the terminal set is Z_DD
+
+  # Ipopt 3.11.9 options, applied in this order (any Ipopt option may be added here).
+  ipopt:
+    print_level: 0
+    sb: "yes"
+    linear_solver: mumps
+    # MUMPS: no permuting / scaling (the KKT matrix is well scaled; the colleague's
+    # measurement: 13 -> 8 ms at N = 40), AMD ordering (N = 280, ms per step: AMD 21.6,
+    # AMF 21.9, METIS 22.3, QAMD 24.8, SCOTCH 41.1, PORD ~2x; automatic choice slower).
+    mumps_permuting_scaling: 0
+    mumps_scaling: 0
+    mumps_pivot_order: 0
+    mumps_mem_percent: 100
+    # tol 1e-5 instead of 1e-6: at mu = 1e-6 the barrier problem already meets 1e-5,
+    # tol 1e-6 forces a further mu reduction (N = 280: 6.9 -> 2.3 iterations per solve).
+    # Feasibility is kept tight (constr_viol_tol) and checked by the controller.
+    tol: 1e-5
+    constr_viol_tol: 1e-8
+    acceptable_tol: 1e-4
+    acceptable_iter: 5
+    max_iter: 100
+    # Iterative refinement only when the residual asks for it (default: always one
+    # extra back-solve): same iteration counts, CPU median per solve N = 180 24.4 ->
+    # 21.3 ms, N = 280 31.1 -> 27.2 ms.
+    min_refinement_steps: 0
+    # (max_cpu_time is not used: with ReOptimizeTNLP Ipopt 3.11 accumulates CPU time
+    # over all solves and reports Maximum_CpuTime_Exceeded after ~1 s in total.)
+    mu_strategy: monotone
+    # Warm start: primal and dual from the previous solution; the barrier starts small
+    # and the start is pushed only slightly off the bounds. Measured during tuning
+    # (N = 40, accelerating on a straight, iterations per solve): 3.5 with the dual
+    # warm start vs 7.9 without; mu_init 1e-4: 7.4, 1e-8: 4.9; pushes 1e-4: 5.9,
+    # 1e-9: 4.6; mu_strategy adaptive: 5.8 (monotone 4.4 at that stage).
+    mu_init: 1e-6
+    warm_start_bound_push: 1e-6
+    warm_start_bound_frac: 1e-6
+    warm_start_slack_bound_push: 1e-6
+    warm_start_slack_bound_frac: 1e-6
+    warm_start_mult_bound_push: 1e-6

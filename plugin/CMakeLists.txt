@@ -1,0 +1,15 @@
+# The SUMO coupling. sumo_backend.cpp is compiled twice: against libsumo (SUMO
+# embedded in the process, the default) and against libtraci (an external sumo or
+# sumo-gui over TraCI). Their C++ APIs are the same, in different namespaces.
+find_package(SUMO REQUIRED)
+
+add_library(advroad_sumo_libsumo OBJECT sumo_backend.cpp)
+target_link_libraries(advroad_sumo_libsumo PRIVATE SUMO::libsumocpp)
+add_library(advroad_sumo_traci OBJECT sumo_backend.cpp)
+target_compile_definitions(advroad_sumo_traci PRIVATE ADVROAD_SUMO_TRACI)
+target_link_libraries(advroad_sumo_traci PRIVATE SUMO::libtracicpp)
+
+add_library(advroad_plugin route_lanes.cpp scenario.cpp cosim.cpp
+            $<TARGET_OBJECTS:advroad_sumo_libsumo> $<TARGET_OBJECTS:advroad_sumo_traci>)
+target_include_directories(advroad_plugin PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(advroad_plugin PUBLIC advroad_sim PRIVATE SUMO::libsumocpp SUMO::libtracicpp)

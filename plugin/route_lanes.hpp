@@ -1,0 +1,55 @@
+#pragma once
+// Walks the ego's route lane by lane, through the internal junction lanes, and
+// turns the lane geometry into centreline points for the Road (speed limit and
+// half-widths from each lane). Nothing here assumes our networks: real lane
+// shapes have unequal spacing, duplicate points and short internal lanes; the
+// Road's fit deals with those.
+#include <string>
+#include <vector>
+
+#include "road/path_point.hpp"
+#include "sumo_api.hpp"
+
+namespace advroad::sumo {
+
+struct LaneSpan {
+  std::string lane;
+  std::string edge;     // "" for internal lanes
+  double length = 0.0;  // polyline length of the lane's shape
+};
+
+class RouteLanes {
+ public:
+  // Checks that every edge exists and the route is connected from `start_lane`
+  // (the lane index on the first edge); InputError naming the edges otherwise.
+  RouteLanes(SumoApi& sumo, std::vector<std::string> route_edges, int start_lane);
+
+  // Points of the lanes after those already read, until `distance` metres of
+  // lane geometry have been read in total (or the route ends).
+  std::vector<PathPoint> read_until(double distance);
+  bool finished() const { return next_ >= lanes_.size(); }
+  double length_read() const { return length_read_; }
+  // Polyline length from the route start to the start of `edge` (the first lane
+  // on it), -1 when the route does not contain it.
+  double distance_to_edge(const std::string& edge) const;
+  double total_length() const { return total_length_; }
+  const std::vector<LaneSpan>& lanes() const { return lanes_; }
+  double max_speed() const { return max_speed_; }
+
+ private:
+  void plan(const std::vector<std::string>& route_edges, int start_lane);
+  SumoApi& sumo_;
+  std::vector<LaneSpan> lanes_;
+  std::size_t next_ = 0;
+  double length_read_ = 0.0;
+  double total_length_ = 0.0;
+  double max_speed_ = 0.0;
+};
+
+// Lane id of lane `index` on `edge` (SUMO's convention edge_index).
+std::string lane_id(const std::string& edge, int index);
+
+// Polyline length.
+double polyline_length(const std::vector<Point>& points);
+
+}  // namespace advroad::sumo

@@ -1,0 +1,81 @@
+#pragma once
+// Scenario files (YAML): which SUMO network and traffic, which ego route, which
+// controller, when to stop and where to write. Paths are relative to the scenario
+// file. Schema, with defaults:
+//
+//   name: city                        # required
+//   sumo:
+//     net: ../sumo_nets/city.net.xml  # required
+//     routes: [../sumo_nets/city.rou.xml]   # optional, a path or a list
+//     additional: []                  # optional, a path or a list
+//     step_length: 0.05               # must equal the controller's Ts
+//     args: []                        # extra sumo arguments
+//   ego:
+//     id: ego
+//     route: [k0, k1, k2]             # required, edge ids in order
+//     lane: 0                         # lane index on the first edge
+//     depart_pos: 5.0                 # [m] on the first edge (rear-bumper offset)
+//     depart_speed: 0.0               # [m/s]
+//     vehicle: ../config/vehicle.yaml # vehicle (and plant) parameters
+//     plant: ../config/plant.yaml
+//   controller:
+//     terminal: dd-adaptive           # none | zero-velocity | dd-fixed | dd-adaptive | nndk-adaptive
+//     horizon_s: 2.0
+//     config: ../config/mpc.yaml      # weights and solver options
+//     lambda: 0.1                     # adaptive-kmax smoothing (overrides the config)
+//     network: ../models/nndk_elu_3x16.json   # NN kernel for nndk-adaptive
+//   end:
+//     edge: k7                        # stop when the ego reaches this edge ...
+//     pos: 100.0                      # ... this far along it; default: route end
+//     time_limit_s: 300.0
+//   outputs:
+//     dir: ../out/city                # run folder (--out overrides)
+//     fcd: true                       # SUMO FCD output fcd.xml for replay
+//   seed: 42
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace advroad {
+
+struct Scenario {
+  std::string file;  // the scenario file itself
+  std::string name;
+  struct Sumo {
+    std::string net;
+    std::vector<std::string> routes, additional;
+    double step_length = 0.05;
+    std::vector<std::string> args;
+  } sumo;
+  struct Ego {
+    std::string id = "ego";
+    std::vector<std::string> route;
+    int lane = 0;
+    double depart_pos = 5.0;
+    double depart_speed = 0.0;
+    std::string vehicle_file, plant_file;
+  } ego;
+  struct Controller {
+    std::string terminal = "dd-adaptive";
+    double horizon_s = 2.0;
+    std::string config_file;
+    std::optional<double> lambda;
+    std::string network_file;
+  } controller;
+  struct End {
+    std::string edge;
+    double pos = -1.0;  // < 0: end of the edge / route
+    double time_limit_s = 300.0;
+  } end;
+  struct Outputs {
+    std::string dir;
+    bool fcd = true;
+  } outputs;
+  int seed = 42;
+};
+
+// Parses and validates; InputError naming the file, key (with the closest valid
+// key for a typo), line, or missing file.
+Scenario load_scenario(const std::string& path);
+
+}  // namespace advroad

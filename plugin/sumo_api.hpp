@@ -1,0 +1,80 @@
+#pragma once
+// The part of SUMO's C++ API the co-simulation uses, behind one interface so the
+// same plugin code drives an embedded SUMO (libsumo, the default) or an external
+// sumo / sumo-gui over TraCI (libtraci). Both libraries expose the same API in
+// different namespaces; sumo_backend.cpp is compiled once for each.
+//
+// libsumo holds one simulation per process: never start two.
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace advroad::sumo {
+
+struct Point {
+  double x = 0.0, y = 0.0;
+};
+
+// A connection from a lane to a lane of another edge, through an internal
+// junction lane (empty when the lanes meet directly).
+struct LaneLink {
+  std::string to_lane;
+  std::string via_lane;
+};
+
+// An error reported by SUMO (bad id, refused start, lost connection).
+class SumoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class Backend { libsumo, traci };
+
+class SumoApi {
+ public:
+  virtual ~SumoApi() = default;
+  virtual Backend backend() const = 0;
+
+  // args[0] is the binary ("sumo" or "sumo-gui"; libsumo ignores it).
+  virtual void start(const std::vector<std::string>& args) = 0;
+  virtual void step() = 0;
+  virtual void close() = 0;  // flushes SUMO's outputs; safe to call twice
+  virtual bool running() const = 0;
+  virtual double time() = 0;
+
+  // Network.
+  virtual std::vector<std::string> edge_ids() = 0;
+  virtual int edge_lane_count(const std::string& edge) = 0;
+  virtual std::vector<Point> lane_shape(const std::string& lane) = 0;
+  virtual double lane_width(const std::string& lane) = 0;
+  virtual double lane_max_speed(const std::string& lane) = 0;
+  virtual double lane_length(const std::string& lane) = 0;
+  virtual std::vector<LaneLink> lane_links(const std::string& lane) = 0;
+
+  // Vehicles and types.
+  virtual void add_route(const std::string& id, const std::vector<std::string>& edges) = 0;
+  virtual void copy_type(const std::string& from, const std::string& to) = 0;
+  virtual void set_type_size(const std::string& type, double length, double width) = 0;
+  virtual void add_vehicle(const std::string& id, const std::string& route, const std::string& type, double depart_pos,
+                           double depart_speed, int depart_lane) = 0;
+  virtual std::vector<std::string> vehicle_ids() = 0;
+  virtual Point vehicle_front(const std::string& id) = 0;   // front bumper centre
+  virtual double vehicle_angle_deg(const std::string& id) = 0;  // 0 = north, clockwise
+  virtual double vehicle_speed(const std::string& id) = 0;
+  virtual std::string vehicle_lane(const std::string& id) = 0;
+  virtual void set_speed_mode(const std::string& id, int mode) = 0;
+  virtual void set_lane_change_mode(const std::string& id, int mode) = 0;
+  virtual void move_to_xy(const std::string& id, const std::string& edge, int lane, double x, double y, double angle_deg,
+                          int keep_route) = 0;
+  virtual void set_previous_speed(const std::string& id, double speed, double acceleration) = 0;
+  virtual void remove_vehicle(const std::string& id) = 0;
+  virtual std::vector<std::string> colliding_ids() = 0;
+  virtual std::vector<std::string> teleporting_ids() = 0;
+  virtual std::vector<std::string> arrived_ids() = 0;
+};
+
+std::unique_ptr<SumoApi> make_libsumo_api();
+std::unique_ptr<SumoApi> make_traci_api();
+
+}  // namespace advroad::sumo

@@ -1,0 +1,151 @@
+// One adapter for both SUMO client libraries: compiled with ADVROAD_SUMO_TRACI for
+// libtraci (an external sumo over TraCI), without it for libsumo (embedded).
+#ifdef ADVROAD_SUMO_TRACI
+#include <libsumo/libtraci.h>
+namespace api = libtraci;
+#define ADVROAD_BACKEND_CLASS TraciApi
+#define ADVROAD_BACKEND_FACTORY make_traci_api
+#define ADVROAD_BACKEND_KIND Backend::traci
+#else
+#include <libsumo/libsumo.h>
+namespace api = libsumo;
+#define ADVROAD_BACKEND_CLASS LibsumoApi
+#define ADVROAD_BACKEND_FACTORY make_libsumo_api
+#define ADVROAD_BACKEND_KIND Backend::libsumo
+#endif
+
+#include "sumo_api.hpp"
+
+namespace advroad::sumo {
+namespace {
+
+// SUMO reports errors as libsumo::TraCIException / FatalTraCIError (both
+// std::runtime_error); calls go through here so callers see one error type.
+template <typename F>
+auto guarded(const char* what, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const std::exception& e) {
+    throw SumoError(std::string(what) + ": " + e.what());
+  }
+}
+
+class ADVROAD_BACKEND_CLASS final : public SumoApi {
+ public:
+  ~ADVROAD_BACKEND_CLASS() override {
+    try {
+      close();
+    } catch (...) {
+    }
+  }
+  Backend backend() const override { return ADVROAD_BACKEND_KIND; }
+
+  void start(const std::vector<std::string>& args) override {
+    guarded("starting SUMO", [&] { api::Simulation::start(args); });
+    running_ = true;
+  }
+  void step() override { guarded("SUMO step", [] { api::Simulation::step(); }); }
+  void close() override {
+    if (!running_) return;
+    running_ = false;
+    guarded("closing SUMO", [] { api::Simulation::close(); });
+  }
+  bool running() const override { return running_; }
+  double time() override { return guarded("time", [] { return api::Simulation::getTime(); }); }
+
+  std::vector<std::string> edge_ids() override { return guarded("edges", [] { return api::Edge::getIDList(); }); }
+  int edge_lane_count(const std::string& edge) override {
+    return guarded(("lanes of edge " + edge).c_str(), [&] { return api::Edge::getLaneNumber(edge); });
+  }
+  std::vector<Point> lane_shape(const std::string& lane) override {
+    return guarded(("shape of lane " + lane).c_str(), [&] {
+      std::vector<Point> out;
+      for (const auto& p : api::Lane::getShape(lane).value) out.push_back({p.x, p.y});
+      return out;
+    });
+  }
+  double lane_width(const std::string& lane) override {
+    return guarded(("width of lane " + lane).c_str(), [&] { return api::Lane::getWidth(lane); });
+  }
+  double lane_max_speed(const std::string& lane) override {
+    return guarded(("speed of lane " + lane).c_str(), [&] { return api::Lane::getMaxSpeed(lane); });
+  }
+  double lane_length(const std::string& lane) override {
+    return guarded(("length of lane " + lane).c_str(), [&] { return api::Lane::getLength(lane); });
+  }
+  std::vector<LaneLink> lane_links(const std::string& lane) override {
+    return guarded(("links of lane " + lane).c_str(), [&] {
+      std::vector<LaneLink> out;
+      for (const auto& c : api::Lane::getLinks(lane)) out.push_back({c.approachedLane, c.approachedInternal});
+      return out;
+    });
+  }
+
+  void add_route(const std::string& id, const std::vector<std::string>& edges) override {
+    guarded(("adding route " + id).c_str(), [&] { api::Route::add(id, edges); });
+  }
+  void copy_type(const std::string& from, const std::string& to) override {
+    guarded(("copying vehicle type " + from).c_str(), [&] { api::VehicleType::copy(from, to); });
+  }
+  void set_type_size(const std::string& type, double length, double width) override {
+    guarded(("sizing vehicle type " + type).c_str(), [&] {
+      api::VehicleType::setLength(type, length);
+      api::VehicleType::setWidth(type, width);
+    });
+  }
+  void add_vehicle(const std::string& id, const std::string& route, const std::string& type, double depart_pos,
+                   double depart_speed, int depart_lane) override {
+    guarded(("adding vehicle " + id).c_str(), [&] {
+      api::Vehicle::add(id, route, type, "now", std::to_string(depart_lane), std::to_string(depart_pos),
+                        std::to_string(depart_speed));
+    });
+  }
+  std::vector<std::string> vehicle_ids() override { return guarded("vehicles", [] { return api::Vehicle::getIDList(); }); }
+  Point vehicle_front(const std::string& id) override {
+    return guarded(("position of " + id).c_str(), [&] {
+      const auto p = api::Vehicle::getPosition(id);
+      return Point{p.x, p.y};
+    });
+  }
+  double vehicle_angle_deg(const std::string& id) override {
+    return guarded(("angle of " + id).c_str(), [&] { return api::Vehicle::getAngle(id); });
+  }
+  double vehicle_speed(const std::string& id) override {
+    return guarded(("speed of " + id).c_str(), [&] { return api::Vehicle::getSpeed(id); });
+  }
+  std::string vehicle_lane(const std::string& id) override {
+    return guarded(("lane of " + id).c_str(), [&] { return api::Vehicle::getLaneID(id); });
+  }
+  void set_speed_mode(const std::string& id, int mode) override {
+    guarded(("speed mode of " + id).c_str(), [&] { api::Vehicle::setSpeedMode(id, mode); });
+  }
+  void set_lane_change_mode(const std::string& id, int mode) override {
+    guarded(("lane change mode of " + id).c_str(), [&] { api::Vehicle::setLaneChangeMode(id, mode); });
+  }
+  void move_to_xy(const std::string& id, const std::string& edge, int lane, double x, double y, double angle_deg,
+                  int keep_route) override {
+    guarded(("moving " + id).c_str(), [&] { api::Vehicle::moveToXY(id, edge, lane, x, y, angle_deg, keep_route); });
+  }
+  void set_previous_speed(const std::string& id, double speed, double acceleration) override {
+    guarded(("previous speed of " + id).c_str(), [&] { api::Vehicle::setPreviousSpeed(id, speed, acceleration); });
+  }
+  void remove_vehicle(const std::string& id) override {
+    guarded(("removing " + id).c_str(), [&] { api::Vehicle::remove(id); });
+  }
+  std::vector<std::string> colliding_ids() override {
+    return guarded("collisions", [] { return api::Simulation::getCollidingVehiclesIDList(); });
+  }
+  std::vector<std::string> teleporting_ids() override {
+    return guarded("teleports", [] { return api::Simulation::getStartingTeleportIDList(); });
+  }
+  std::vector<std::string> arrived_ids() override { return guarded("arrivals", [] { return api::Simulation::getArrivedIDList(); }); }
+
+ private:
+  bool running_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<SumoApi> ADVROAD_BACKEND_FACTORY() { return std::make_unique<ADVROAD_BACKEND_CLASS>(); }
+
+}  // namespace advroad::sumo

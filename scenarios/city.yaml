@@ -1,0 +1,27 @@
+# City road of the paper (SPEC section 7): two 90-degree bends, then a 45-degree
+# bend, 50 km/h, a priority junction with a side road; live background traffic.
+# Short horizon with the discriminating-domain terminal set and adaptive kmax.
+# The paper's long-horizon setting: advroad run scenarios/city.yaml --horizon-s 9
+name: city
+sumo:
+  net: ../sumo_nets/city.net.xml
+  routes: [../sumo_nets/city.rou.xml]
+  step_length: 0.05
+ego:
+  id: ego
+  route: [k0, k1, k2, k3, k4, k5, k6, k7]
+  lane: 0
+  depart_pos: 5.0
+  depart_speed: 0.0
+  vehicle: ../config/vehicle.yaml
+  plant: ../config/plant.yaml
+controller:
+  terminal: dd-adaptive
+  horizon_s: 2.0
+  config: ../config/mpc.yaml
+end:
+  time_limit_s: 300.0
+outputs:
+  dir: ../out/city
+  fcd: true
+seed: 42

@@ -1,0 +1,3 @@
+add_library(advroad_mpc mpc_config.cpp nlp.cpp controller.cpp adaptive_kmax.cpp admissible.cpp nndk_terminal.cpp)
+target_compile_definitions(advroad_mpc PRIVATE ADVROAD_CONFIG_DIR="${ADVROAD_CONFIG_DIR}")
+target_link_libraries(advroad_mpc PUBLIC advroad_safeset PkgConfig::IPOPT)

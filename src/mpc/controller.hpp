@@ -1,0 +1,85 @@
+#pragma once
+// Path-following MPC facade (SPEC section 3): one call per control period. The
+// closed loop and the SUMO plugin are written against this header only; Ipopt stays
+// behind the implementation.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "model/curvilinear.hpp"
+#include "model/vehicle.hpp"
+#include "mpc/mpc_config.hpp"
+#include "mpc/terminal_function.hpp"
+#include "road/road_view.hpp"
+
+namespace advroad {
+
+enum class Fallback { none, shifted_plan, failsafe };
+std::string fallback_name(Fallback fallback);  // "none", "shifted-plan", "failsafe"
+
+struct MpcStepResult {
+  Input<double> input{0.0, 0.0};  // always finite and inside its limits and U(v)
+  bool solved = false;            // Ipopt converged to an acceptable point
+  int iterations = 0;
+  double solve_time_s = 0.0;
+  std::string status;             // Ipopt status name or "fallback"
+  double kmax_used = 0.0, kmax_ahead = 0.0;
+  Fallback fallback = Fallback::none;
+  std::vector<PathState<double>> plan_states;  // N+2 predicted states
+  std::vector<Input<double>> plan_inputs;      // N+1 inputs
+  // Additions beyond the agreed shape (for logs):
+  std::string ipopt_status;       // Ipopt's status name, also when status == "fallback"
+  double v_bar = 0.0;             // Z_DD speed cap used (dd variants)
+  // kmax_used or v_bar was relaxed to what braking within the horizon can reach
+  // (then kmax_used < max(kmax_ahead, smoothed kmax) or v_bar > the limit ahead).
+  bool terminal_relaxed = false;
+};
+
+// Running totals since construction or reset().
+struct MpcCounters {
+  int steps = 0;
+  int solved = 0;
+  int shifted_plan = 0;  // steps that applied the previous plan shifted
+  int failsafe = 0;      // steps that applied the fail-safe policy
+  long iterations = 0;
+  int screening_repeats = 0;  // solves repeated because a screened-out road row was hit
+  int terminal_retries = 0;   // nndk solves that failed and were repeated with Z_DD
+};
+
+// Test hook: the step() calls with index in [first_step, last_step] (0-based, counted
+// since construction or reset()) run Ipopt with max_iter = max_iter, which makes them
+// fail and exercises the fallback path.
+struct FaultInjection {
+  int first_step = -1;
+  int last_step = -1;
+  int max_iter = 0;
+};
+
+class MpcController {
+ public:
+  // nndk-adaptive needs a network: with this constructor it is read from
+  // config.nndk.network_file (mpc/nndk_terminal.hpp); InputError "no network file
+  // given" when that is empty, or naming the file when it cannot be used.
+  MpcController(const MpcConfig& config, const VehicleParams& car);
+  // For nndk-adaptive with an already loaded network (ignored by other variants).
+  MpcController(const MpcConfig& config, const VehicleParams& car,
+                std::shared_ptr<const SmoothTerminalFunction> network);
+  ~MpcController();
+  MpcController(MpcController&&) noexcept;
+  MpcController& operator=(MpcController&&) noexcept;
+
+  MpcStepResult step(const PathState<double>& measured, const Input<double>& last_applied, const RoadView& road);
+  // Forgets the plan, the kmax history and the counters.
+  void reset();
+
+  void set_fault_injection(const FaultInjection& fault);
+  const MpcCounters& counters() const;
+  const MpcConfig& config() const;
+  int horizon_steps() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace advroad

@@ -1,0 +1,234 @@
+#include "mpc/mpc_config.hpp"
+
+#include <coin/IpIpoptApplication.hpp>
+
+#include <cmath>
+#include <sstream>
+
+#include "model/config.hpp"
+#include "model/error.hpp"
+
+#ifndef ADVROAD_CONFIG_DIR
+#define ADVROAD_CONFIG_DIR "config"
+#endif
+
+namespace advroad {
+
+namespace {
+
+const std::vector<std::pair<TerminalVariant, std::string>>& terminal_table() {
+  static const std::vector<std::pair<TerminalVariant, std::string>> table = {
+      {TerminalVariant::none, "none"},
+      {TerminalVariant::zero_velocity, "zero-velocity"},
+      {TerminalVariant::dd_fixed, "dd-fixed"},
+      {TerminalVariant::dd_adaptive, "dd-adaptive"},
+      {TerminalVariant::nndk_adaptive, "nndk-adaptive"}};
+  return table;
+}
+
+std::string join(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> terminal_names() {
+  std::vector<std::string> names;
+  for (const auto& [variant, name] : terminal_table()) names.push_back(name);
+  return names;
+}
+
+TerminalVariant parse_terminal(const std::string& name) {
+  for (const auto& [variant, text] : terminal_table())
+    if (text == name) return variant;
+  throw InputError("unknown terminal constraint '" + name + "' (valid: " + join(terminal_names()) + ")");
+}
+
+std::string terminal_name(TerminalVariant variant) {
+  for (const auto& [v, text] : terminal_table())
+    if (v == variant) return text;
+  return "?";
+}
+
+int MpcConfig::horizon_steps() const { return static_cast<int>(std::lround(horizon_s / ts)); }
+
+// Receding-horizon defaults; config/mpc.yaml documents each with measurements.
+std::vector<std::pair<std::string, std::string>> MpcConfig::default_ipopt_options() {
+  return {{"print_level", "0"},
+          {"sb", "yes"},
+          {"linear_solver", "mumps"},
+          {"mumps_permuting_scaling", "0"},
+          {"mumps_scaling", "0"},
+          {"mumps_pivot_order", "0"},
+          {"mumps_mem_percent", "100"},
+          {"tol", "1e-5"},
+          {"constr_viol_tol", "1e-8"},
+          {"acceptable_tol", "1e-4"},
+          {"acceptable_iter", "5"},
+          {"max_iter", "100"},
+          {"min_refinement_steps", "0"},
+          {"mu_strategy", "monotone"},
+          {"warm_start_bound_push", "1e-6"},
+          {"warm_start_bound_frac", "1e-6"},
+          {"warm_start_slack_bound_push", "1e-6"},
+          {"warm_start_slack_bound_frac", "1e-6"},
+          {"warm_start_mult_bound_push", "1e-6"},
+          {"mu_init", "1e-6"}};
+}
+
+void validate(const MpcConfig& c, const std::string& origin) {
+  auto fail = [&](const std::string& field, double value, const std::string& rule) {
+    std::ostringstream msg;
+    msg << origin << ": mpc." << field << " = " << value << " " << rule;
+    throw InputError(msg.str());
+  };
+  if (!(c.ts > 0) || !std::isfinite(c.ts)) fail("ts", c.ts, "must be > 0");
+  if (!(c.horizon_s > 0) || !std::isfinite(c.horizon_s)) fail("horizon_s", c.horizon_s, "must be > 0");
+  if (c.horizon_steps() < 1) fail("horizon_s", c.horizon_s, "must be at least one step ts");
+  if (std::abs(c.horizon_steps() * c.ts - c.horizon_s) > 1e-9 * c.horizon_s)
+    fail("horizon_s", c.horizon_s, "must be a whole number of steps ts");
+  const MpcWeights& w = c.weights;
+  const std::pair<const char*, double> weights[] = {
+      {"weights.q_d", w.q_d},         {"weights.q_mu", w.q_mu},         {"weights.q_lat", w.q_lat},
+      {"weights.q_long", w.q_long},   {"weights.q_ddelta", w.q_ddelta}, {"weights.q_da", w.q_da},
+      {"weights.q_progress", w.q_progress}, {"weights.q_d_terminal", w.q_d_terminal},
+      {"weights.q_mu_terminal", w.q_mu_terminal}};
+  for (const auto& [name, value] : weights)
+    if (!(value >= 0)) fail(name, value, "must be >= 0");
+  const double lambda = c.adaptive_kmax.lambda;
+  if (!(lambda > 0 && lambda <= 1)) fail("adaptive_kmax.lambda", lambda, "must be in (0, 1]");
+  if (!(c.adaptive_kmax.decay_quantum >= 0 && c.adaptive_kmax.decay_quantum < 1))
+    fail("adaptive_kmax.decay_quantum", c.adaptive_kmax.decay_quantum, "must be in [0, 1)");
+  if (!(c.adaptive_kmax.stop_distance_factor >= 1))
+    fail("adaptive_kmax.stop_distance_factor", c.adaptive_kmax.stop_distance_factor, "must be >= 1");
+  if (!(c.speed_limit_sample_step > 0)) fail("speed_limit_sample_step", c.speed_limit_sample_step, "must be > 0");
+  if (!(c.nndk.cutoff > 0 && c.nndk.cutoff < 1)) fail("nndk.cutoff", c.nndk.cutoff, "must be in (0, 1)");
+  if (!(c.nndk.kmax_min > 0 && c.nndk.kmax_min < c.nndk.kmax_max))
+    fail("nndk.kmax_min", c.nndk.kmax_min, "must be in (0, nndk.kmax_max)");
+  if (!(c.feasibility_tol > 0)) fail("feasibility_tol", c.feasibility_tol, "must be > 0");
+  if (!(c.road_screening_margin >= 0))
+    fail("road_screening_margin", c.road_screening_margin, "must be >= 0 (0: keep all road rows)");
+  if (c.malloc_top_pad_mb < 0 || c.malloc_top_pad_mb > 4096)
+    fail("malloc_top_pad_mb", c.malloc_top_pad_mb, "must be in [0, 4096]");
+  if (!(c.warm_start_insertion_max_horizon_s >= 0))
+    fail("warm_start_insertion_max_horizon_s", c.warm_start_insertion_max_horizon_s, "must be >= 0");
+  if (!(c.feasibility_brake_fraction > 0 && c.feasibility_brake_fraction <= 1))
+    fail("feasibility_brake_fraction", c.feasibility_brake_fraction, "must be in (0, 1]");
+  check_ipopt_options(c.ipopt_options, origin);
+}
+
+void check_ipopt_options(const std::vector<std::pair<std::string, std::string>>& options, const std::string& origin) {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  Ipopt::SmartPtr<Ipopt::RegisteredOptions> reg = app->RegOptions();
+  std::vector<std::string> known;
+  for (const auto& [name, option] : reg->RegisteredOptionsList()) known.push_back(name);
+  for (const auto& [name, value] : options) {
+    Ipopt::SmartPtr<const Ipopt::RegisteredOption> option = reg->GetOption(name);
+    if (!Ipopt::IsValid(option))
+      throw InputError(origin + ": unknown Ipopt option '" + name + "' (did you mean '" + closest_name(name, known) +
+                       "'?)");
+    bool ok = true;
+    std::istringstream in(value);
+    switch (option->Type()) {
+      case Ipopt::OT_Number: {
+        double x;
+        ok = static_cast<bool>(in >> x) && in.eof() && option->IsValidNumberSetting(x);
+        break;
+      }
+      case Ipopt::OT_Integer: {
+        long x;
+        ok = static_cast<bool>(in >> x) && in.eof() && option->IsValidIntegerSetting(static_cast<Ipopt::Index>(x));
+        break;
+      }
+      case Ipopt::OT_String:
+        ok = option->IsValidStringSetting(value);
+        break;
+      default:
+        ok = false;
+    }
+    if (!ok) throw InputError(origin + ": Ipopt option '" + name + "' does not accept the value '" + value + "'");
+  }
+}
+
+MpcConfig load_mpc_config(const std::string& path) {
+  YAML::Node root = load_yaml_file(path);
+  FieldReader top(root, path);
+  top.section("mpc");
+  top.reject_unknown();
+  const YAML::Node mpc = root["mpc"];
+  MpcConfig c;
+  std::string terminal = terminal_name(c.terminal);
+  FieldReader(mpc, path + ": mpc")
+      .number("horizon_s", c.horizon_s)
+      .number("ts", c.ts)
+      .text("terminal", terminal)
+      .boolean("terminal_speed_from_limits", c.terminal_speed_from_limits)
+      .number("speed_limit_sample_step", c.speed_limit_sample_step)
+      .number("feasibility_tol", c.feasibility_tol)
+      .number("feasibility_brake_fraction", c.feasibility_brake_fraction)
+      .number("warm_start_insertion_max_horizon_s", c.warm_start_insertion_max_horizon_s)
+      .integer("malloc_top_pad_mb", c.malloc_top_pad_mb)
+      .number("road_screening_margin", c.road_screening_margin)
+      .section("weights")
+      .section("adaptive_kmax")
+      .section("nndk")
+      .section("ipopt")
+      .reject_unknown();
+  try {
+    c.terminal = parse_terminal(terminal);
+  } catch (const InputError& e) {
+    throw InputError(path + ": mpc.terminal: " + e.what());
+  }
+  MpcWeights& w = c.weights;
+  FieldReader(mpc["weights"], path + ": mpc.weights")
+      .number("q_d", w.q_d)
+      .number("q_mu", w.q_mu)
+      .number("q_lat", w.q_lat)
+      .number("q_long", w.q_long)
+      .number("q_ddelta", w.q_ddelta)
+      .number("q_da", w.q_da)
+      .number("q_progress", w.q_progress)
+      .number("q_d_terminal", w.q_d_terminal)
+      .number("q_mu_terminal", w.q_mu_terminal)
+      .reject_unknown();
+  std::string smoothing = c.adaptive_kmax.smoothing == KmaxSmoothing::one_sided ? "one-sided" : "paper";
+  FieldReader(mpc["adaptive_kmax"], path + ": mpc.adaptive_kmax")
+      .number("lambda", c.adaptive_kmax.lambda)
+      .number("stop_distance_factor", c.adaptive_kmax.stop_distance_factor)
+      .text("smoothing", smoothing)
+      .number("decay_quantum", c.adaptive_kmax.decay_quantum)
+      .reject_unknown();
+  if (smoothing == "one-sided")
+    c.adaptive_kmax.smoothing = KmaxSmoothing::one_sided;
+  else if (smoothing == "paper")
+    c.adaptive_kmax.smoothing = KmaxSmoothing::paper;
+  else
+    throw InputError(path + ": mpc.adaptive_kmax.smoothing '" + smoothing + "' (valid: one-sided, paper)");
+  FieldReader(mpc["nndk"], path + ": mpc.nndk")
+      .text("network_file", c.nndk.network_file)
+      .number("cutoff", c.nndk.cutoff)
+      .number("kmax_min", c.nndk.kmax_min)
+      .number("kmax_max", c.nndk.kmax_max)
+      .reject_unknown();
+  const YAML::Node ipopt = mpc["ipopt"];
+  if (ipopt.IsDefined() && !ipopt.IsNull()) {
+    if (!ipopt.IsMap()) throw InputError(path + ": mpc.ipopt must be a mapping of option: value");
+    for (const auto& kv : ipopt) {
+      const std::string name = kv.first.Scalar();
+      if (!kv.second.IsScalar()) throw InputError(path + ": mpc.ipopt." + name + " must be a scalar");
+      const std::string value = kv.second.Scalar();
+      bool replaced = false;
+      for (auto& [n, v] : c.ipopt_options)
+        if (n == name) v = value, replaced = true;
+      if (!replaced) c.ipopt_options.emplace_back(name, value);
+    }
+  }
+  validate(c, path);
+  return c;
+}
+
+std::string default_mpc_file() { return std::string(ADVROAD_CONFIG_DIR) + "/mpc.yaml"; }
+
+}  // namespace advroad

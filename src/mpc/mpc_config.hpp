@@ -1,0 +1,109 @@
+#pragma once
+// Configuration of the path-following MPC (SPEC section 3 and 5). Every number has a
+// documented default here and in config/mpc.yaml; load_mpc_config is strict (unknown
+// keys and unknown Ipopt options are errors).
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace advroad {
+
+// Terminal constraint on x_{N+1} (SPEC section 3 table).
+enum class TerminalVariant { none, zero_velocity, dd_fixed, dd_adaptive, nndk_adaptive };
+
+// "none", "zero-velocity", "dd-fixed", "dd-adaptive", "nndk-adaptive"; InputError
+// listing the valid names otherwise.
+TerminalVariant parse_terminal(const std::string& name);
+std::string terminal_name(TerminalVariant variant);
+std::vector<std::string> terminal_names();
+
+// Stage cost q_d d^2 + q_mu mu^2 + q_lat a_lat^2 + q_long a^2 + q_ddelta ddelta^2
+// + q_da da^2, terminal cost q_d_terminal d^2 + q_mu_terminal mu^2 - q_progress s_{N+1}.
+struct MpcWeights {
+  double q_d = 10.0;
+  double q_mu = 10.0;
+  double q_lat = 0.01;
+  double q_long = 0.01;
+  double q_ddelta = 500.0;
+  double q_da = 2.0;
+  double q_progress = 10.0;
+  double q_d_terminal = 100.0;
+  double q_mu_terminal = 100.0;
+};
+
+// How kmax_t follows the true maximum ahead (SPEC section 5).
+//  one_sided: kmax_t = max(kmax, (1 - lambda) kmax_{t-1} + lambda kmax): rises at once,
+//             decays with lambda (never below the maximum ahead: conservative).
+//  paper:     kmax_t = (1 - lambda) kmax_{t-1} + lambda kmax (Algorithm 1 as printed).
+enum class KmaxSmoothing { one_sided, paper };
+
+struct AdaptiveKmaxConfig {
+  double lambda = 0.02;
+  double stop_distance_factor = 1.5;  // look-ahead = factor * stopping distance
+  KmaxSmoothing smoothing = KmaxSmoothing::one_sided;
+  // The kmax handed to the NLP follows the smoothed value up at once but down only in
+  // steps of this relative size: a terminal set that moves every step costs Ipopt
+  // iterations every step (measured: 4-5 instead of 1-2 while decaying).
+  double decay_quantum = 0.05;
+};
+
+struct NndkConfig {
+  std::string network_file;  // model file (safeset/nn_kernel format); empty: nndk-adaptive
+                             // is refused with InputError
+  double cutoff = 0.25;      // h_nn >= cutoff
+  double kmax_min = 0.001;   // network's kmax range; smaller kmax is raised (conservative),
+  double kmax_max = 0.1;     // larger falls back to Z_DD (SPEC section 5)
+};
+
+struct MpcConfig {
+  double horizon_s = 2.0;  // N = horizon_s / ts
+  double ts = 0.05;
+  TerminalVariant terminal = TerminalVariant::dd_adaptive;
+  MpcWeights weights;
+  AdaptiveKmaxConfig adaptive_kmax;
+  // v_bar of Z_DD = min(v_cap, speed limits over the look-ahead window) when true,
+  // v_cap alone when false.
+  bool terminal_speed_from_limits = true;
+  double speed_limit_sample_step = 1.0;  // [m] sampling of the (piecewise-constant) limit
+  NndkConfig nndk;
+  // Deceleration b = fraction * a_max the horizon is assumed able to brake with: speed
+  // bounds (speed limits per node, the terminal set's v_bar and kmax) are never set
+  // below v_0 - b t, so that a curve or a lower limit entering the look-ahead keeps
+  // the NLP feasible and the MPC brakes instead of falling back.
+  double feasibility_brake_fraction = 0.8;
+  // Up to this horizon the warm start inserts its new stage before the plan's final
+  // braking phase (which the terminal set shapes) instead of appending it at the end;
+  // longer horizons end on road-driven braking and do better with the plain shift.
+  double warm_start_insertion_max_horizon_s = 4.0;
+  // Road rows of nodes whose car corners keep more than this margin [m] to the lane
+  // edges at the warm start are left out of the NLP (checked at the solution, re-solved
+  // with them if violated: exact). 0 keeps all rows.
+  double road_screening_margin = 0.3;
+  // A converged point is accepted only when every constraint and bound holds within
+  // this absolute tolerance (checked by the controller, not trusted from Ipopt).
+  double feasibility_tol = 1e-5;
+  // Pad [MB] kept at the top of the heap (glibc mallopt M_TOP_PAD, process-wide, set by
+  // the first controller) so that MUMPS's per-factorisation workspace is not returned
+  // to the system and faulted in again every time; 0 leaves malloc alone.
+  int malloc_top_pad_mb = 16;
+  // Ipopt options (name, value as text), applied in order; typed by Ipopt's registry.
+  std::vector<std::pair<std::string, std::string>> ipopt_options = default_ipopt_options();
+
+  int horizon_steps() const;
+  static std::vector<std::pair<std::string, std::string>> default_ipopt_options();
+};
+
+// Throws InputError naming the field when a value is out of range.
+void validate(const MpcConfig& config, const std::string& origin);
+
+// Reads the `mpc:` section of a YAML file (strict); missing keys keep the defaults.
+MpcConfig load_mpc_config(const std::string& yaml_path);
+
+// The file bundled with the project (config/mpc.yaml).
+std::string default_mpc_file();
+
+// Throws InputError if an option name is not an Ipopt option or its value does not
+// parse as the option's type.
+void check_ipopt_options(const std::vector<std::pair<std::string, std::string>>& options, const std::string& origin);
+
+}  // namespace advroad

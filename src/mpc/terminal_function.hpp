@@ -1,0 +1,60 @@
+#pragma once
+// A smooth scalar terminal function h(d, mu, v; kmax) with exact first and second
+// derivatives in (d, mu, v), entering the NLP as h(x_{N+1}) >= c. This is how the
+// NNDK network (SPEC section 6) plugs into the MPC; its file format is defined
+// elsewhere, the MPC only needs this interface.
+#include <array>
+#include <memory>
+#include <utility>
+
+#include "mpc/autodiff.hpp"
+
+namespace advroad {
+
+using TerminalPoint = std::array<double, 3>;  // (d, mu, v)
+
+class SmoothTerminalFunction {
+ public:
+  virtual ~SmoothTerminalFunction() = default;
+  // h at z for the given kmax; fills the gradient / Hessian in (d, mu, v) when the
+  // pointers are not null. Must be twice continuously differentiable in z.
+  virtual double evaluate(const TerminalPoint& z, double kmax, Eigen::Vector3d* gradient,
+                          Eigen::Matrix3d* hessian) const = 0;
+};
+
+// Wraps a generic callable f(std::array<T,3> z, double kmax) -> T (T double or AutoDiff)
+// and provides exact derivatives with AutoDiff. Handy for networks whose forward pass
+// is written once for any scalar type, and for tests.
+template <typename F>
+class AutoDiffTerminalFunction final : public SmoothTerminalFunction {
+ public:
+  explicit AutoDiffTerminalFunction(F f) : f_(std::move(f)) {}
+  double evaluate(const TerminalPoint& z, double kmax, Eigen::Vector3d* gradient,
+                  Eigen::Matrix3d* hessian) const override {
+    auto bound = [&](const auto& y) { return f_(y, kmax); };
+    double value = 0.0;
+    if (gradient) {
+      mpc::Gradient<3> g;
+      value = mpc::value_and_gradient<3>(bound, z, g);
+      *gradient = g;
+    } else {
+      value = f_(z, kmax);
+    }
+    if (hessian) {
+      mpc::HessianMatrix<3> h;
+      mpc::hessian<3>(bound, z, h);
+      *hessian = h;
+    }
+    return value;
+  }
+
+ private:
+  F f_;
+};
+
+template <typename F>
+std::shared_ptr<const SmoothTerminalFunction> make_autodiff_terminal_function(F f) {
+  return std::make_shared<AutoDiffTerminalFunction<F>>(std::move(f));
+}
+
+}  // namespace advroad

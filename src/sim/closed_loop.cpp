@@ -1,0 +1,102 @@
+#include "sim/closed_loop.hpp"
+
+#include <cmath>
+
+namespace advroad {
+
+std::string run_end_name(RunEnd end) {
+  switch (end) {
+    case RunEnd::reached_end: return "reached_end";
+    case RunEnd::time_limit: return "time_limit";
+    case RunEnd::left_road: return "left_road";
+    case RunEnd::plant_failed: return "plant_failed";
+  }
+  return "unknown";
+}
+
+ClosedLoop::ClosedLoop(MpcController& mpc, Plant& plant, const VehicleParams& car, double ts)
+    : mpc_(mpc), plant_(plant), car_(car), ts_(ts) {}
+
+FrenetPose ClosedLoop::measure(const Road& road) const {
+  const Pose2 rear = plant_.rear_axle_pose();
+  return road.project(rear.x, rear.y, rear.heading, s_hint_);
+}
+
+StepRecord ClosedLoop::step(const Road& road) {
+  const FrenetPose frenet = measure(road);
+  s_hint_ = frenet.s;
+  const PathState<double> x{frenet.s, frenet.d, frenet.mu, plant_.rear_axle_speed()};
+  const MpcStepResult result = mpc_.step(x, last_input_, road);
+
+  StepRecord r;
+  r.t = time_;
+  r.s = x.s;
+  r.d = x.d;
+  r.mu = x.mu;
+  r.v = x.v;
+  r.delta = result.input.delta;
+  r.a = result.input.a;
+  r.kappa = road.curvature(x.s).kappa;
+  r.kmax_used = result.kmax_used;
+  r.kmax_ahead = result.kmax_ahead;
+  r.speed_limit = road.speed_limit(x.s);
+  const LaneWidths lane = road.widths(x.s);
+  r.lane_left = lane.left;
+  r.lane_right = lane.right;
+  r.edge_margin = edge_margin(x.d, x.mu, car_, lane);
+  r.solve_time_s = result.solve_time_s;
+  r.iterations = result.iterations;
+  r.status = result.status == result.ipopt_status ? result.status : result.status + ":" + result.ipopt_status;
+  r.fallback = result.fallback;
+  const Pose2 centre = plant_.centre_pose();
+  r.x = centre.x;
+  r.y = centre.y;
+  r.yaw = wrap_angle(centre.heading);
+
+  plant_.advance(result.input, ts_);
+  r.a_lat = plant_.lateral_acceleration();
+  r.a_long = plant_.longitudinal_acceleration();
+  last_input_ = result.input;
+  time_ += ts_;
+  return r;
+}
+
+SingleTrackState<double> plant_state_at(const Road& road, double s, double d, double mu, double v,
+                                        const PlantParams& params) {
+  const Pose2 rear = road.to_global(s, d, mu);
+  return Plant::state_from_rear_axle_pose(rear, v, params);
+}
+
+RunResult run_closed_loop(const Road& road, MpcController& mpc, Plant& plant, const VehicleParams& car,
+                          const ClosedLoopOptions& options, const StepObserver& observer) {
+  plant.set_state(plant_state_at(road, options.start_s, options.start_d, options.start_mu, options.start_v, plant.params()));
+  const double ts = mpc.config().ts;
+  const double end_s = options.end_s >= 0 ? options.end_s : road.length() - options.end_margin_m;
+  ClosedLoop loop(mpc, plant, car, ts);
+  RunResult out;
+  out.end = RunEnd::time_limit;
+  while (loop.time() < options.time_limit_s - 1e-9) {
+    const FrenetPose now = loop.measure(road);
+    if (now.s >= end_s) {
+      out.end = RunEnd::reached_end;
+      break;
+    }
+    // Far outside the lane the projection and the controller mean nothing.
+    const LaneWidths lane = road.widths(now.s);
+    if (now.d > lane.left + car.width || -now.d > lane.right + car.width) {
+      out.end = RunEnd::left_road;
+      break;
+    }
+    try {
+      out.records.push_back(loop.step(road));
+    } catch (const PlantDiverged&) {
+      out.end = RunEnd::plant_failed;
+      break;
+    }
+    if (observer) observer(out.records.back());
+  }
+  out.metrics = compute_metrics(out.records, out.end == RunEnd::reached_end);
+  return out;
+}
+
+}  // namespace advroad

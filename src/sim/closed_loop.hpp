@@ -1,0 +1,76 @@
+#pragma once
+// Closed loop on any Road: MPC -> plant -> measurement (the plant's rear axle
+// projected onto the road) -> MPC. The SUMO plugin runs the same step with SUMO
+// in between; the stress test runs it on random roads.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "mpc/controller.hpp"
+#include "road/road.hpp"
+#include "sim/metrics.hpp"
+#include "sim/plant.hpp"
+#include "sim/step_record.hpp"
+
+namespace advroad {
+
+// Why a run ended.
+enum class RunEnd {
+  reached_end,   // s reached the end (completed)
+  time_limit,    // ran out of time
+  left_road,     // |d| beyond the lane by more than a car width: no point going on
+  plant_failed,  // the plant diverged (NaN guard)
+};
+std::string run_end_name(RunEnd end);
+
+struct ClosedLoopOptions {
+  double time_limit_s = 600.0;
+  double end_s = -1.0;             // stop at this s; < 0: the road's length less end_margin_m
+  double end_margin_m = 1.0;
+  // Start: Frenet pose of the rear axle and speed.
+  double start_s = 0.0, start_d = 0.0, start_mu = 0.0, start_v = 0.0;
+};
+
+// One control period at a time, for callers that interleave other work (SUMO).
+class ClosedLoop {
+ public:
+  ClosedLoop(MpcController& mpc, Plant& plant, const VehicleParams& car, double ts);
+
+  // Measures the plant against the road, solves, applies the input for one
+  // period. Returns the record of this period (state measured at its start).
+  StepRecord step(const Road& road);
+
+  double time() const { return time_; }
+  double progress() const { return s_hint_; }
+  const Input<double>& last_input() const { return last_input_; }
+  // The plant's rear axle projected onto the road.
+  FrenetPose measure(const Road& road) const;
+
+ private:
+  MpcController& mpc_;
+  Plant& plant_;
+  VehicleParams car_;
+  double ts_;
+  double time_ = 0.0;
+  double s_hint_ = 0.0;
+  Input<double> last_input_{0.0, 0.0};
+};
+
+struct RunResult {
+  std::vector<StepRecord> records;
+  RunMetrics metrics;
+  RunEnd end = RunEnd::time_limit;
+};
+
+// Called after every step (progress lines).
+using StepObserver = std::function<void(const StepRecord&)>;
+
+// Places the plant at the start pose and runs until an end condition.
+RunResult run_closed_loop(const Road& road, MpcController& mpc, Plant& plant, const VehicleParams& car,
+                          const ClosedLoopOptions& options, const StepObserver& observer = {});
+
+// The plant state whose rear axle sits at Frenet pose (s, d, mu) with speed v.
+SingleTrackState<double> plant_state_at(const Road& road, double s, double d, double mu, double v,
+                                        const PlantParams& params);
+
+}  // namespace advroad

@@ -1,0 +1,78 @@
+#include "sim/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include "model/error.hpp"
+
+namespace advroad {
+
+RunMetrics compute_metrics(const std::vector<StepRecord>& records, bool completed) {
+  RunMetrics m;
+  m.completed = completed;
+  if (records.empty()) return m;
+  m.min_edge_margin_m = records.front().edge_margin;
+  std::vector<double> times;
+  times.reserve(records.size());
+  double sum_abs_d = 0, sum_comb = 0, sum_time = 0, sum_iter = 0;
+  for (const StepRecord& r : records) {
+    if (r.edge_margin < 0) ++m.road_departures;
+    m.min_edge_margin_m = std::min(m.min_edge_margin_m, r.edge_margin);
+    m.max_abs_d_m = std::max(m.max_abs_d_m, std::abs(r.d));
+    sum_abs_d += std::abs(r.d);
+    m.v_max_mps = std::max(m.v_max_mps, r.v);
+    const double comb = std::hypot(r.a_lat, r.a_long);
+    sum_comb += comb;
+    m.comb_acc_max = std::max(m.comb_acc_max, comb);
+    m.lat_acc_max = std::max(m.lat_acc_max, std::abs(r.a_lat));
+    if (r.fallback != Fallback::none) ++m.fallback_steps;
+    if (r.fallback == Fallback::failsafe) ++m.failsafe_steps;
+    if (r.fallback != Fallback::none) ++m.infeasible_solves;
+    sum_time += r.solve_time_s;
+    sum_iter += r.iterations;
+    times.push_back(r.solve_time_s);
+    m.solve_time_max_s = std::max(m.solve_time_max_s, r.solve_time_s);
+  }
+  const double n = static_cast<double>(records.size());
+  const StepRecord& last = records.back();
+  m.sim_time_s = last.t + (records.size() > 1 ? records[1].t - records[0].t : 0.0);
+  m.distance_m = last.s - records.front().s;
+  m.mean_abs_d_m = sum_abs_d / n;
+  m.comb_acc_mean = sum_comb / n;
+  m.solve_time_mean_s = sum_time / n;
+  m.iterations_mean = sum_iter / n;
+  std::sort(times.begin(), times.end());
+  m.solve_time_p95_s = times[static_cast<std::size_t>(std::ceil(0.95 * n)) - 1];
+  return m;
+}
+
+nlohmann::json to_json(const RunMetrics& m) {
+  return {{"completed", m.completed},
+          {"sim_time_s", m.sim_time_s},
+          {"distance_m", m.distance_m},
+          {"road_departures", m.road_departures},
+          {"min_edge_margin_m", m.min_edge_margin_m},
+          {"max_abs_d_m", m.max_abs_d_m},
+          {"mean_abs_d_m", m.mean_abs_d_m},
+          {"v_max_mps", m.v_max_mps},
+          {"comb_acc_mean", m.comb_acc_mean},
+          {"comb_acc_max", m.comb_acc_max},
+          {"lat_acc_max", m.lat_acc_max},
+          {"infeasible_solves", m.infeasible_solves},
+          {"fallback_steps", m.fallback_steps},
+          {"failsafe_steps", m.failsafe_steps},
+          {"solve_time_mean_s", m.solve_time_mean_s},
+          {"solve_time_p95_s", m.solve_time_p95_s},
+          {"solve_time_max_s", m.solve_time_max_s},
+          {"iterations_mean", m.iterations_mean}};
+}
+
+void write_json(const std::string& path, const nlohmann::json& json) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path + ": cannot be written");
+  out << json.dump(2) << '\n';
+  if (!out) throw InputError(path + ": write failed");
+}
+
+}  // namespace advroad

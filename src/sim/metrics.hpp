@@ -1,0 +1,40 @@
+#pragma once
+// Lane-keeping, comfort and solver metrics of a closed-loop run (metrics.json).
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "sim/step_record.hpp"
+
+namespace advroad {
+
+struct RunMetrics {
+  bool completed = false;
+  double sim_time_s = 0.0;
+  double distance_m = 0.0;
+  int road_departures = 0;      // steps with a car corner outside the lane
+  double min_edge_margin_m = 0.0;
+  double max_abs_d_m = 0.0;
+  double mean_abs_d_m = 0.0;
+  double v_max_mps = 0.0;
+  double comb_acc_mean = 0.0;   // sqrt(a_lat^2 + a_long^2) of the plant
+  double comb_acc_max = 0.0;
+  double lat_acc_max = 0.0;
+  int infeasible_solves = 0;    // steps whose solve was not accepted
+  int fallback_steps = 0;       // steps that applied a fallback (shifted plan or fail-safe)
+  int failsafe_steps = 0;       // ... of which the fail-safe policy (no plan left)
+  double solve_time_mean_s = 0.0;
+  double solve_time_p95_s = 0.0;
+  double solve_time_max_s = 0.0;
+  double iterations_mean = 0.0;
+};
+
+RunMetrics compute_metrics(const std::vector<StepRecord>& records, bool completed);
+
+// The keys of SPEC/issue: completed, sim_time_s, distance_m, road_departures, ...
+nlohmann::json to_json(const RunMetrics& metrics);
+
+// Writes JSON (pretty, one key per line); throws InputError when it cannot.
+void write_json(const std::string& path, const nlohmann::json& json);
+
+}  // namespace advroad

@@ -1,0 +1,39 @@
+#pragma once
+// One control period of a closed-loop run, as logged (log.csv) and summarised
+// (metrics.json).
+#include <string>
+#include <vector>
+
+#include "mpc/controller.hpp"
+
+namespace advroad {
+
+struct StepRecord {
+  double t = 0.0;
+  // Measured state (the plant's rear axle projected onto the road).
+  double s = 0.0, d = 0.0, mu = 0.0, v = 0.0;
+  // Applied input and the plant's accelerations over the period.
+  double delta = 0.0, a = 0.0;
+  double a_lat = 0.0, a_long = 0.0;
+  // Road at s and the controller's view of it.
+  double kappa = 0.0, kmax_used = 0.0, kmax_ahead = 0.0, speed_limit = 0.0;
+  double lane_left = 0.0, lane_right = 0.0;
+  double edge_margin = 0.0;  // nearest car corner to the lane edge, > 0 inside
+  // Solver.
+  double solve_time_s = 0.0;
+  int iterations = 0;
+  std::string status;
+  Fallback fallback = Fallback::none;
+  // Global pose of the car's centre, and (in SUMO) the lane it is on.
+  double x = 0.0, y = 0.0, yaw = 0.0;
+  std::string lane_id;
+};
+
+// Writes the per-step log; throws InputError when the file cannot be written.
+void write_log_csv(const std::string& path, const std::vector<StepRecord>& records);
+
+// Reads a log written by write_log_csv (for plots and comparisons); InputError
+// naming the file and line when it is not one.
+std::vector<StepRecord> read_log_csv(const std::string& path);
+
+}  // namespace advroad

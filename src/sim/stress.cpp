@@ -1,0 +1,122 @@
+#include "sim/stress.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "sim/closed_loop.hpp"
+
+namespace advroad {
+
+StressOutcome run_stress_case(const StressSetup& setup, const StressCase& c) {
+  const Road road = random_road(setup.road, setup.car, setup.seed, c.road);
+  MpcConfig config = setup.mpc;
+  config.terminal = parse_terminal(c.variant);
+  MpcController mpc(config, setup.car);
+  Plant plant(setup.plant, Plant::state_from_centre_pose(road.pose(0.0), 0.0, setup.plant));
+  ClosedLoopOptions options;
+  options.time_limit_s = setup.time_limit_s;
+  options.start_s = 1.0;
+  const RunResult run = run_closed_loop(road, mpc, plant, setup.car, options);
+  StressOutcome o;
+  o.road = c.road;
+  o.variant = c.variant;
+  o.completed = run.metrics.completed;
+  o.end = run_end_name(run.end);
+  o.road_departures = run.metrics.road_departures;
+  o.infeasible_solves = run.metrics.infeasible_solves;
+  o.fallback_steps = run.metrics.fallback_steps;
+  o.failsafe_steps = run.metrics.failsafe_steps;
+  o.min_edge_margin_m = run.metrics.min_edge_margin_m;
+  o.mean_speed_mps = run.metrics.sim_time_s > 0 ? run.metrics.distance_m / run.metrics.sim_time_s : 0.0;
+  o.solve_time_mean_s = run.metrics.solve_time_mean_s;
+  return o;
+}
+
+nlohmann::json to_json(const StressOutcome& o) {
+  return {{"road", o.road},
+          {"variant", o.variant},
+          {"completed", o.completed},
+          {"end", o.end},
+          {"road_departures", o.road_departures},
+          {"infeasible_solves", o.infeasible_solves},
+          {"fallback_steps", o.fallback_steps},
+          {"failsafe_steps", o.failsafe_steps},
+          {"min_edge_margin_m", o.min_edge_margin_m},
+          {"mean_speed_mps", o.mean_speed_mps},
+          {"solve_time_mean_s", o.solve_time_mean_s}};
+}
+
+StressOutcome stress_outcome_from_json(const nlohmann::json& j) {
+  StressOutcome o;
+  o.road = j.at("road");
+  o.variant = j.at("variant");
+  o.completed = j.at("completed");
+  o.end = j.at("end");
+  o.road_departures = j.at("road_departures");
+  o.infeasible_solves = j.at("infeasible_solves");
+  o.fallback_steps = j.at("fallback_steps");
+  o.failsafe_steps = j.at("failsafe_steps");
+  o.min_edge_margin_m = j.at("min_edge_margin_m");
+  o.mean_speed_mps = j.at("mean_speed_mps");
+  o.solve_time_mean_s = j.at("solve_time_mean_s");
+  return o;
+}
+
+std::vector<StressSummary> summarise(const std::vector<StressOutcome>& outcomes) {
+  std::vector<StressSummary> rows;
+  std::map<std::string, std::size_t> index;
+  for (const StressOutcome& o : outcomes) {
+    auto [it, fresh] = index.try_emplace(o.variant, rows.size());
+    if (fresh) {
+      rows.push_back({});
+      rows.back().variant = o.variant;
+      rows.back().min_edge_margin_m = o.min_edge_margin_m;
+    }
+    StressSummary& r = rows[it->second];
+    ++r.roads;
+    r.completed += o.completed;
+    r.roads_with_departures += o.road_departures > 0;
+    r.road_departures += o.road_departures;
+    r.infeasible_solves += o.infeasible_solves;
+    r.fallback_steps += o.fallback_steps;
+    r.failsafe_steps += o.failsafe_steps;
+    r.min_edge_margin_m = std::min(r.min_edge_margin_m, o.min_edge_margin_m);
+    r.mean_speed_mps += o.mean_speed_mps;
+    r.solve_time_mean_s += o.solve_time_mean_s;
+  }
+  for (StressSummary& r : rows) {
+    r.mean_speed_mps /= r.roads;
+    r.solve_time_mean_s /= r.roads;
+  }
+  return rows;
+}
+
+std::string stress_table_markdown(const std::vector<StressSummary>& rows) {
+  std::ostringstream out;
+  out << "| variant | roads | completed | roads with departures | departure steps | infeasible solves | fallback steps | "
+         "fail-safe steps | min edge margin [m] | mean speed [m/s] | mean solve [ms] |\n";
+  out << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  char line[512];
+  for (const StressSummary& r : rows) {
+    std::snprintf(line, sizeof line, "| %s | %d | %d | %d | %d | %d | %d | %d | %.3f | %.2f | %.2f |\n", r.variant.c_str(), r.roads,
+                  r.completed, r.roads_with_departures, r.road_departures, r.infeasible_solves, r.fallback_steps,
+                  r.failsafe_steps, r.min_edge_margin_m, r.mean_speed_mps, 1e3 * r.solve_time_mean_s);
+    out << line;
+  }
+  return out.str();
+}
+
+std::string stress_table_csv(const std::vector<StressSummary>& rows) {
+  std::ostringstream out;
+  out << "variant,roads,completed,roads_with_departures,road_departures,infeasible_solves,fallback_steps,failsafe_steps,"
+         "min_edge_margin_m,mean_speed_mps,solve_time_mean_s\n";
+  for (const StressSummary& r : rows)
+    out << r.variant << ',' << r.roads << ',' << r.completed << ',' << r.roads_with_departures << ',' << r.road_departures << ','
+        << r.infeasible_solves << ',' << r.fallback_steps << ',' << r.failsafe_steps << ',' << r.min_edge_margin_m << ','
+        << r.mean_speed_mps << ',' << r.solve_time_mean_s << '\n';
+  return out.str();
+}
+
+}  // namespace advroad

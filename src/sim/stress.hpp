@@ -1,0 +1,60 @@
+#pragma once
+// Stress test of the recursive-feasibility guarantee: every terminal variant on
+// every random adversarial road, closed loop on the plant, no SUMO.
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "mpc/mpc_config.hpp"
+#include "sim/plant.hpp"
+#include "sim/random_road.hpp"
+
+namespace advroad {
+
+struct StressCase {
+  int road = 0;
+  std::string variant;
+};
+
+struct StressOutcome {
+  int road = 0;
+  std::string variant;
+  bool completed = false;
+  std::string end;              // run_end_name
+  int road_departures = 0;      // steps with a corner outside the lane
+  int infeasible_solves = 0;
+  int fallback_steps = 0;
+  int failsafe_steps = 0;       // steps where no fallback plan was left
+  double min_edge_margin_m = 0.0;
+  double mean_speed_mps = 0.0;
+  double solve_time_mean_s = 0.0;
+};
+
+struct StressSetup {
+  RandomRoadSpec road;
+  std::uint64_t seed = 1;
+  MpcConfig mpc;                // terminal set per case
+  VehicleParams car;
+  PlantParams plant;
+  double time_limit_s = 120.0;
+};
+
+StressOutcome run_stress_case(const StressSetup& setup, const StressCase& c);
+
+nlohmann::json to_json(const StressOutcome& o);
+StressOutcome stress_outcome_from_json(const nlohmann::json& j);
+
+// Per-variant totals, in the order variants first appear.
+struct StressSummary {
+  std::string variant;
+  int roads = 0, completed = 0, roads_with_departures = 0;
+  int road_departures = 0, infeasible_solves = 0, fallback_steps = 0, failsafe_steps = 0;
+  double min_edge_margin_m = 0.0, mean_speed_mps = 0.0, solve_time_mean_s = 0.0;
+};
+std::vector<StressSummary> summarise(const std::vector<StressOutcome>& outcomes);
+
+std::string stress_table_markdown(const std::vector<StressSummary>& rows);
+std::string stress_table_csv(const std::vector<StressSummary>& rows);
+
+}  // namespace advroad

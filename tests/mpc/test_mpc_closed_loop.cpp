@@ -1,0 +1,334 @@
+// Closed-loop behaviour of the MPC with the kinematic model as plant.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "model/error.hpp"
+#include "model/road_constraint.hpp"
+#include "mpc/admissible.hpp"
+#include "mpc/controller.hpp"
+#include "mpc/terminal_function.hpp"
+#include "mpc_test_support.hpp"
+#include "safeset/discriminating_domain.hpp"
+
+namespace advroad {
+namespace {
+
+using mpc_test::kinematic_plant;
+using mpc_test::SegmentRoad;
+
+MpcConfig short_horizon(TerminalVariant variant) {
+  MpcConfig config;
+  config.horizon_s = 2.0;
+  config.terminal = variant;
+  return config;
+}
+
+struct LoopStats {
+  double v_max = 0, v_final = 0, d_abs_max = 0, min_edge_margin = 1e9;
+  int fallbacks = 0, solved = 0, steps = 0;
+};
+
+// Runs the loop; `check` sees every step's result and the state it was computed from.
+template <typename Check>
+LoopStats run_loop(MpcController& controller, const RoadView& road, PathState<double> x, int steps, Check check,
+                   double stop_at_s = 1e18) {
+  const VehicleParams car;
+  Input<double> last{0.0, 0.0};
+  LoopStats stats;
+  for (int i = 0; i < steps && x.s < stop_at_s; ++i) {
+    const MpcStepResult r = controller.step(x, last, road);
+    check(x, r);
+    stats.fallbacks += r.fallback != Fallback::none;
+    stats.solved += r.solved;
+    ++stats.steps;
+    last = r.input;
+    x = kinematic_plant(x, r.input, road, car.wheelbase, controller.config().ts);
+    stats.v_max = std::max(stats.v_max, x.v);
+    stats.d_abs_max = std::max(stats.d_abs_max, std::abs(x.d));
+    stats.min_edge_margin = std::min(stats.min_edge_margin, edge_margin(x.d, x.mu, car, road.widths(x.s)));
+  }
+  stats.v_final = x.v;
+  return stats;
+}
+
+void expect_admissible(const PathState<double>& x, const MpcStepResult& r) {
+  const VehicleParams car;
+  ASSERT_TRUE(std::isfinite(r.input.delta) && std::isfinite(r.input.a));
+  EXPECT_TRUE(is_admissible(r.input, x.v, car, 1e-9))
+      << "delta " << r.input.delta << " a " << r.input.a << " at v " << x.v;
+}
+
+TEST(MpcClosedLoop, StraightRoadReachesTheSpeedLimitOnTheCentreLine) {
+  const SegmentRoad road({{2000.0, 0.0}}, 10.0, 10.0);
+  MpcController controller(short_horizon(TerminalVariant::dd_adaptive), VehicleParams{});
+  const LoopStats stats = run_loop(controller, road, {0, 0, 0, 0}, 240, expect_admissible);
+  std::printf("straight: v_final %.4f m/s, max |d| %.2e m, fallbacks %d\n", stats.v_final, stats.d_abs_max,
+              stats.fallbacks);
+  EXPECT_NEAR(stats.v_final, 10.0, 0.05);
+  EXPECT_LE(stats.v_max, 10.0 + 1e-6);
+  EXPECT_LT(stats.d_abs_max, 0.01);
+  EXPECT_EQ(stats.fallbacks, 0);
+}
+
+TEST(MpcClosedLoop, CurvedRoadDdAdaptiveKeepsTerminalStatesInZdd) {
+  const VehicleParams car;
+  const SegmentRoad road = mpc_test::straight_then_bend(80.0, 30.0, M_PI / 2, 150.0, 10.0);
+  for (TerminalVariant variant : {TerminalVariant::dd_adaptive, TerminalVariant::dd_fixed}) {
+    MpcController controller(short_horizon(variant), car);
+    int checked = 0;
+    double worst_zdd = 0.0, worst_kmax_gap = 0.0;
+    const LoopStats stats = run_loop(
+        controller, road, {0, 0, 0, 0}, 700,
+        [&](const PathState<double>& x, const MpcStepResult& r) {
+          expect_admissible(x, r);
+          ASSERT_EQ(static_cast<int>(r.plan_states.size()), controller.horizon_steps() + 2);
+          ASSERT_EQ(static_cast<int>(r.plan_inputs.size()), controller.horizon_steps() + 1);
+          if (!r.terminal_relaxed) {
+            EXPECT_GE(r.kmax_used, r.kmax_ahead - 1e-12);  // one-sided smoothing
+          }
+          if (!r.solved) return;
+          const PathState<double>& t = r.plan_states.back();
+          const DiscriminatingDomain zdd{car, road.widths(t.s), r.kmax_used, r.v_bar};
+          EXPECT_TRUE(zdd.contains({t.d, t.mu, t.v}, 1e-6))
+              << "terminal d " << t.d << " mu " << t.mu << " v " << t.v << " bound " << zdd.speed_bound(t.d);
+          worst_zdd = std::max(worst_zdd, t.v - zdd.speed_bound(t.d));
+          worst_kmax_gap = std::max(worst_kmax_gap, r.kmax_ahead - r.kmax_used);
+          ++checked;
+        },
+        260.0);
+    std::printf("%s bend R=30: top speed %.2f m/s, max |d| %.3f m, min edge margin %.3f m, fallbacks %d/%d, "
+                "worst terminal v - bound %.2e\n",
+                terminal_name(variant).c_str(), stats.v_max, stats.d_abs_max, stats.min_edge_margin, stats.fallbacks,
+                stats.steps, worst_zdd);
+    EXPECT_GT(checked, 100);
+    EXPECT_GT(stats.min_edge_margin, 0.0);
+    EXPECT_EQ(stats.fallbacks, 0);
+  }
+}
+
+TEST(MpcClosedLoop, ZeroVelocityShortHorizonTopsOutNearThreeMetresPerSecond) {
+  const SegmentRoad road({{2000.0, 0.0}}, 10.0, 15.0);
+  MpcController controller(short_horizon(TerminalVariant::zero_velocity), VehicleParams{});
+  const LoopStats stats = run_loop(controller, road, {0, 0, 0, 0}, 200, expect_admissible);
+  std::printf("zero-velocity, 2 s horizon: top speed %.3f m/s (a_max * 2 s = 3.2)\n", stats.v_max);
+  EXPECT_GE(stats.v_max, 2.5);
+  EXPECT_LE(stats.v_max, 3.5);
+}
+
+TEST(MpcClosedLoop, FaultInjectionFallsBackToShiftedPlanThenFailsafe) {
+  const SegmentRoad road = mpc_test::straight_then_bend(300.0, 30.0, M_PI / 2, 150.0, 10.0);
+  MpcController controller(short_horizon(TerminalVariant::dd_adaptive), VehicleParams{});
+  const int N = controller.horizon_steps();
+  controller.set_fault_injection({60, 60 + N + 10, 0});
+  int shifted = 0, failsafe = 0, solved_after = 0;
+  int step = 0;
+  run_loop(controller, road, {0, 0.1, 0, 0}, 200, [&](const PathState<double>& x, const MpcStepResult& r) {
+    expect_admissible(x, r);
+    ASSERT_EQ(static_cast<int>(r.plan_states.size()), N + 2);
+    for (const auto& s : r.plan_states) ASSERT_TRUE(std::isfinite(s.s + s.d + s.mu + s.v));
+    if (step >= 60 && step <= 60 + N + 10) {
+      EXPECT_FALSE(r.solved);
+      EXPECT_EQ(r.status, "fallback");
+      EXPECT_EQ(r.fallback, step - 60 < N ? Fallback::shifted_plan : Fallback::failsafe) << "step " << step;
+    }
+    shifted += r.fallback == Fallback::shifted_plan;
+    failsafe += r.fallback == Fallback::failsafe;
+    if (step > 60 + N + 10) solved_after += r.solved;
+    ++step;
+  });
+  EXPECT_EQ(shifted, N);
+  EXPECT_EQ(failsafe, 11);
+  EXPECT_EQ(controller.counters().shifted_plan, N);
+  EXPECT_EQ(controller.counters().failsafe, 11);
+  EXPECT_GT(solved_after, 50);
+}
+
+TEST(MpcController, NndkWithoutNetworkFileThrows) {
+  try {
+    MpcController controller(short_horizon(TerminalVariant::nndk_adaptive), VehicleParams{});
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no network file given"), std::string::npos) << e.what();
+  }
+}
+
+TEST(MpcController, FailsafePolicyBrakesWithinTheBudget) {
+  const VehicleParams car;
+  const SegmentRoad road({{500.0, 1.0 / 40.0}}, 10.0, 20.0);
+  for (double v : {0.0, 0.01, 3.0, 8.0, 12.0, 30.0}) {
+    const Input<double> u = failsafe_input({10, 0.2, 0, v}, road, car, 0.05);
+    EXPECT_TRUE(is_admissible(u, v, car)) << v;
+    EXPECT_LE(u.a, 0.0);
+    if (v > 0.1 && v < 8.0) {
+      EXPECT_LT(u.a, -0.5);
+    }
+  }
+  EXPECT_TRUE(is_admissible(project_to_admissible({NAN, INFINITY}, 5.0, car), 5.0, car));
+  EXPECT_TRUE(is_admissible(project_to_admissible({0.6, 1.6}, 20.0, car), 20.0, car));
+}
+
+// A limit of 14 m/s: the bend enters the look-ahead window when the Z_DD speed of the
+// bend is no longer reachable within 2 s; the terminal bound is relaxed (braking at b)
+// instead of leaving the NLP infeasible. No fallback, admissible inputs, on the road.
+TEST(MpcClosedLoop, FastApproachRelaxesTheTerminalSetAndBrakes) {
+  const VehicleParams car;
+  const SegmentRoad road = mpc_test::straight_then_bend(150.0, 30.0, M_PI / 2, 150.0, 14.0);
+  MpcController controller(short_horizon(TerminalVariant::dd_adaptive), car);
+  int relaxed = 0;
+  double v_in_bend = 0.0;
+  const LoopStats stats = run_loop(
+      controller, road, {0, 0, 0, 0}, 900,
+      [&](const PathState<double>& x, const MpcStepResult& r) {
+        expect_admissible(x, r);
+        relaxed += r.terminal_relaxed;
+        if (x.s > 160.0 && x.s < 190.0) v_in_bend = std::max(v_in_bend, x.v);
+        if (!r.solved) return;
+        const PathState<double>& t = r.plan_states.back();
+        const DiscriminatingDomain zdd{car, road.widths(t.s), r.kmax_used, r.v_bar};
+        EXPECT_TRUE(zdd.contains({t.d, t.mu, t.v}, 1e-6));
+      },
+      330.0);
+  std::printf("fast approach (limit 14 m/s): top speed %.2f, in the bend %.2f m/s (Z_DD 6.93), relaxed steps %d, "
+              "fallbacks %d, min edge margin %.3f m\n",
+              stats.v_max, v_in_bend, relaxed, stats.fallbacks, stats.min_edge_margin);
+  EXPECT_GT(relaxed, 0);
+  EXPECT_EQ(stats.fallbacks, 0);
+  EXPECT_GT(stats.min_edge_margin, 0.0);
+  EXPECT_LT(v_in_bend, 7.2);
+}
+
+// nndk-adaptive with a stand-in network (h >= 0.25 is an ellipse in (d, mu) and
+// v <= 1.24 / sqrt(kmax), inside the lateral-acceleration limit sqrt(1.6 / kmax), so a
+// viable set): the network row holds at every solved terminal state while
+// kmax <= 0.1; a tighter bend (kmax 0.125) switches to Z_DD, and back.
+TEST(MpcClosedLoop, NndkUsesTheNetworkAndFallsBackToZddAboveItsRange) {
+  const VehicleParams car;
+  auto network = make_autodiff_terminal_function([](const auto& z, double kmax) {
+    using T = std::decay_t<decltype(z[0])>;
+    using std::tanh;
+    const T margin = 1.0 - 4.0 * z[0] * z[0] - 25.0 * z[1] * z[1] - kmax * z[2] * z[2];
+    return T(0.5 + 0.5 * tanh(margin));
+  });
+  const SegmentRoad road({{60.0, 0.0}, {40.0, 1.0 / 30.0}, {60.0, 0.0}, {15.0, 1.0 / 8.0}, {200.0, 0.0}}, 10.0, 10.0);
+  MpcController controller(short_horizon(TerminalVariant::nndk_adaptive), car, network);
+  int network_steps = 0, zdd_steps = 0, solved = 0;
+  run_loop(controller, road, {0, 0, 0, 0}, 700, [&](const PathState<double>& x, const MpcStepResult& r) {
+    expect_admissible(x, r);
+    if (!r.solved) return;
+    ++solved;
+    const PathState<double>& t = r.plan_states.back();
+    if (r.kmax_used <= 0.1 && !r.terminal_relaxed) {
+      ++network_steps;
+      EXPECT_GE(network->evaluate({t.d, t.mu, t.v}, std::max(r.kmax_used, 0.001), nullptr, nullptr), 0.25 - 1e-6);
+    } else {
+      ++zdd_steps;
+      const DiscriminatingDomain zdd{car, road.widths(t.s), r.kmax_used, r.v_bar};
+      EXPECT_TRUE(zdd.contains({t.d, t.mu, t.v}, 1e-6));
+    }
+  }, 300.0);
+  std::printf("nndk-adaptive: %d solves, %d with the network, %d with Z_DD (kmax > 0.1), fallbacks %d\n", solved,
+              network_steps, zdd_steps, controller.counters().shifted_plan + controller.counters().failsafe);
+  EXPECT_GT(network_steps, 100);
+  EXPECT_GT(zdd_steps, 10);
+  EXPECT_EQ(controller.counters().failsafe, 0);
+  EXPECT_EQ(controller.counters().shifted_plan, 0);
+}
+
+// Road-row screening is exact: on a narrow lane where the car cuts the bend up to the
+// lane edge (road rows active), the screened controller applies the same inputs as one
+// that keeps every road row.
+TEST(MpcClosedLoop, RoadScreeningGivesTheSameInputsAsAllRows) {
+  const VehicleParams car;
+  // Half-width 1.35 m: on the centre line 0.44 m of margin (rows screened out), at the
+  // apex none.
+  const SegmentRoad road({{60.0, 0.0}, {47.0, 1.0 / 30.0}, {100.0, 0.0}}, 10.0, 10.0, LaneWidths{1.35, 1.35});
+  MpcConfig screened = short_horizon(TerminalVariant::dd_adaptive);
+  screened.weights.q_d = 0.2;  // let the progress reward push the car to the inner edge
+  screened.weights.q_d_terminal = 2.0;
+  MpcConfig all_rows = screened;
+  all_rows.road_screening_margin = 0.0;
+  MpcController a(screened, car), b(all_rows, car);
+  PathState<double> x{0, 0, 0, 0};
+  Input<double> last{0, 0};
+  double worst_delta = 0, worst_a = 0, min_plan_margin = 1e9;
+  for (int i = 0; i < 400 && x.s < 180.0; ++i) {
+    const MpcStepResult ra = a.step(x, last, road), rb = b.step(x, last, road);
+    ASSERT_TRUE(ra.solved && rb.solved) << "step " << i;
+    worst_delta = std::max(worst_delta, std::abs(ra.input.delta - rb.input.delta));
+    worst_a = std::max(worst_a, std::abs(ra.input.a - rb.input.a));
+    for (const auto& p : rb.plan_states)
+      min_plan_margin = std::min(min_plan_margin, edge_margin(p.d, p.mu, car, road.widths(p.s)));
+    last = ra.input;
+    x = kinematic_plant(x, ra.input, road, car.wheelbase, 0.05);
+  }
+  std::printf("road screening: max |ddelta| %.2e rad, max |da| %.2e m/s^2, min planned edge margin %.3f m, "
+              "repeated solves %d\n",
+              worst_delta, worst_a, min_plan_margin, a.counters().screening_repeats);
+  EXPECT_LT(min_plan_margin, 0.01);  // the road rows were active
+  EXPECT_LT(worst_delta, 1e-3);
+  EXPECT_LT(worst_a, 1e-2);
+}
+
+// A broken measurement never produces a broken input.
+TEST(MpcController, NonFiniteMeasurementStillGivesAnAdmissibleInput) {
+  const VehicleParams car;
+  const SegmentRoad road({{500.0, 0.02}}, 10.0, 10.0);
+  MpcController controller(short_horizon(TerminalVariant::dd_adaptive), car);
+  controller.step({0, 0, 0, 5}, {0, 0}, road);
+  for (const PathState<double>& x : {PathState<double>{NAN, 0, 0, 5}, PathState<double>{1, 0, 0, INFINITY},
+                                     PathState<double>{1, NAN, NAN, NAN}}) {
+    const MpcStepResult r = controller.step(x, {0, 0}, road);
+    EXPECT_FALSE(r.solved);
+    EXPECT_TRUE(std::isfinite(r.input.delta) && std::isfinite(r.input.a));
+    EXPECT_TRUE(is_admissible(r.input, std::isfinite(x.v) ? x.v : 0.0, car));
+  }
+  EXPECT_TRUE(controller.step({2, 0, 0, 5}, {0, 0}, road).solved);  // and it recovers
+}
+
+// The trained network of the learn step (models/, when it is there) loaded by file name.
+TEST(MpcClosedLoop, NndkFromTheModelFile) {
+  const std::string model =
+      (std::filesystem::path(default_mpc_file()).parent_path().parent_path() / "models" / "nndk_elu_3x16.json").string();
+  if (!std::ifstream(model)) GTEST_SKIP() << "no trained model at " << model;
+  MpcConfig config = short_horizon(TerminalVariant::nndk_adaptive);
+  config.nndk.network_file = model;
+  const VehicleParams car;
+  MpcController controller(config, car);
+  const SegmentRoad road = mpc_test::straight_then_bend(60.0, 30.0, M_PI / 2, 100.0, 10.0);
+  const LoopStats stats = run_loop(controller, road, {0, 0, 0, 0}, 300, expect_admissible, 150.0);
+  std::printf("nndk-adaptive with %s: top speed %.2f m/s, %d solved of %d, Z_DD retries %d, fallbacks %d\n",
+              model.c_str(), stats.v_max, stats.solved, stats.steps, controller.counters().terminal_retries,
+              stats.fallbacks);
+  EXPECT_GT(stats.solved, stats.steps * 9 / 10);
+  EXPECT_GT(stats.min_edge_margin, 0.0);
+}
+
+TEST(MpcController, NndkWithAMissingNetworkFileNamesIt) {
+  MpcConfig config = short_horizon(TerminalVariant::nndk_adaptive);
+  config.nndk.network_file = "/nonexistent/net.json";
+  try {
+    MpcController controller(config, VehicleParams{});
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/net.json"), std::string::npos) << e.what();
+  }
+}
+
+TEST(MpcController, ResetForgetsPlanAndCounters) {
+  const SegmentRoad road({{500.0, 0.0}}, 10.0, 10.0);
+  MpcController controller(short_horizon(TerminalVariant::dd_adaptive), VehicleParams{});
+  PathState<double> x{0, 0, 0, 5};
+  for (int i = 0; i < 5; ++i) controller.step(x, {0, 0}, road);
+  EXPECT_EQ(controller.counters().steps, 5);
+  controller.reset();
+  EXPECT_EQ(controller.counters().steps, 0);
+  const MpcStepResult r = controller.step({100, 0.1, 0.0, 3.0}, {0, 0}, road);  // far away: cold start
+  EXPECT_TRUE(r.solved);
+  EXPECT_NEAR(r.plan_states.front().s, 100.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace advroad

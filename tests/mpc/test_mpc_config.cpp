@@ -1,0 +1,97 @@
+// Strict configuration loading.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "model/error.hpp"
+#include "mpc/mpc_config.hpp"
+
+namespace advroad {
+namespace {
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string error_of(const std::string& path) {
+  try {
+    load_mpc_config(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(MpcConfig, BundledFileMatchesTheDocumentedDefaults) {
+  const MpcConfig file = load_mpc_config(default_mpc_file());
+  const MpcConfig defaults;
+  EXPECT_EQ(file.horizon_s, defaults.horizon_s);
+  EXPECT_EQ(file.ts, defaults.ts);
+  EXPECT_EQ(file.terminal, defaults.terminal);
+  EXPECT_EQ(file.weights.q_d, defaults.weights.q_d);
+  EXPECT_EQ(file.weights.q_mu, defaults.weights.q_mu);
+  EXPECT_EQ(file.weights.q_lat, defaults.weights.q_lat);
+  EXPECT_EQ(file.weights.q_long, defaults.weights.q_long);
+  EXPECT_EQ(file.weights.q_ddelta, defaults.weights.q_ddelta);
+  EXPECT_EQ(file.weights.q_da, defaults.weights.q_da);
+  EXPECT_EQ(file.weights.q_progress, defaults.weights.q_progress);
+  EXPECT_EQ(file.weights.q_d_terminal, defaults.weights.q_d_terminal);
+  EXPECT_EQ(file.weights.q_mu_terminal, defaults.weights.q_mu_terminal);
+  EXPECT_EQ(file.adaptive_kmax.lambda, defaults.adaptive_kmax.lambda);
+  EXPECT_EQ(file.adaptive_kmax.stop_distance_factor, defaults.adaptive_kmax.stop_distance_factor);
+  EXPECT_EQ(file.adaptive_kmax.smoothing, defaults.adaptive_kmax.smoothing);
+  EXPECT_EQ(file.terminal_speed_from_limits, defaults.terminal_speed_from_limits);
+  EXPECT_EQ(file.nndk.cutoff, defaults.nndk.cutoff);
+  EXPECT_EQ(file.feasibility_tol, defaults.feasibility_tol);
+  EXPECT_EQ(file.feasibility_brake_fraction, defaults.feasibility_brake_fraction);
+  EXPECT_EQ(file.warm_start_insertion_max_horizon_s, defaults.warm_start_insertion_max_horizon_s);
+  EXPECT_EQ(file.malloc_top_pad_mb, defaults.malloc_top_pad_mb);
+  EXPECT_EQ(file.road_screening_margin, defaults.road_screening_margin);
+  EXPECT_EQ(file.speed_limit_sample_step, defaults.speed_limit_sample_step);
+  EXPECT_EQ(file.adaptive_kmax.decay_quantum, defaults.adaptive_kmax.decay_quantum);
+  EXPECT_EQ(file.nndk.network_file, defaults.nndk.network_file);
+  EXPECT_EQ(file.nndk.kmax_min, defaults.nndk.kmax_min);
+  EXPECT_EQ(file.nndk.kmax_max, defaults.nndk.kmax_max);
+  EXPECT_EQ(file.ipopt_options, defaults.ipopt_options);
+  EXPECT_EQ(file.horizon_steps(), 40);
+}
+
+TEST(MpcConfig, UnknownKeysAreRejectedWithAHint) {
+  EXPECT_NE(error_of(write_temp("mpc_bad1.yaml", "mpc:\n  weights:\n    q_dd: 3\n")).find("did you mean 'q_d"),
+            std::string::npos);
+  EXPECT_NE(error_of(write_temp("mpc_bad2.yaml", "mpc:\n  horizon: 3\n")).find("horizon_s"), std::string::npos);
+  EXPECT_NE(error_of(write_temp("mpc_bad3.yaml", "mpc:\n  ipopt:\n    tole: 1e-3\n")).find("'tol'"),
+            std::string::npos);
+  EXPECT_NE(error_of(write_temp("mpc_bad4.yaml", "mpc:\n  ipopt:\n    max_iter: lots\n")).find("max_iter"),
+            std::string::npos);
+  EXPECT_NE(error_of(write_temp("mpc_bad5.yaml", "mpc:\n  horizon_s: 2.01\n")).find("whole number"),
+            std::string::npos);
+}
+
+TEST(MpcConfig, OverridesAndHorizon) {
+  const MpcConfig c = load_mpc_config(
+      write_temp("mpc_ok.yaml", "mpc:\n  horizon_s: 14\n  terminal: dd-fixed\n  ipopt:\n    tol: 1e-7\n"));
+  EXPECT_EQ(c.horizon_steps(), 280);
+  EXPECT_EQ(c.terminal, TerminalVariant::dd_fixed);
+  bool found = false;
+  for (const auto& [name, value] : c.ipopt_options)
+    if (name == "tol") found = value == "1e-7";
+  EXPECT_TRUE(found);
+}
+
+TEST(MpcConfig, TerminalNames) {
+  for (const std::string& name : terminal_names()) EXPECT_EQ(terminal_name(parse_terminal(name)), name);
+  try {
+    parse_terminal("dd");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("none, zero-velocity, dd-fixed, dd-adaptive, nndk-adaptive"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace advroad

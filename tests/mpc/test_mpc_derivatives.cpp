@@ -1,0 +1,298 @@
+// Exact derivatives of the NLP against central finite differences, and Ipopt's own
+// second-order derivative checker.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include "model/vehicle.hpp"
+#include "mpc/controller.hpp"
+#include "mpc/nlp.hpp"
+#include "mpc_test_support.hpp"
+
+namespace advroad {
+namespace {
+
+using mpc::PathFollowingNlp;
+using mpc::TerminalMode;
+using Matrix = std::vector<std::vector<double>>;
+
+// A smooth stand-in for the network: positive inside a rounded Z_DD-like region.
+auto toy_network() {
+  return make_autodiff_terminal_function([](const auto& z, double kmax) {
+    using T = std::decay_t<decltype(z[0])>;
+    using std::tanh;
+    const T margin = 1.0 - 4.0 * z[0] * z[0] - 25.0 * z[1] * z[1] - kmax * z[2] * z[2] / 1.6;
+    return T(0.5 + 0.5 * tanh(margin));
+  });
+}
+
+struct Case {
+  TerminalVariant variant;
+  TerminalMode mode;
+};
+
+class NlpDerivatives : public ::testing::TestWithParam<Case> {
+ protected:
+  void SetUp() override {
+    const Case c = GetParam();
+    std::shared_ptr<const SmoothTerminalFunction> network;
+    if (c.variant == TerminalVariant::nndk_adaptive) network = toy_network();
+    MpcWeights w;
+    nlp_ = new PathFollowingNlp(N_, 0.05, c.variant, car_, w, network);
+    auto& data = nlp_->data();
+    data.road = &road_;
+    data.terminal_mode = c.mode;
+    data.kmax = 0.03;
+    data.v_bar = 15;
+    data.u_prev = {0.05, -0.3};
+    for (int k = 0; k < N_ + 2; ++k) data.lanes[k] = {1.5 + 0.05 * k, 1.8 - 0.03 * k};
+    nlp_->get_nlp_info(n_, m_, nnz_j_, nnz_h_, style_);
+    jr_.resize(nnz_j_), jc_.resize(nnz_j_), hr_.resize(nnz_h_), hc_.resize(nnz_h_);
+    nlp_->eval_jac_g(n_, nullptr, false, m_, nnz_j_, jr_.data(), jc_.data(), nullptr);
+    nlp_->eval_h(n_, nullptr, false, 1.0, m_, nullptr, false, nnz_h_, hr_.data(), hc_.data(), nullptr);
+  }
+
+  std::vector<double> random_point(std::mt19937& rng) const {
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::vector<double> x(n_);
+    const auto& L = nlp_->layout();
+    for (int k = 0; k < N_ + 2; ++k) {
+      x[L.var(k, mpc::kS)] = 10.0 + 0.6 * k + 0.3 * u(rng);
+      x[L.var(k, mpc::kD)] = 0.6 * u(rng);
+      x[L.var(k, mpc::kMu)] = 0.15 * u(rng);
+      x[L.var(k, mpc::kV)] = 8.0 + 5.0 * u(rng);
+      if (k <= N_) {
+        x[L.var(k, mpc::kDelta)] = 0.3 * u(rng);
+        x[L.var(k, mpc::kA)] = 1.2 * u(rng);
+      }
+    }
+    return x;
+  }
+
+  std::vector<double> gradient(const std::vector<double>& x) {
+    std::vector<double> g(n_);
+    nlp_->eval_grad_f(n_, x.data(), true, g.data());
+    return g;
+  }
+  double objective(const std::vector<double>& x) {
+    double f = 0;
+    nlp_->eval_f(n_, x.data(), true, f);
+    return f;
+  }
+  std::vector<double> constraints(const std::vector<double>& x) {
+    std::vector<double> g(m_);
+    nlp_->eval_g(n_, x.data(), true, m_, g.data());
+    return g;
+  }
+  Matrix jacobian(const std::vector<double>& x) {
+    std::vector<double> values(nnz_j_);
+    nlp_->eval_jac_g(n_, x.data(), true, m_, nnz_j_, nullptr, nullptr, values.data());
+    Matrix J(m_, std::vector<double>(n_, 0.0));
+    for (int e = 0; e < nnz_j_; ++e) J[jr_[e]][jc_[e]] += values[e];
+    return J;
+  }
+  // grad of sigma f + lambda^T g
+  std::vector<double> lagrangian_gradient(const std::vector<double>& x, double sigma, const std::vector<double>& lam) {
+    std::vector<double> g = gradient(x);
+    for (double& v : g) v *= sigma;
+    const Matrix J = jacobian(x);
+    for (int r = 0; r < m_; ++r)
+      for (int c = 0; c < n_; ++c) g[c] += lam[r] * J[r][c];
+    return g;
+  }
+  Matrix hessian(const std::vector<double>& x, double sigma, const std::vector<double>& lam) {
+    std::vector<double> values(nnz_h_);
+    nlp_->eval_h(n_, x.data(), true, sigma, m_, lam.data(), true, nnz_h_, nullptr, nullptr, values.data());
+    Matrix H(n_, std::vector<double>(n_, 0.0));
+    for (int e = 0; e < nnz_h_; ++e) {
+      H[hr_[e]][hc_[e]] += values[e];
+      if (hr_[e] != hc_[e]) H[hc_[e]][hr_[e]] += values[e];
+    }
+    return H;
+  }
+
+  static void expect_close(double exact, double fd, const std::string& what) {
+    EXPECT_NEAR(exact, fd, 1e-5 * (1.0 + std::abs(fd))) << what;
+  }
+
+  static constexpr int N_ = 4;
+  VehicleParams car_;
+  mpc_test::SineRoad road_;
+  Ipopt::SmartPtr<PathFollowingNlp> nlp_;
+  Ipopt::Index n_ = 0, m_ = 0, nnz_j_ = 0, nnz_h_ = 0;
+  Ipopt::TNLP::IndexStyleEnum style_;
+  std::vector<Ipopt::Index> jr_, jc_, hr_, hc_;
+};
+
+TEST_P(NlpDerivatives, StructureHasNoDuplicatesAndIsLowerTriangular) {
+  std::set<std::pair<int, int>> jac, hess;
+  for (int e = 0; e < nnz_j_; ++e) EXPECT_TRUE(jac.insert({jr_[e], jc_[e]}).second) << "duplicate Jacobian entry";
+  for (int e = 0; e < nnz_h_; ++e) {
+    EXPECT_GE(hr_[e], hc_[e]);
+    EXPECT_TRUE(hess.insert({hr_[e], hc_[e]}).second) << "duplicate Hessian entry";
+  }
+}
+
+TEST_P(NlpDerivatives, MatchCentralDifferences) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 3; ++trial) {
+    const std::vector<double> x = random_point(rng);
+    std::vector<double> lam(m_);
+    for (double& l : lam) l = u(rng);
+    const double sigma = 0.5 + 0.5 * u(rng);
+
+    const std::vector<double> grad = gradient(x);
+    const Matrix J = jacobian(x);
+    const Matrix H = hessian(x, sigma, lam);
+    for (int i = 0; i < n_; ++i) {
+      const double h = 1e-6 * (1.0 + std::abs(x[i]));
+      std::vector<double> xp = x, xm = x;
+      xp[i] += h;
+      xm[i] -= h;
+      expect_close(grad[i], (objective(xp) - objective(xm)) / (2 * h), "gradient " + std::to_string(i));
+      const std::vector<double> gp = constraints(xp), gm = constraints(xm);
+      for (int r = 0; r < m_; ++r)
+        expect_close(J[r][i], (gp[r] - gm[r]) / (2 * h),
+                     "jacobian row " + std::to_string(r) + " col " + std::to_string(i));
+      const double hh = 1e-5 * (1.0 + std::abs(x[i]));
+      std::vector<double> xhp = x, xhm = x;
+      xhp[i] += hh;
+      xhm[i] -= hh;
+      const std::vector<double> lp = lagrangian_gradient(xhp, sigma, lam), lm = lagrangian_gradient(xhm, sigma, lam);
+      for (int c = 0; c < n_; ++c)
+        expect_close(H[c][i], (lp[c] - lm[c]) / (2 * hh),
+                     "hessian " + std::to_string(c) + "," + std::to_string(i));
+    }
+  }
+}
+
+TEST_P(NlpDerivatives, RoadScreeningDropsAndRestoresRows) {
+  std::mt19937 rng(3);
+  std::vector<double> x = random_point(rng);
+  const auto& L = nlp_->layout();
+  for (int k = 0; k < N_ + 2; ++k) x[L.var(k, mpc::kD)] = 0.0, x[L.var(k, mpc::kMu)] = 0.0;
+  EXPECT_TRUE(nlp_->screen_road_rows(x.data(), 0.3));  // centred: every node screened out
+  EXPECT_EQ(nlp_->active_road_nodes(), 0);
+  Ipopt::Index n, m, nj, nh;
+  nlp_->get_nlp_info(n, m, nj, nh, style_);
+  EXPECT_EQ(m, m_ - 4 * (N_ + 1));
+  EXPECT_EQ(nj, nnz_j_ - 8 * (N_ + 1));
+  // Node 2 at the left edge: its rows (and its neighbours') come back.
+  x[L.var(2, mpc::kD)] = nlp_->data().lanes[2].left;
+  EXPECT_GT(nlp_->violation(x.data()), 0.5);  // omitted rows still count as violated
+  EXPECT_GT(nlp_->activate_violated_road_rows(x.data(), 0.01), 0);
+  EXPECT_GE(nlp_->active_road_nodes(), 3);
+  nlp_->get_nlp_info(n, m, nj, nh, style_);
+  EXPECT_EQ(m, m_ - 4 * (N_ + 1 - nlp_->active_road_nodes()));
+  nlp_->screen_road_rows(x.data(), 0.0);
+  EXPECT_EQ(nlp_->active_road_nodes(), N_ + 1);  // margin 0: all rows
+}
+
+// With some road rows screened out, what Ipopt sees is exactly the full problem's
+// remaining rows: same constraint values, Jacobian rows and Lagrangian Hessian (with
+// zero multipliers for the omitted rows).
+TEST_P(NlpDerivatives, ScreenedProblemIsTheFullProblemWithoutTheOmittedRows) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> x = random_point(rng);
+  const auto& layout = nlp_->layout();
+  for (int k = 0; k < N_ + 2; ++k) {  // even nodes centred (screened out), odd ones near the left edge
+    x[layout.var(k, mpc::kD)] = k % 2 == 0 ? 0.0 : 0.5;
+    x[layout.var(k, mpc::kMu)] = k % 2 == 0 ? 0.0 : 0.1;
+  }
+  std::vector<double> lam_full(m_);
+  for (double& l : lam_full) l = u(rng);
+  const Matrix J_full = jacobian(x);
+  const std::vector<double> g_full = constraints(x);
+
+  nlp_->screen_road_rows(x.data(), 0.5);  // keeps the nodes that are closer than 0.5 m to an edge
+  ASSERT_GT(nlp_->active_road_nodes(), 0);
+  ASSERT_LT(nlp_->active_road_nodes(), N_ + 1);
+  Ipopt::Index n, m, nj, nh;
+  nlp_->get_nlp_info(n, m, nj, nh, style_);
+  // The kept full rows, in order: every row but the omitted nodes' road rows.
+  std::vector<int> kept;
+  const auto& L = nlp_->layout();
+  for (int row = 0; row < m_; ++row) {
+    const bool road = row < L.terminal_row() && row % mpc::OcpLayout::kStageRows >= mpc::OcpLayout::kRoadRow;
+    if (!road || nlp_->road_margin(x.data(), row / mpc::OcpLayout::kStageRows + 1) < 0.5) kept.push_back(row);
+  }
+  ASSERT_EQ(static_cast<int>(kept.size()), m);
+  std::vector<double> g(m), lam(m), jv(nj);
+  std::vector<Ipopt::Index> ir(nj), jc(nj);
+  nlp_->eval_g(n, x.data(), true, m, g.data());
+  nlp_->eval_jac_g(n, x.data(), true, m, nj, ir.data(), jc.data(), nullptr);
+  nlp_->eval_jac_g(n, x.data(), true, m, nj, nullptr, nullptr, jv.data());
+  Matrix J(m, std::vector<double>(n_, 0.0));
+  for (int e = 0; e < nj; ++e) J[ir[e]][jc[e]] += jv[e];
+  std::vector<double> lam_expanded(m_, 0.0);
+  for (int r = 0; r < m; ++r) {
+    EXPECT_DOUBLE_EQ(g[r], g_full[kept[r]]);
+    for (int c = 0; c < n_; ++c) EXPECT_DOUBLE_EQ(J[r][c], J_full[kept[r]][c]);
+    lam[r] = lam_full[kept[r]];
+    lam_expanded[kept[r]] = lam[r];
+  }
+  std::vector<double> hv(nh);
+  nlp_->eval_h(n, x.data(), true, 0.7, m, lam.data(), true, nh, nullptr, nullptr, hv.data());
+  nlp_->screen_road_rows(x.data(), 0.0);
+  const Matrix H_full = hessian(x, 0.7, lam_expanded);
+  for (int e = 0; e < nh; ++e) EXPECT_NEAR(hv[e], H_full[hr_[e]][hc_[e]], 1e-12 * (1 + std::abs(hv[e])));
+}
+
+INSTANTIATE_TEST_SUITE_P(Variants, NlpDerivatives,
+                         ::testing::Values(Case{TerminalVariant::none, TerminalMode::none},
+                                           Case{TerminalVariant::dd_adaptive, TerminalMode::discriminating_domain},
+                                           Case{TerminalVariant::nndk_adaptive, TerminalMode::network},
+                                           Case{TerminalVariant::nndk_adaptive, TerminalMode::discriminating_domain}),
+                         [](const ::testing::TestParamInfo<Case>& info) {
+                           std::string name = terminal_name(info.param.variant) +
+                                              (info.param.mode == TerminalMode::discriminating_domain ? "_zdd" : "");
+                           for (char& c : name)
+                             if (c == '-') c = '_';
+                           return name;
+                         });
+
+// Runs one controller step with Ipopt's derivative checker and returns its report.
+std::string ipopt_derivative_report(TerminalVariant variant, std::shared_ptr<const SmoothTerminalFunction> network) {
+  const std::string file = ::testing::TempDir() + "mpc_derivative_test_" + terminal_name(variant) + ".txt";
+  std::remove(file.c_str());
+  MpcConfig config;
+  config.terminal = variant;
+  config.horizon_s = 0.5;  // N = 10: the checker's cost grows with n^2
+  config.ipopt_options.push_back({"derivative_test", "second-order"});
+  // Ipopt's checker uses forward differences of step 1e-8: at its default random point
+  // (every variable moved by up to 10) the objective is ~1e4 and round-off alone
+  // exceeds its 1e-4 tolerance on the gradient. A radius of 0.1 still gives a generic
+  // point with every variable perturbed.
+  config.ipopt_options.push_back({"point_perturbation_radius", "0.1"});
+  config.ipopt_options.push_back({"max_cpu_time", "100"});
+  config.ipopt_options.push_back({"output_file", file});
+  config.ipopt_options.push_back({"file_print_level", "5"});
+  VehicleParams car;
+  MpcController controller(config, car, network);
+  const auto road = mpc_test::straight_then_bend(15.0, 30.0, 1.2, 100.0, 12.0);
+  controller.step({5.0, 0.2, 0.05, 6.0}, {0.0, 0.0}, road);
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(IpoptDerivativeChecker, ReportsNoErrors) {
+  for (TerminalVariant variant : {TerminalVariant::dd_adaptive, TerminalVariant::nndk_adaptive}) {
+    const std::string report = ipopt_derivative_report(variant, toy_network());
+    EXPECT_NE(report.find("Starting derivative checker for second derivatives"), std::string::npos)
+        << terminal_name(variant) << ":\n" << report.substr(0, 2000);
+    EXPECT_NE(report.find("No errors detected by derivative checker"), std::string::npos)
+        << terminal_name(variant) << ":\n" << report.substr(0, 4000);
+    EXPECT_EQ(report.find("Derivative checker detected"), std::string::npos) << terminal_name(variant);
+  }
+}
+
+}  // namespace
+}  // namespace advroad

@@ -1,0 +1,32 @@
+#!/usr/bin/env python3
+"""check_metrics.py METRICS.json KEY OP VALUE [KEY OP VALUE ...]
+Asserts metrics of a run, e.g. completed == true road_departures == 0
+background_vehicles '>' 0. Prints every check; exits 1 on any failure."""
+import json
+import operator
+import sys
+
+OPS = {"==": operator.eq, "!=": operator.ne, ">": operator.gt, ">=": operator.ge, "<": operator.lt, "<=": operator.le}
+
+
+def parse(text):
+    return {"true": True, "false": False}.get(text, None) if text in ("true", "false") else float(text)
+
+
+def main(argv):
+    with open(argv[1]) as f:
+        metrics = json.load(f)
+    failed = 0
+    args = argv[2:]
+    for key, op, value in zip(args[0::3], args[1::3], args[2::3]):
+        got = metrics.get(key)
+        ok = got is not None and OPS[op](got, parse(value))
+        failed += not ok
+        print(f"{'ok  ' if ok else 'FAIL'} {key} = {got} (want {op} {value})")
+    if failed:
+        print(json.dumps(metrics, indent=1))
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

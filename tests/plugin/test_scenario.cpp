@@ -1,0 +1,85 @@
+// Scenario files: a valid one loads with paths resolved; malformed ones name the
+// file and the key.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "model/error.hpp"
+#include "scenario.hpp"
+
+using namespace advroad;
+namespace fs = std::filesystem;
+
+namespace {
+
+class ScenarioFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("advroad-scenario-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::ofstream(dir_ / "x.net.xml") << "<net/>";
+    std::ofstream(dir_ / "x.rou.xml") << "<routes/>";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string write(const std::string& text) {
+    const fs::path p = dir_ / "s.yaml";
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  std::string error_of(const std::string& text) {
+    try {
+      load_scenario(write(text));
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  }
+  fs::path dir_;
+};
+
+const char* kValid = R"(name: t
+sumo:
+  net: x.net.xml
+  routes: x.rou.xml
+ego:
+  route: [a, b]
+controller:
+  terminal: none
+  horizon_s: 9
+end:
+  edge: b
+  pos: 20
+)";
+
+}  // namespace
+
+TEST_F(ScenarioFiles, ValidFileLoadsWithPathsResolved) {
+  const Scenario sc = load_scenario(write(kValid));
+  EXPECT_EQ(sc.name, "t");
+  EXPECT_EQ(sc.sumo.net, (dir_ / "x.net.xml").string());
+  ASSERT_EQ(sc.sumo.routes.size(), 1u);
+  EXPECT_EQ(sc.ego.route, (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(sc.controller.terminal, "none");
+  EXPECT_DOUBLE_EQ(sc.controller.horizon_s, 9);
+  EXPECT_EQ(sc.end.edge, "b");
+  EXPECT_DOUBLE_EQ(sc.sumo.step_length, 0.05);
+  EXPECT_EQ(sc.ego.id, "ego");
+}
+
+TEST_F(ScenarioFiles, MalformedFilesNameTheProblem) {
+  EXPECT_NE(error_of("name: t\nsumo: [unclosed\n").find("YAML syntax error"), std::string::npos);
+  EXPECT_NE(error_of(std::string(kValid) + "egoo: 1\n").find("did you mean 'ego'"), std::string::npos);
+  std::string text = kValid;
+  EXPECT_NE(error_of(text.replace(text.find("horizon_s: 9"), 12, "horizon_s: soon")).find("horizon_s"), std::string::npos);
+  text = kValid;
+  EXPECT_NE(error_of(text.replace(text.find("x.net.xml"), 9, "missing.net.xml")).find("sumo.net file not found"), std::string::npos);
+  text = kValid;
+  EXPECT_NE(error_of(text.replace(text.find("x.rou.xml"), 9, "gone.rou.xml")).find("sumo.routes file not found"), std::string::npos);
+  EXPECT_NE(error_of("name: t\nsumo:\n  net: x.net.xml\n").find("ego.route"), std::string::npos);
+  EXPECT_NE(error_of("sumo:\n  net: x.net.xml\n").find("'name' is required"), std::string::npos);
+  text = kValid;
+  EXPECT_NE(error_of(text.replace(text.find("terminal: none"), 14, "terminall: none")).find("did you mean 'terminal'"), std::string::npos);
+  EXPECT_NE(error_of(std::string(kValid) + "seed: many\n").find("seed"), std::string::npos);
+}

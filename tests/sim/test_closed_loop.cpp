@@ -1,0 +1,93 @@
+// The closed loop on the dynamic plant, on synthetic roads with the paper's
+// situations (SPEC section 7, short horizon): what each terminal set does.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "mpc/controller.hpp"
+#include "sim/closed_loop.hpp"
+
+using namespace advroad;
+
+namespace {
+
+constexpr double kLimit = 13.89;  // 50 km/h
+
+// A long straight to build up speed, then a sharp bend (R = 20 m, kmax = 0.05)
+// that starts well beyond what a 2 s horizon sees at the speed limit.
+Road sharp_bend_road() {
+  const RoadPiece pieces[] = {RoadPiece::straight(160, kLimit), RoadPiece::arc(20 * M_PI / 2, 1.0 / 20, kLimit),
+                              RoadPiece::straight(60, kLimit)};
+  return Road::from_pieces({0, 0, 0}, pieces);
+}
+
+Road straight_road(double length) {
+  const RoadPiece pieces[] = {RoadPiece::straight(length, kLimit)};
+  return Road::from_pieces({0, 0, 0}, pieces);
+}
+
+RunResult drive(const Road& road, const std::string& terminal, double horizon_s, double time_limit = 90.0) {
+  MpcConfig config = load_mpc_config(default_mpc_file());
+  config.terminal = parse_terminal(terminal);
+  config.horizon_s = horizon_s;
+  const VehicleParams car;
+  MpcController mpc(config, car);
+  const PlantParams params = load_plant(default_plant_file());
+  Plant plant(params, Plant::state_from_centre_pose(road.pose(0), 0.0, params));
+  ClosedLoopOptions options;
+  options.start_s = 1.0;
+  options.time_limit_s = time_limit;
+  RunResult run = run_closed_loop(road, mpc, plant, car, options);
+  const RunMetrics& m = run.metrics;
+  std::printf("%-14s %.0f s: %s, v max %.2f m/s, departures %d, min margin %.3f m, fallbacks %d (fail-safe %d), solve %.2f ms\n",
+              terminal.c_str(), horizon_s, run_end_name(run.end).c_str(), m.v_max_mps, m.road_departures, m.min_edge_margin_m,
+              m.fallback_steps, m.failsafe_steps, 1e3 * m.solve_time_mean_s);
+  return run;
+}
+
+}  // namespace
+
+TEST(ClosedLoop, StraightRoadReachesTheSpeedLimitOnTheCentreLine) {
+  const RunResult run = drive(straight_road(250), "dd-adaptive", 2.0);
+  EXPECT_TRUE(run.metrics.completed);
+  EXPECT_GT(run.metrics.v_max_mps, 0.95 * kLimit);
+  EXPECT_LE(run.metrics.v_max_mps, kLimit * 1.01);
+  EXPECT_LT(run.metrics.max_abs_d_m, 0.01);
+  EXPECT_EQ(run.metrics.fallback_steps, 0);
+}
+
+TEST(ClosedLoop, NoTerminalSetAtShortHorizonRunsOffBeforeTheSharpBend) {
+  const RunResult run = drive(sharp_bend_road(), "none", 2.0);
+  EXPECT_TRUE(run.metrics.road_departures > 0 || !run.metrics.completed || run.metrics.failsafe_steps > 0);
+}
+
+TEST(ClosedLoop, AdaptiveDiscriminatingDomainBrakesInTime) {
+  const RunResult run = drive(sharp_bend_road(), "dd-adaptive", 2.0);
+  EXPECT_TRUE(run.metrics.completed);
+  EXPECT_EQ(run.metrics.road_departures, 0);
+  EXPECT_EQ(run.metrics.failsafe_steps, 0);
+  EXPECT_GT(run.metrics.min_edge_margin_m, 0.0);
+  EXPECT_GT(run.metrics.v_max_mps, 0.9 * kLimit);  // not held back on the straight
+  EXPECT_LE(run.metrics.lat_acc_max, 1.6 * 1.25);  // the plant's lateral acceleration stays near a_max
+}
+
+TEST(ClosedLoop, ZeroTerminalVelocityAtTwoSecondsTopsOutNearAmaxTimesHorizon) {
+  const RunResult run = drive(straight_road(120), "zero-velocity", 2.0, 60.0);
+  // v_{N+1} = 0 within 2 s at 1.6 m/s^2 allows at most 3.2 m/s now.
+  EXPECT_GT(run.metrics.v_max_mps, 2.5);
+  EXPECT_LT(run.metrics.v_max_mps, 3.5);
+  EXPECT_EQ(run.metrics.road_departures, 0);
+}
+
+TEST(ClosedLoop, FixedKmaxHoldsTheTightestBendsSpeedEverywhere) {
+  const RunResult run = drive(sharp_bend_road(), "dd-fixed", 2.0);
+  // kmax = 0.05 for the whole road: the terminal speed is held to sqrt(a_max / kmax)
+  // = 5.66 m/s even on the straight, so the car never goes faster than it can brake
+  // to that within the horizon: 5.66 + a_max * 2 s = 8.86 m/s (the paper: ~8 m/s).
+  const double steady = std::sqrt(1.6 / 0.05);
+  EXPECT_TRUE(run.metrics.completed);
+  EXPECT_EQ(run.metrics.road_departures, 0);
+  EXPECT_GT(run.metrics.v_max_mps, steady);
+  EXPECT_LT(run.metrics.v_max_mps, steady + 1.6 * 2.0);
+}

@@ -1,0 +1,85 @@
+// advroad run: drive the ego through a scenario's SUMO traffic, headless.
+#include <cstdio>
+
+#include "cli_common.hpp"
+#include "cosim.hpp"
+#include "model/error.hpp"
+#include "plot/run_plots.hpp"
+
+namespace advroad::cli {
+namespace {
+
+struct RunOptions {
+  std::string scenario;
+  std::string terminal;
+  double horizon_s = 0.0;
+  std::string out;
+  std::string sumo_mode = "embedded";
+  bool gui = false;
+  int seed = -1;
+};
+
+CoSimObserver progress_printer() {
+  const bool live = stderr_is_terminal();
+  return [live, next_plain = 0.0](const StepRecord& r, const CoSimResult& res) mutable {
+    const double rtf = res.wall_time_s > 0 ? r.t / res.wall_time_s : 0.0;
+    if (live) {
+      std::fprintf(stderr, "\r  t %6.1f s  s %7.1f m  v %5.2f m/s  d %+5.2f m  solve %6.2f ms  x%.0f real time   ", r.t, r.s, r.v, r.d,
+                   1e3 * r.solve_time_s, rtf);
+      std::fflush(stderr);
+    } else if (r.t >= next_plain) {
+      std::fprintf(stderr, "  t %6.1f s  s %7.1f m  v %5.2f m/s  d %+5.2f m  solve %6.2f ms\n", r.t, r.s, r.v, r.d, 1e3 * r.solve_time_s);
+      next_plain += 10.0;
+    }
+  };
+}
+
+int run(const RunOptions& o) {
+  const Scenario scenario = load_scenario(o.scenario);
+  RunSettings settings;
+  if (o.sumo_mode == "traci") {
+    settings.backend = sumo::Backend::traci;
+  } else if (o.sumo_mode != "embedded") {
+    throw InputError("--sumo-mode '" + o.sumo_mode + "' (valid: embedded, traci)");
+  }
+  if (o.gui && settings.backend != sumo::Backend::traci) throw InputError("--gui needs --sumo-mode traci (libsumo has no GUI)");
+  settings.gui = o.gui;
+  if (!o.terminal.empty()) settings.terminal = o.terminal;
+  if (o.horizon_s != 0.0) settings.horizon_s = o.horizon_s;
+  if (o.seed >= 0) settings.seed = o.seed;
+  settings.out_dir = o.out;
+  const CoSimResult result = run_scenario(scenario, settings, progress_printer());
+  if (stderr_is_terminal()) std::fprintf(stderr, "\n");
+  const std::string title = scenario.name + ": " + result.terminal + " @ " + std::to_string(result.horizon_s).substr(0, 4) + " s";
+  const std::vector<std::string> plots =
+      write_run_plots(result.run.records, load_vehicle(scenario.ego.vehicle_file), result.out_dir, title);
+  const RunMetrics& m = result.run.metrics;
+  std::printf("%s %s @ %.1f s: %s%s%s\n", scenario.name.c_str(), result.terminal.c_str(), result.horizon_s, result.outcome.c_str(),
+              result.message.empty() ? "" : ": ", result.message.c_str());
+  std::printf("  %.0f m in %.1f s, v max %.2f m/s, max |d| %.3f m, min edge margin %.3f m, departures %d\n", m.distance_m,
+              m.sim_time_s, m.v_max_mps, m.max_abs_d_m, m.min_edge_margin_m, m.road_departures);
+  std::printf("  comb. acc mean %.3f m/s^2, solve mean %.2f ms (p95 %.2f), fallbacks %d, collisions %d, teleports %d, "
+              "background vehicles %d, %.1fx real time\n",
+              m.comb_acc_mean, 1e3 * m.solve_time_mean_s, 1e3 * m.solve_time_p95_s, m.fallback_steps, result.collisions,
+              result.teleports, result.background_vehicles, result.real_time_factor);
+  std::printf("  outputs in %s: log.csv, metrics.json%s, %zu plots\n", result.out_dir.c_str(), scenario.outputs.fcd ? ", fcd.xml" : "",
+              plots.size());
+  return result.outcome == "completed" ? kOk : kFailed;
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app, Action& action) {
+  auto o = std::make_shared<RunOptions>();
+  CLI::App* cmd = app.add_subcommand("run", "Run a scenario: the MPC drives the ego through SUMO traffic, headless");
+  cmd->add_option("scenario", o->scenario, "Scenario file (YAML)")->required();
+  cmd->add_option("--terminal", o->terminal, "Terminal constraint: none, zero-velocity, dd-fixed, dd-adaptive, nndk-adaptive");
+  cmd->add_option("--horizon-s", o->horizon_s, "Prediction horizon [s] (a multiple of 0.05)");
+  cmd->add_option("--out", o->out, "Output folder (default: the scenario's outputs.dir)");
+  cmd->add_option("--sumo-mode", o->sumo_mode, "embedded (libsumo) or traci (external sumo)")->capture_default_str();
+  cmd->add_flag("--gui", o->gui, "Show sumo-gui (with --sumo-mode traci)");
+  cmd->add_option("--seed", o->seed, "SUMO's random seed (default: the scenario's)");
+  cmd->callback([o, &action] { action = [o] { return run(*o); }; });
+}
+
+}  // namespace advroad::cli

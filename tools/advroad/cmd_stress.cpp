@@ -1,0 +1,169 @@
+// advroad stress: every terminal variant on every random adversarial road, closed
+// loop on the plant (no SUMO). Runs as --jobs worker processes (Ipopt/MUMPS keep
+// global state, so processes rather than threads), each reporting finished runs
+// as JSON lines through a pipe.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "cli_common.hpp"
+#include "model/error.hpp"
+#include "safeset/discriminating_domain.hpp"
+#include "sim/stress.hpp"
+
+namespace advroad::cli {
+namespace {
+
+struct StressOptions {
+  int roads = 20;
+  std::uint64_t seed = 1;
+  std::string variants = "none,dd-adaptive,dd-fixed";
+  double horizon_s = 2.0;
+  int jobs = 2;
+  std::string out;
+  double kappa_max = 0.05;
+  double length_m = 300.0;
+  double half_width = 1.5;
+  double speed_limit = 13.89;
+  double steering_rate = 0.02;
+  double time_limit_s = 120.0;
+  std::string config = default_mpc_file();
+  std::string vehicle = default_vehicle_file();
+  std::string plant = default_plant_file();
+};
+
+std::vector<std::string> split(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+void worker(const StressSetup& setup, const std::vector<StressCase>& cases, int job, int jobs, int fd) {
+  for (std::size_t i = job; i < cases.size(); i += jobs) {
+    nlohmann::json line;
+    try {
+      line = to_json(run_stress_case(setup, cases[i]));
+    } catch (const std::exception& e) {
+      line = {{"road", cases[i].road}, {"variant", cases[i].variant}, {"error", e.what()}};
+    }
+    const std::string text = line.dump() + "\n";
+    if (::write(fd, text.data(), text.size()) < 0) std::_Exit(3);
+  }
+}
+
+int run(const StressOptions& o) {
+  if (o.out.empty()) throw InputError("advroad stress needs --out DIR");
+  if (o.roads < 1) throw InputError("--roads must be at least 1");
+  if (o.jobs < 1) throw InputError("--jobs must be at least 1");
+  StressSetup setup;
+  setup.car = load_vehicle(o.vehicle);
+  setup.plant = load_plant(o.plant);
+  setup.mpc = load_mpc_config(o.config);
+  setup.mpc.horizon_s = o.horizon_s;
+  validate(setup.mpc, "--horizon-s");
+  setup.seed = o.seed;
+  setup.time_limit_s = o.time_limit_s;
+  setup.road = {o.kappa_max, o.length_m, o.half_width, o.speed_limit, o.steering_rate, setup.mpc.ts};
+  check_dd_parameters(o.kappa_max, setup.car, {o.half_width, o.half_width});
+  const std::vector<std::string> variants = split(o.variants);
+  if (variants.empty()) throw InputError("--variants lists no variant");
+  std::vector<StressCase> cases;
+  for (int road = 0; road < o.roads; ++road)
+    for (const std::string& v : variants) {
+      parse_terminal(v);  // every name checked before any work
+      cases.push_back({road, v});
+    }
+  std::filesystem::create_directories(o.out);
+
+  int pipe_fds[2];
+  if (::pipe(pipe_fds) != 0) throw std::runtime_error("cannot create a pipe");
+  std::fflush(nullptr);
+  const int jobs = std::min<int>(o.jobs, static_cast<int>(cases.size()));
+  std::vector<pid_t> children;
+  for (int job = 0; job < jobs; ++job) {
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      ::close(pipe_fds[0]);
+      worker(setup, cases, job, jobs, pipe_fds[1]);
+      ::close(pipe_fds[1]);
+      std::_Exit(0);
+    }
+    children.push_back(pid);
+  }
+  ::close(pipe_fds[1]);
+  std::vector<StressOutcome> outcomes;
+  std::vector<std::string> errors;
+  FILE* in = ::fdopen(pipe_fds[0], "r");
+  char buffer[8192];
+  std::size_t done = 0;
+  while (std::fgets(buffer, sizeof buffer, in)) {
+    const nlohmann::json j = nlohmann::json::parse(buffer);
+    ++done;
+    if (j.contains("error")) {
+      errors.push_back(j.at("variant").get<std::string>() + " road " + std::to_string(j.at("road").get<int>()) + ": " +
+                       j.at("error").get<std::string>());
+      std::fprintf(stderr, "[%zu/%zu] %s road %d: error\n", done, cases.size(), j.at("variant").get<std::string>().c_str(),
+                   j.at("road").get<int>());
+      continue;
+    }
+    outcomes.push_back(stress_outcome_from_json(j));
+    const StressOutcome& r = outcomes.back();
+    std::fprintf(stderr, "[%zu/%zu] %-14s road %4d: %-12s departures %d, fallbacks %d, fail-safe %d\n", done, cases.size(),
+                 r.variant.c_str(), r.road, r.completed ? "completed" : r.end.c_str(), r.road_departures, r.fallback_steps,
+                 r.failsafe_steps);
+  }
+  std::fclose(in);
+  for (pid_t pid : children) ::waitpid(pid, nullptr, 0);
+
+  std::sort(outcomes.begin(), outcomes.end(), [](const StressOutcome& a, const StressOutcome& b) {
+    return a.road != b.road ? a.road < b.road : a.variant < b.variant;
+  });
+  std::vector<StressSummary> rows = summarise(outcomes);
+  // Rows in the order the variants were asked for.
+  std::stable_sort(rows.begin(), rows.end(), [&](const StressSummary& a, const StressSummary& b) {
+    return std::find(variants.begin(), variants.end(), a.variant) < std::find(variants.begin(), variants.end(), b.variant);
+  });
+  const std::filesystem::path dir(o.out);
+  std::ofstream(dir / "stress.md") << stress_table_markdown(rows);
+  std::ofstream(dir / "stress.csv") << stress_table_csv(rows);
+  nlohmann::json all = nlohmann::json::array();
+  for (const StressOutcome& r : outcomes) all.push_back(to_json(r));
+  nlohmann::json summary = {{"roads", o.roads},        {"seed", o.seed},        {"kappa_max", o.kappa_max},
+                            {"length_m", o.length_m},  {"horizon_s", o.horizon_s}, {"steering_rate", o.steering_rate},
+                            {"runs", all},             {"errors", errors}};
+  std::ofstream(dir / "stress.json") << summary.dump(1) << '\n';
+  std::printf("%s", stress_table_markdown(rows).c_str());
+  for (const std::string& e : errors) std::fprintf(stderr, "error: %s\n", e.c_str());
+  return errors.empty() ? kOk : kFailed;
+}
+
+}  // namespace
+
+void add_stress_command(CLI::App& app, Action& action) {
+  auto o = std::make_shared<StressOptions>();
+  CLI::App* cmd = app.add_subcommand("stress", "Run terminal variants on random adversarial roads (closed loop, no SUMO)");
+  cmd->add_option("--roads", o->roads, "Number of random roads")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Seed of the road family")->capture_default_str();
+  cmd->add_option("--variants", o->variants, "Comma-separated terminal variants")->capture_default_str();
+  cmd->add_option("--horizon-s", o->horizon_s, "Prediction horizon [s]")->capture_default_str();
+  cmd->add_option("--jobs", o->jobs, "Worker processes")->capture_default_str();
+  cmd->add_option("--out", o->out, "Output folder (stress.md, stress.csv, stress.json)");
+  cmd->add_option("--kappa-max", o->kappa_max, "Curvature bound of the roads [1/m]")->capture_default_str();
+  cmd->add_option("--length", o->length_m, "Road length [m]")->capture_default_str();
+  cmd->add_option("--half-width", o->half_width, "Lane half-width [m]")->capture_default_str();
+  cmd->add_option("--speed-limit", o->speed_limit, "Speed limit [m/s]")->capture_default_str();
+  cmd->add_option("--steering-rate", o->steering_rate, "Steering-rate limit of the proposition [rad/step]")->capture_default_str();
+  cmd->add_option("--time-limit", o->time_limit_s, "Time limit per run [s]")->capture_default_str();
+  cmd->add_option("--config", o->config, "MPC configuration")->capture_default_str();
+  cmd->add_option("--vehicle", o->vehicle, "Vehicle parameters")->capture_default_str();
+  cmd->add_option("--plant", o->plant, "Plant parameters")->capture_default_str();
+  cmd->callback([o, &action] { action = [o] { return run(*o); }; });
+}
+
+}  // namespace advroad::cli
