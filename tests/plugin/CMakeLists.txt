@@ -16,3 +16,30 @@ foreach(net city country)
   set_tests_properties(run.${net}.dd_adaptive PROPERTIES LABELS "sumo;integration" TIMEOUT 900)
   set_tests_properties(run.${net}.dd_adaptive.metrics PROPERTIES LABELS "sumo;integration" DEPENDS run.${net}.dd_adaptive)
 endforeach()
+
+# A network not authored for this project: SUMO's own "cross" game network (a
+# traffic-light junction), from the Debian package. Nothing is copied; the
+# scenario is written into the build tree pointing at $SUMO_HOME.
+set(FOREIGN_NET "${ADVROAD_SUMO_HOME}/tools/game/cross/cross.net.xml")
+if(EXISTS "${FOREIGN_NET}")
+  file(WRITE ${RUNS}/foreign-cross.yaml
+"name: sumo-game-cross
+sumo:
+  net: ${FOREIGN_NET}
+ego:
+  route: [1fi, 1si, 3o, 3fo]   # a right turn through the junction
+controller:
+  terminal: dd-adaptive
+  horizon_s: 2.0
+end:
+  time_limit_s: 200
+outputs:
+  fcd: false
+")
+  add_test(NAME run.foreign_net.cross COMMAND $<TARGET_FILE:advroad> run ${RUNS}/foreign-cross.yaml --out ${RUNS}/foreign-cross)
+  add_test(NAME run.foreign_net.cross.metrics
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${RUNS}/foreign-cross/metrics.json
+                   completed == true road_departures == 0 distance_m > 300)
+  set_tests_properties(run.foreign_net.cross PROPERTIES LABELS "sumo;integration" TIMEOUT 600)
+  set_tests_properties(run.foreign_net.cross.metrics PROPERTIES LABELS "sumo;integration" DEPENDS run.foreign_net.cross)
+endif()
