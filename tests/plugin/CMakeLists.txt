@@ -40,6 +40,10 @@ outputs:
   add_test(NAME run.foreign_net.cross.metrics
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${RUNS}/foreign-cross/metrics.json
                    completed == true road_departures == 0 distance_m > 300)
+  # The same run through TraCI: an external sumo process instead of libsumo.
+  add_test(NAME run.foreign_net.cross.traci
+           COMMAND $<TARGET_FILE:advroad> run ${RUNS}/foreign-cross.yaml --sumo-mode traci --out ${RUNS}/foreign-cross-traci)
+  set_tests_properties(run.foreign_net.cross.traci PROPERTIES LABELS "sumo;integration;traci" TIMEOUT 600)
   set_tests_properties(run.foreign_net.cross PROPERTIES LABELS "sumo;integration" TIMEOUT 600)
   set_tests_properties(run.foreign_net.cross.metrics PROPERTIES LABELS "sumo;integration" DEPENDS run.foreign_net.cross)
 endif()
