@@ -12,11 +12,11 @@
 //
 // Smoothness. Tanh and Softplus are C-infinity. ELU (alpha = 1) is C1 but not C2:
 // its second derivative jumps from 1 to 0 where a pre-activation crosses 0, so the
-// Hessian is exact everywhere except on the measure-zero union of the hyperplane-like
-// surfaces {pre-activation_j(x) = 0}; there the branch x > 0 is taken (second
-// derivative 0), as torch does. The first derivative is continuous everywhere, which
-// is what the NLP's convergence needs; the paper uses ELU. ReLU is not even C1 and is
-// refused for the NLP (require_smooth()).
+// Hessian is exact everywhere except on the measure-zero union of the surfaces
+// {pre-activation_j(x) = 0}; exactly on one, the branch e^x - 1 is taken (second
+// derivative 1), as torch's x > 0 ? x : e^x - 1 does. The first derivative is
+// continuous everywhere, which is what the NLP's convergence needs; the paper uses
+// ELU. ReLU is not even C1 and is refused for the NLP (require_smooth()).
 //
 // File format: JSON, described in docs/nndk.md ("advroad-nndk", version 1).
 #include <Eigen/Core>
@@ -44,8 +44,9 @@ bool activation_is_smooth(NnActivation a);
 // "relative": v / v_top(kmax), v_top(kmax) = min(sqrt(a_comb_max / kmax), v_cap) the
 // top speed of the kernel grid for kmax (with the model's vehicle), so that every
 // kernel's speed axis maps to [0, 1]; "log": log(kmax), which spreads the training
-// curvatures (0.001 ... 0.1, most of them below 0.005) evenly. Both are smooth in v
-// and kmax, and linear in v for a given kmax.
+// curvatures (0.001 ... 0.1, most of them below 0.005) evenly. Both are linear in v
+// for a given kmax (kmax is a parameter of the NLP, not a variable); "relative" has a
+// kink in kmax where v_top reaches v_cap (kmax = a_comb_max / v_cap^2).
 enum class SpeedFeature { absolute, relative };
 enum class KmaxFeature { linear, log };
 struct NnFeatures {

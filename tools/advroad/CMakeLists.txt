@@ -1,11 +1,14 @@
-add_executable(advroad main.cpp cmd_kernel.cpp cmd_run.cpp cmd_stress.cpp)
-target_link_libraries(advroad PRIVATE advroad_safeset advroad_plugin CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_sources(advroad PRIVATE cmd_plot.cpp)
-target_link_libraries(advroad PRIVATE advroad_plot)
-target_include_directories(advroad PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-# advroad train only when libtorch was found (src/learn builds advroad_learn).
+add_library(advroad_cli_common STATIC cli_common.cpp)
+target_include_directories(advroad_cli_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(advroad_cli_common PUBLIC advroad_model CLI11::CLI11)
+
+add_executable(advroad main.cpp cmd_kernel.cpp cmd_run.cpp cmd_stress.cpp cmd_plot.cpp
+  cmd_compare.cpp cmd_check.cpp)
+target_link_libraries(advroad PRIVATE advroad_cli_common advroad_safeset advroad_plugin advroad_plot nlohmann_json::nlohmann_json)
+
+# `advroad train` is advroad-train, built only when libtorch was found (src/learn
+# builds advroad_learn); advroad itself never links libtorch.
 if(TARGET advroad_learn)
-  target_sources(advroad PRIVATE cmd_train.cpp)
-  target_link_libraries(advroad PRIVATE advroad_learn)
-  target_compile_definitions(advroad PRIVATE ADVROAD_HAVE_LEARN=1)
+  add_executable(advroad-train train_main.cpp cmd_train.cpp)
+  target_link_libraries(advroad-train PRIVATE advroad_cli_common advroad_learn)
 endif()

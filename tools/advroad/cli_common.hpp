@@ -21,7 +21,14 @@ void add_kernel_command(CLI::App& app, Action& action);
 void add_plot_command(CLI::App& app, Action& action);
 void add_run_command(CLI::App& app, Action& action);
 void add_stress_command(CLI::App& app, Action& action);
-void add_train_command(CLI::App& app, Action& action);  // only with libtorch (ADVROAD_HAVE_LEARN)
+void add_compare_command(CLI::App& app, Action& action);
+void add_check_command(CLI::App& app, Action& action);
+// advroad-train (links libtorch): its options go on the program's own app.
+void configure_train_command(CLI::App& app, Action& action);
+
+// Parses argv and runs the chosen action, mapping errors to the exit codes above:
+// a parse error or InputError -> kBadInput, any other exception -> kFailed.
+int parse_and_run(CLI::App& app, const Action& action, int argc, char** argv, const char* program);
 
 // Whether stderr is a terminal (live progress lines) or a log (plain lines).
 bool stderr_is_terminal();

@@ -1,0 +1,34 @@
+// The conventions of cli_common.hpp, shared by advroad and advroad-train.
+#include "cli_common.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <exception>
+
+#include "model/error.hpp"
+
+namespace advroad::cli {
+
+bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) != 0; }
+
+int parse_and_run(CLI::App& app, const Action& action, int argc, char** argv, const char* program) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::fprintf(stderr, "%s: error: %s (see %s --help)\n", program, e.what(), program);
+    return kBadInput;
+  }
+  try {
+    return action ? action() : kBadInput;
+  } catch (const advroad::InputError& e) {
+    std::fprintf(stderr, "%s: error: %s\n", program, e.what());
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: failed: %s\n", program, e.what());
+    return kFailed;
+  }
+}
+
+}  // namespace advroad::cli
