@@ -93,11 +93,14 @@ Scenario load_scenario(const std::string& path) {
   FieldReader(child(root, "controller"), path + ": controller")
       .text("terminal", sc.controller.terminal)
       .number("horizon_s", sc.controller.horizon_s)
+      .number("long_horizon_s", sc.controller.long_horizon_s)
       .text("config", sc.controller.config_file)
       .number("lambda", lambda)
       .text("network", sc.controller.network_file)
       .reject_unknown();
   if (!std::isnan(lambda)) sc.controller.lambda = lambda;
+  if (!(sc.controller.long_horizon_s > 0) || !std::isfinite(sc.controller.long_horizon_s))
+    throw InputError(path + ": controller.long_horizon_s must be a positive number of seconds");
   sc.controller.config_file = resolve(base, sc.controller.config_file);
   if (!sc.controller.config_file.empty()) require_file(path, "controller.config", sc.controller.config_file);
   sc.controller.network_file = resolve(base, sc.controller.network_file);

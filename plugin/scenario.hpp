@@ -21,6 +21,7 @@
 //   controller:
 //     terminal: dd-adaptive           # none | zero-velocity | dd-fixed | dd-adaptive | nndk-adaptive
 //     horizon_s: 2.0
+//     long_horizon_s: 9.0             # the paper's long horizon for this road (advroad compare)
 //     config: ../config/mpc.yaml      # weights and solver options
 //     lambda: 0.1                     # adaptive-kmax smoothing (overrides the config)
 //     network: ../models/nndk_elu_3x16.json   # NN kernel for nndk-adaptive
@@ -58,6 +59,7 @@ struct Scenario {
   struct Controller {
     std::string terminal = "dd-adaptive";
     double horizon_s = 2.0;
+    double long_horizon_s = 9.0;
     std::string config_file;
     std::optional<double> lambda;
     std::string network_file;

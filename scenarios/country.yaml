@@ -18,6 +18,7 @@ ego:
 controller:
   terminal: dd-adaptive
   horizon_s: 2.0
+  long_horizon_s: 14.0       # the paper's long horizon (advroad compare)
   config: ../config/mpc.yaml
 end:
   time_limit_s: 400.0
