@@ -32,6 +32,15 @@ mpc:
   # Measured, N = 40: 14 fallbacks in 48 steps without it, none with it.
   feasibility_brake_fraction: 0.8
 
+  # The NLP plans with U(v) and Z_DD's speed bound at this fraction of a_max (a
+  # smaller a_max still gives a discriminating domain); a failed solve is repeated
+  # once with the full a_max before the fallback. Without the margin, a plan riding
+  # U(v)'s boundary into a bend is infeasible for the plant's actual state at the
+  # next step (model mismatch) and Ipopt fails for tens of steps; measured on a
+  # synthetic road with R = 200/60/25 m bends (tests/nndk): 1.0 -> 8 (dd-adaptive) and
+  # 100+ (nndk-adaptive, ending in the fail-safe policy) failed steps.
+  planning_accel_fraction: 0.9
+
   # Warm start (one step after a solve): the previous solution without its first stage,
   # plus one new stage. Up to this horizon the new stage is inserted before the plan's
   # final braking phase (shaped by the terminal set, it follows the end of the

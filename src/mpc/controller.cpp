@@ -131,12 +131,14 @@ struct MpcController::Impl {
 
   MpcConfig config;
   VehicleParams car;
+  // The car with a_comb_max at planning_accel_fraction: what the NLP plans with.
+  VehicleParams plan_car;
   OcpLayout layout;
   Ipopt::SmartPtr<mpc::PathFollowingNlp> nlp;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
   KmaxFilter kmax_filter;
   Plan plan;
-  mpc::PrimalDual retry_start;  // the warm start, kept for a Z_DD retry of a network solve
+  mpc::PrimalDual retry_start;  // the warm start, kept for the retries of a failed solve
   MpcCounters counters;
   FaultInjection fault;
   int configured_max_iter = 3000;
@@ -144,9 +146,10 @@ struct MpcController::Impl {
   TerminalMode last_mode = TerminalMode::none;
 
   Impl(const MpcConfig& c, const VehicleParams& v, std::shared_ptr<const SmoothTerminalFunction> network)
-      : config(c), car(v), kmax_filter(c.adaptive_kmax) {
+      : config(c), car(v), plan_car(v), kmax_filter(c.adaptive_kmax) {
     validate(config, "mpc configuration");
     validate(car, "vehicle");
+    plan_car.a_comb_max = car.a_comb_max * config.planning_accel_fraction;
     if (config.terminal == TerminalVariant::nndk_adaptive && !network) {
       if (config.nndk.network_file.empty())
         throw InputError("terminal nndk-adaptive: no network file given (set mpc.nndk.network_file)");
@@ -366,10 +369,10 @@ struct MpcController::Impl {
     LookaheadWindow window;
     if (plan.valid) {
       const int t = layout.var(N() + 1, 0);
-      window = kmax_lookahead(plan.point.x[t + kS], plan.point.x[t + kV], car.a_comb_max,
+      window = kmax_lookahead(plan.point.x[t + kS], plan.point.x[t + kV], plan_car.a_comb_max,
                               config.adaptive_kmax.stop_distance_factor);
     } else {
-      window = kmax_lookahead_cold(measured.s, measured.v, config.horizon_s, car.a_comb_max, car.v_cap,
+      window = kmax_lookahead_cold(measured.s, measured.v, config.horizon_s, plan_car.a_comb_max, car.v_cap,
                                    config.adaptive_kmax.stop_distance_factor);
     }
     if (variant == TerminalVariant::dd_fixed) {
@@ -393,7 +396,7 @@ struct MpcController::Impl {
     return c;
   }
 
-  double brake_decel() const { return config.feasibility_brake_fraction * car.a_comb_max; }
+  double brake_decel() const { return config.feasibility_brake_fraction * plan_car.a_comb_max; }
 
   // Reachability. The terminal speed bound V_T = min(v_bar, sqrt(a_max / kmax)) may
   // drop faster than the car can follow: a bend or a lower limit enters the look-ahead
@@ -409,11 +412,12 @@ struct MpcController::Impl {
         plan.valid ? plan.point.x[layout.var(N() + 1, kV)] - brake_decel() * config.ts * (plan.age + 1)
                    : v0 - brake_decel() * config.horizon_s;
     const double true_bound =
-        c.kmax_used > 0.0 ? std::min(c.v_bar, std::sqrt(car.a_comb_max / c.kmax_used)) : c.v_bar;
+        c.kmax_used > 0.0 ? std::min(c.v_bar, std::sqrt(plan_car.a_comb_max / c.kmax_used)) : c.v_bar;
     if (reachable <= 0.0 || true_bound >= reachable) return;
     c.capped = true;
     c.v_bar = std::max(c.v_bar, reachable);
-    if (c.kmax_used * reachable * reachable > car.a_comb_max) c.kmax_used = car.a_comb_max / (reachable * reachable);
+    if (c.kmax_used * reachable * reachable > plan_car.a_comb_max)
+      c.kmax_used = plan_car.a_comb_max / (reachable * reachable);
   }
 
   // Upper speed bound the terminal set puts on x_{N+1} (infinite if none).
@@ -421,7 +425,7 @@ struct MpcController::Impl {
     switch (terminal.mode) {
       case TerminalMode::zero_velocity: return 0.0;
       case TerminalMode::discriminating_domain:
-        return DiscriminatingDomain{car, lane, terminal.kmax, terminal.v_bar}.speed_bound(d);
+        return DiscriminatingDomain{plan_car, lane, terminal.kmax, terminal.v_bar}.speed_bound(d);
       default: return std::numeric_limits<double>::infinity();
     }
   }
@@ -429,8 +433,9 @@ struct MpcController::Impl {
   // --- solve ------------------------------------------------------------------
 
   void fill_solve_data(const PathState<double>& measured, const Input<double>& last_applied, const RoadView& road,
-                       const TerminalChoice& terminal) {
+                       const TerminalChoice& terminal, bool full_accel = false) {
     mpc::SolveData& data = nlp->data();
+    data.accel_limit = full_accel ? car.a_comb_max : plan_car.a_comb_max;
     data.x0 = measured;
     data.u_prev = project_to_admissible(last_applied, measured.v, car);
     data.road = &road;
@@ -542,7 +547,7 @@ struct MpcController::Impl {
     const bool warm_duals = start.has_duals && plan.valid && plan.mode == terminal.mode;
     const bool injected = step_index >= fault.first_step && step_index <= fault.last_step;
     const auto t0 = std::chrono::steady_clock::now();
-    if (terminal.mode == TerminalMode::network) retry_start = start;
+    retry_start = start;
     TerminalMode solved_mode = terminal.mode;
     Ipopt::ApplicationReturnStatus status = solve_screened(terminal.mode, injected, warm_duals, same_structure, result);
     if (!converged(status) && terminal.mode == TerminalMode::network && !injected) {
@@ -558,6 +563,20 @@ struct MpcController::Impl {
       solved_mode = zdd.mode;
       ++counters.terminal_retries;
     }
+    if (!converged(status) && !injected) {
+      // The plan rode the margin's boundary and the plant's state left it: once more
+      // from the same warm start (primal only) with the full a_max, still inside U(v).
+      TerminalChoice full = terminal;
+      full.mode = solved_mode;
+      if (full.mode == TerminalMode::discriminating_domain) full.kmax = full.kmax_used;
+      start = retry_start;
+      start.has_duals = false;
+      fill_solve_data(measured, last_applied, road, full, true);
+      nlp->screen_road_rows(start.x.data(), config.road_screening_margin);
+      status = solve_screened(full.mode, false, false, false, result);
+      ++counters.full_accel_retries;
+      result.full_accel = true;
+    }
     result.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     result.ipopt_status = status_name(status);
     counters.iterations += result.iterations;
@@ -569,6 +588,7 @@ struct MpcController::Impl {
       plan.age = 0;
       plan.valid = true;
       result.solved = true;
+      result.terminal_network = solved_mode == TerminalMode::network;
       result.status = result.ipopt_status;
       ++counters.solved;
       const int b = layout.var(0, 0);

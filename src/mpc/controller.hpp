@@ -33,6 +33,10 @@ struct MpcStepResult {
   // kmax_used or v_bar was relaxed to what braking within the horizon can reach
   // (then kmax_used < max(kmax_ahead, smoothed kmax) or v_bar > the limit ahead).
   bool terminal_relaxed = false;
+  // The accepted solve's terminal set was the network (nndk-adaptive; false when it
+  // fell back to Z_DD), and it needed the full a_max (the planning margin's retry).
+  bool terminal_network = false;
+  bool full_accel = false;
 };
 
 // Running totals since construction or reset().
@@ -44,6 +48,7 @@ struct MpcCounters {
   long iterations = 0;
   int screening_repeats = 0;  // solves repeated because a screened-out road row was hit
   int terminal_retries = 0;   // nndk solves that failed and were repeated with Z_DD
+  int full_accel_retries = 0; // failed solves repeated with the full a_max (recovered or not)
 };
 
 // Test hook: the step() calls with index in [first_step, last_step] (0-based, counted

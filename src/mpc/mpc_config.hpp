@@ -71,6 +71,14 @@ struct MpcConfig {
   // below v_0 - b t, so that a curve or a lower limit entering the look-ahead keeps
   // the NLP feasible and the MPC brakes instead of falling back.
   double feasibility_brake_fraction = 0.8;
+  // The NLP plans with U(v) and Z_DD's speed bound at this fraction of a_max; a solve
+  // that fails is repeated once with the full a_max before the fallback takes over.
+  // Z_DD of a smaller a_max is still a discriminating domain (it is the one of the
+  // smaller input set), so the guarantee stands; the margin absorbs the mismatch
+  // between the kinematic model and the plant, which otherwise leaves a plan that
+  // rides U(v)'s boundary infeasible at the next step (Ipopt then fails for tens of
+  // steps entering a bend at the terminal set's speed).
+  double planning_accel_fraction = 0.9;
   // Up to this horizon the warm start inserts its new stage before the plan's final
   // braking phase (which the terminal set shapes) instead of appending it at the end;
   // longer horizons end on road-driven braking and do better with the plain shift.

@@ -198,6 +198,25 @@ HalfPoint PathFollowingNlp::half_point(const double* x, int node, int stage) con
   return {x[b + kS], x[b + kD], x[b + kMu], x[b + kV], x[layout_.var(stage, kDelta)]};
 }
 
+double PathFollowingNlp::accel_limit() const {
+  return data_.accel_limit > 0.0 ? data_.accel_limit : car_.a_comb_max;
+}
+
+// The network learnt the kernel of U(v) with the car's a_max. For a_max' = f a_max the
+// kernel is, up to the discrete-time input grid of the kernel game, the same set with
+// speeds scaled by sqrt(f) (time scaled by 1/sqrt(f): the same paths, every
+// acceleration times f), so the row is h(d, mu, v / sqrt(f)); f = 1 is the network as is.
+double PathFollowingNlp::network_value(const double* zt, Eigen::Vector3d* gradient, Eigen::Matrix3d* hessian) const {
+  const double scale = std::sqrt(car_.a_comb_max / accel_limit());
+  const double h = network_->evaluate({zt[kD], zt[kMu], zt[kV] * scale}, data_.kmax, gradient, hessian);
+  if (gradient) (*gradient)(2) *= scale;
+  if (hessian) {
+    hessian->row(2) *= scale;
+    hessian->col(2) *= scale;
+  }
+  return h;
+}
+
 double PathFollowingNlp::effective_dd_kmax() const {
   return data_.terminal_mode == TerminalMode::discriminating_domain ? data_.kmax : 0.0;
 }
@@ -255,7 +274,7 @@ void PathFollowingNlp::bounds(double* x_l, double* x_u, double* g_l, double* g_u
       break;
     }
   }
-  const double a2 = car_.a_comb_max * car_.a_comb_max;
+  const double a2 = accel_limit() * accel_limit();
   for (int k = 0; k <= L.N; ++k) {
     const int r = L.stage_row(k);
     for (int q = 0; q < OcpLayout::kDynamicsRows; ++q) g_l[r + q] = g_u[r + q] = 0.0;
@@ -471,14 +490,12 @@ void PathFollowingNlp::full_constraints(const double* x, double* g) {
   const double* zt = x + L.var(L.N + 1, 0);
   int row = L.terminal_row();
   if (L.terminal_dd_rows > 0) {
-    const std::array<double, 2> dd = dd_speed_rows(zt[kD], zt[kV], effective_dd_kmax(), car_.a_comb_max);
+    const std::array<double, 2> dd = dd_speed_rows(zt[kD], zt[kV], effective_dd_kmax(), accel_limit());
     g[row++] = dd[0];
     g[row++] = dd[1];
   }
   if (L.terminal_nn_rows > 0) {
-    g[row++] = data_.terminal_mode == TerminalMode::network
-                   ? network_->evaluate({zt[kD], zt[kMu], zt[kV]}, data_.kmax, nullptr, nullptr)
-                   : 0.0;
+    g[row++] = data_.terminal_mode == TerminalMode::network ? network_value(zt, nullptr, nullptr) : 0.0;
   }
 }
 
@@ -564,7 +581,7 @@ void PathFollowingNlp::full_jacobian(const double* x, double* values) {
   }
   const double* zt = x + L.var(L.N + 1, 0);
   if (L.terminal_dd_rows > 0) {
-    const double kmax = effective_dd_kmax(), a_max = car_.a_comb_max;
+    const double kmax = effective_dd_kmax(), a_max = accel_limit();
     std::array<double, 2> dd;
     Eigen::Matrix<double, 2, 2> JDD;  // rows x (d, v)
     value_and_jacobian<2, 2>([&](const auto& y) { return dd_speed_rows(y[0], y[1], kmax, a_max); },
@@ -577,7 +594,7 @@ void PathFollowingNlp::full_jacobian(const double* x, double* values) {
   if (L.terminal_nn_rows > 0) {
     Eigen::Vector3d grad = Eigen::Vector3d::Zero();
     if (data_.terminal_mode == TerminalMode::network)
-      network_->evaluate({zt[kD], zt[kMu], zt[kV]}, data_.kmax, &grad, nullptr);
+      network_value(zt, &grad, nullptr);
     for (int i = 0; i < 3; ++i) *v++ = grad(i);
   }
   assert(v - values == static_cast<std::ptrdiff_t>(jac_rows_.size()));
@@ -672,7 +689,7 @@ bool PathFollowingNlp::eval_h(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt:
   const double* zt = x + L.var(t, 0);
   int row = L.terminal_row();
   if (L.terminal_dd_rows > 0) {
-    const double kmax = effective_dd_kmax(), a_max = car_.a_comb_max;
+    const double kmax = effective_dd_kmax(), a_max = accel_limit();
     const double l0 = lambda[row], l1 = lambda[row + 1];
     row += 2;
     HessianMatrix<2> HD;  // (d, v)
@@ -688,7 +705,7 @@ bool PathFollowingNlp::eval_h(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt:
   }
   if (L.terminal_nn_rows > 0 && data_.terminal_mode == TerminalMode::network) {
     Eigen::Matrix3d HN;
-    network_->evaluate({zt[kD], zt[kMu], zt[kV]}, data_.kmax, nullptr, &HN);
+    network_value(zt, nullptr, &HN);
     const int vars[3] = {kD, kMu, kV};
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j <= i; ++j) values[intra_slot(t, vars[i], vars[j])] += lambda[row] * HN(i, j);

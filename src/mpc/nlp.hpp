@@ -36,6 +36,10 @@ struct SolveData {
   double kmax = 0.0;    // Z_DD or network parameter
   double v_bar = 35.0;  // Z_DD speed cap
   double nn_cutoff = 0.25;
+  // Radius of U(v) and a_max of Z_DD's speed rows in this solve [m/s^2]; 0: the car's
+  // a_comb_max. The controller plans with a margin below the car's limit and uses the
+  // full limit only to recover (see MpcConfig::planning_accel_fraction).
+  double accel_limit = 0.0;
   const RoadView* road = nullptr;
 };
 
@@ -128,6 +132,8 @@ class PathFollowingNlp final : public Ipopt::TNLP {
   void update_curvature(const double* x);
   HalfPoint half_point(const double* x, int node, int stage) const;
   double effective_dd_kmax() const;
+  double accel_limit() const;  // data_.accel_limit or the car's a_comb_max
+  double network_value(const double* terminal_node, Eigen::Vector3d* gradient, Eigen::Matrix3d* hessian) const;
 
   void add_half_hessian(const double* x, int stage, bool right, const double* lambda, double* values) const;
 

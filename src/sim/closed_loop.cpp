@@ -10,6 +10,7 @@ std::string run_end_name(RunEnd end) {
     case RunEnd::time_limit: return "time_limit";
     case RunEnd::left_road: return "left_road";
     case RunEnd::plant_failed: return "plant_failed";
+    case RunEnd::departed: return "road_departure";
   }
   return "unknown";
 }
@@ -25,14 +26,19 @@ FrenetPose ClosedLoop::measure(const Road& road) const {
 StepRecord ClosedLoop::step(const Road& road) {
   const FrenetPose frenet = measure(road);
   s_hint_ = frenet.s;
-  const PathState<double> x{frenet.s, frenet.d, frenet.mu, plant_.rear_axle_speed()};
+  // The controller's mu is the direction the rear axle travels (its model has no
+  // slip); with the yaw instead, the rear slip of a cornering plant (about 0.01 rad
+  // at 1.3 m/s^2) reads as no drift and the car creeps outwards in every long bend
+  // until the NLP runs out of road. The record keeps the body's mu (car corners).
+  const double slip = std::remainder(plant_.rear_axle_course() - plant_.rear_axle_pose().heading, 2.0 * M_PI);
+  const PathState<double> x{frenet.s, frenet.d, frenet.mu + slip, plant_.rear_axle_speed()};
   const MpcStepResult result = mpc_.step(x, last_input_, road);
 
   StepRecord r;
   r.t = time_;
   r.s = x.s;
   r.d = x.d;
-  r.mu = x.mu;
+  r.mu = frenet.mu;
   r.v = x.v;
   r.delta = result.input.delta;
   r.a = result.input.a;
@@ -43,7 +49,7 @@ StepRecord ClosedLoop::step(const Road& road) {
   const LaneWidths lane = road.widths(x.s);
   r.lane_left = lane.left;
   r.lane_right = lane.right;
-  r.edge_margin = edge_margin(x.d, x.mu, car_, lane);
+  r.edge_margin = edge_margin(x.d, frenet.mu, car_, lane);
   r.solve_time_s = result.solve_time_s;
   r.iterations = result.iterations;
   r.status = result.status == result.ipopt_status ? result.status : result.status + ":" + result.ipopt_status;
@@ -94,6 +100,10 @@ RunResult run_closed_loop(const Road& road, MpcController& mpc, Plant& plant, co
       break;
     }
     if (observer) observer(out.records.back());
+    if (options.stop_at_departure && out.records.back().edge_margin < 0) {
+      out.end = RunEnd::departed;
+      break;
+    }
   }
   out.metrics = compute_metrics(out.records, out.end == RunEnd::reached_end);
   return out;

@@ -20,6 +20,7 @@ enum class RunEnd {
   time_limit,    // ran out of time
   left_road,     // |d| beyond the lane by more than a car width: no point going on
   plant_failed,  // the plant diverged (NaN guard)
+  departed,      // a car corner left the lane, with stop_at_departure
 };
 std::string run_end_name(RunEnd end);
 
@@ -27,6 +28,10 @@ struct ClosedLoopOptions {
   double time_limit_s = 600.0;
   double end_s = -1.0;             // stop at this s; < 0: the road's length less end_margin_m
   double end_margin_m = 1.0;
+  // End the run at the first step with a car corner outside the lane. The stress test
+  // does: past a departure the guarantee is already broken, and a controller that has
+  // lost the road spends its remaining steps in failing (slow) solves.
+  bool stop_at_departure = false;
   // Start: Frenet pose of the rear axle and speed.
   double start_s = 0.0, start_d = 0.0, start_mu = 0.0, start_v = 0.0;
 };

@@ -132,6 +132,12 @@ double Plant::rear_axle_speed() const {
   return std::hypot(state_.vx, state_.vy - params_.rear_axle_to_cog * state_.yaw_rate);
 }
 
+double Plant::rear_axle_course() const {
+  const double lateral = state_.vy - params_.rear_axle_to_cog * state_.yaw_rate;
+  if (std::hypot(state_.vx, lateral) < 1e-3) return state_.yaw;
+  return state_.yaw + std::atan2(lateral, state_.vx);
+}
+
 double Plant::slip_angle() const {
   return (state_.vx == 0.0 && state_.vy == 0.0) ? 0.0 : std::atan2(state_.vy, state_.vx);
 }

@@ -189,6 +189,10 @@ class Plant {
   double speed() const { return std::hypot(state_.vx, state_.vy); }
   // Ground speed of the rear axle [m/s]: the MPC's v (its model has no rear slip).
   double rear_axle_speed() const;
+  // Direction of the rear axle's velocity [rad]: the yaw plus the rear slip angle. The
+  // MPC's kinematic model has no slip, so its mu is this direction (the way the rear
+  // axle actually travels), not the yaw; the yaw at a standstill.
+  double rear_axle_course() const;
   // Body slip angle at the centre of gravity [rad]; 0 at standstill.
   double slip_angle() const;
   // Acceleration of the centre of gravity in the body frame [m/s^2] under the last

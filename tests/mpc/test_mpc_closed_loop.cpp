@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "model/error.hpp"
+#include "model/curvilinear.hpp"
 #include "model/road_constraint.hpp"
 #include "mpc/admissible.hpp"
 #include "mpc/controller.hpp"
@@ -113,9 +114,12 @@ TEST(MpcClosedLoop, ZeroVelocityShortHorizonTopsOutNearThreeMetresPerSecond) {
   const SegmentRoad road({{2000.0, 0.0}}, 10.0, 15.0);
   MpcController controller(short_horizon(TerminalVariant::zero_velocity), VehicleParams{});
   const LoopStats stats = run_loop(controller, road, {0, 0, 0, 0}, 200, expect_admissible);
-  std::printf("zero-velocity, 2 s horizon: top speed %.3f m/s (a_max * 2 s = 3.2)\n", stats.v_max);
-  EXPECT_GE(stats.v_max, 2.5);
-  EXPECT_LE(stats.v_max, 3.5);
+  // v_{N+1} = 0 within 2 s allows at most a T = 3.2 m/s now with the car's a_max, 2.88
+  // with the planning margin's 0.9 a_max.
+  const double bound = controller.config().planning_accel_fraction * 1.6 * 2.0;
+  std::printf("zero-velocity, 2 s horizon: top speed %.3f m/s (planning a_max * 2 s = %.2f)\n", stats.v_max, bound);
+  EXPECT_GE(stats.v_max, 0.8 * bound);
+  EXPECT_LE(stats.v_max, bound + 0.1);
 }
 
 TEST(MpcClosedLoop, FaultInjectionFallsBackToShiftedPlanThenFailsafe) {
@@ -170,6 +174,27 @@ TEST(MpcController, FailsafePolicyBrakesWithinTheBudget) {
   EXPECT_TRUE(is_admissible(project_to_admissible({0.6, 1.6}, 20.0, car), 20.0, car));
 }
 
+// The fail-safe policy brings a car that drifted to the lane edge in a bend back
+// towards the centre line while it brakes (kinematic roll-out).
+TEST(MpcController, FailsafePolicySteersBackToTheCentreLine) {
+  const VehicleParams car;
+  const SegmentRoad road({{500.0, -1.0 / 60.0}}, 10.0, 20.0);
+  PathState<double> x{10, 0.35, 0.02, 9.0};
+  double max_abs_d = std::abs(x.d);
+  for (int k = 0; k < 60; ++k) {  // 3 s
+    const Input<double> u = failsafe_input(x, road, car, 0.05);
+    ASSERT_TRUE(is_admissible(u, x.v, car)) << k;
+    for (int i = 0; i < 10; ++i) {  // Euler, 5 ms
+      const PathState<double> r = path_rate(x, u, road.curvature(x.s).kappa, car.wheelbase);
+      x = {x.s + 0.005 * r.s, x.d + 0.005 * r.d, x.mu + 0.005 * r.mu, x.v + 0.005 * r.v};
+    }
+    max_abs_d = std::max(max_abs_d, std::abs(x.d));
+  }
+  EXPECT_LT(std::abs(x.d), 0.1);
+  EXPECT_LT(max_abs_d, 0.45);  // it starts heading outwards (mu = 0.02)
+  EXPECT_LT(x.v, 9.0 - 1.0);
+}
+
 // A limit of 14 m/s: the bend enters the look-ahead window when the Z_DD speed of the
 // bend is no longer reachable within 2 s; the terminal bound is relaxed (braking at b)
 // instead of leaving the NLP infeasible. No fallback, admissible inputs, on the road.
@@ -220,15 +245,22 @@ TEST(MpcClosedLoop, NndkUsesTheNetworkAndFallsBackToZddAboveItsRange) {
     if (!r.solved) return;
     ++solved;
     const PathState<double>& t = r.plan_states.back();
-    if (r.kmax_used <= 0.1 && !r.terminal_relaxed) {
+    if (r.terminal_network) {
+      EXPECT_LE(r.kmax_used, 0.1);
+      EXPECT_FALSE(r.terminal_relaxed);
       ++network_steps;
-      EXPECT_GE(network->evaluate({t.d, t.mu, t.v}, std::max(r.kmax_used, 0.001), nullptr, nullptr), 0.25 - 1e-6);
+      // The network's speed axis is scaled to the planning margin's a_max (nlp.cpp).
+      const double f = r.full_accel ? 1.0 : controller.config().planning_accel_fraction;
+      EXPECT_GE(network->evaluate({t.d, t.mu, t.v / std::sqrt(f)}, std::max(r.kmax_used, 0.001), nullptr, nullptr),
+                0.25 - 1e-6);
     } else {
       ++zdd_steps;
       const DiscriminatingDomain zdd{car, road.widths(t.s), r.kmax_used, r.v_bar};
       EXPECT_TRUE(zdd.contains({t.d, t.mu, t.v}, 1e-6));
     }
   }, 300.0);
+  std::printf("Z_DD retries of network solves %d, full a_max retries %d\n", controller.counters().terminal_retries,
+              controller.counters().full_accel_retries);
   std::printf("nndk-adaptive: %d solves, %d with the network, %d with Z_DD (kmax > 0.1), fallbacks %d\n", solved,
               network_steps, zdd_steps, controller.counters().shifted_plan + controller.counters().failsafe);
   EXPECT_GT(network_steps, 100);

@@ -33,6 +33,7 @@ auto toy_network() {
 struct Case {
   TerminalVariant variant;
   TerminalMode mode;
+  double accel_limit = 0.0;  // 0: the car's a_max; else the planning margin's
 };
 
 class NlpDerivatives : public ::testing::TestWithParam<Case> {
@@ -48,6 +49,7 @@ class NlpDerivatives : public ::testing::TestWithParam<Case> {
     data.terminal_mode = c.mode;
     data.kmax = 0.03;
     data.v_bar = 15;
+    data.accel_limit = c.accel_limit;
     data.u_prev = {0.05, -0.3};
     for (int k = 0; k < N_ + 2; ++k) data.lanes[k] = {1.5 + 0.05 * k, 1.8 - 0.03 * k};
     nlp_->get_nlp_info(n_, m_, nnz_j_, nnz_h_, style_);
@@ -248,10 +250,13 @@ INSTANTIATE_TEST_SUITE_P(Variants, NlpDerivatives,
                          ::testing::Values(Case{TerminalVariant::none, TerminalMode::none},
                                            Case{TerminalVariant::dd_adaptive, TerminalMode::discriminating_domain},
                                            Case{TerminalVariant::nndk_adaptive, TerminalMode::network},
-                                           Case{TerminalVariant::nndk_adaptive, TerminalMode::discriminating_domain}),
+                                           Case{TerminalVariant::nndk_adaptive, TerminalMode::discriminating_domain},
+                                           Case{TerminalVariant::dd_adaptive, TerminalMode::discriminating_domain, 1.3},
+                                           Case{TerminalVariant::nndk_adaptive, TerminalMode::network, 1.3}),
                          [](const ::testing::TestParamInfo<Case>& info) {
                            std::string name = terminal_name(info.param.variant) +
-                                              (info.param.mode == TerminalMode::discriminating_domain ? "_zdd" : "");
+                                              (info.param.mode == TerminalMode::discriminating_domain ? "_zdd" : "") +
+                                              (info.param.accel_limit > 0 ? "_margin" : "");
                            for (char& c : name)
                              if (c == '-') c = '_';
                            return name;

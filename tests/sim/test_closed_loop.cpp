@@ -74,9 +74,10 @@ TEST(ClosedLoop, AdaptiveDiscriminatingDomainBrakesInTime) {
 
 TEST(ClosedLoop, ZeroTerminalVelocityAtTwoSecondsTopsOutNearAmaxTimesHorizon) {
   const RunResult run = drive(straight_road(120), "zero-velocity", 2.0, 60.0);
-  // v_{N+1} = 0 within 2 s at 1.6 m/s^2 allows at most 3.2 m/s now.
-  EXPECT_GT(run.metrics.v_max_mps, 2.5);
-  EXPECT_LT(run.metrics.v_max_mps, 3.5);
+  // v_{N+1} = 0 within 2 s allows at most 3.2 m/s now at 1.6 m/s^2, 2.88 m/s with the
+  // planning margin (planning_accel_fraction 0.9 of config/mpc.yaml).
+  EXPECT_GT(run.metrics.v_max_mps, 2.3);
+  EXPECT_LT(run.metrics.v_max_mps, 2.88 + 0.1);
   EXPECT_EQ(run.metrics.road_departures, 0);
 }
 
@@ -90,4 +91,84 @@ TEST(ClosedLoop, FixedKmaxHoldsTheTightestBendsSpeedEverywhere) {
   EXPECT_EQ(run.metrics.road_departures, 0);
   EXPECT_GT(run.metrics.v_max_mps, steady);
   EXPECT_LT(run.metrics.v_max_mps, steady + 1.6 * 2.0);
+}
+
+// Ipopt made to fail (iteration limit 0) for 60 steps on the straight before the
+// sharp bend: the controller drives its last plan shifted for N = 40 steps, then the
+// fail-safe policy for 20; afterwards it solves again and still takes the bend. The
+// car never leaves the lane, and the metrics (and their JSON) count every fallback.
+TEST(ClosedLoop, InjectedSolverFailuresAreCaughtByTheFallbackChainAndCounted) {
+  const Road road = sharp_bend_road();
+  MpcConfig config = load_mpc_config(default_mpc_file());
+  config.terminal = TerminalVariant::dd_adaptive;
+  config.horizon_s = 2.0;
+  const VehicleParams car;
+  MpcController mpc(config, car);
+  const int N = mpc.horizon_steps();
+  constexpr int kFirst = 100, kLast = 159;  // t = 5.0 to 8.0 s, accelerating on the straight
+  mpc.set_fault_injection({kFirst, kLast, 0});
+  const PlantParams params = load_plant(default_plant_file());
+  Plant plant(params, Plant::state_from_centre_pose(road.pose(0), 0.0, params));
+  ClosedLoopOptions options;
+  options.start_s = 1.0;
+  options.time_limit_s = 90.0;
+  const RunResult run = run_closed_loop(road, mpc, plant, car, options);
+
+  int step = 0;
+  for (const StepRecord& r : run.records) {
+    if (step >= kFirst && step <= kLast) {
+      EXPECT_EQ(r.fallback, step - kFirst < N ? Fallback::shifted_plan : Fallback::failsafe) << "step " << step;
+      EXPECT_EQ(r.status.rfind("fallback", 0), 0u) << "step " << step << ": " << r.status;
+    } else {
+      EXPECT_EQ(r.fallback, Fallback::none) << "step " << step;
+    }
+    ++step;
+  }
+  const int injected = kLast - kFirst + 1;
+  EXPECT_TRUE(run.metrics.completed);
+  EXPECT_EQ(run.metrics.road_departures, 0);
+  EXPECT_GT(run.metrics.min_edge_margin_m, 0.0);
+  EXPECT_EQ(run.metrics.fallback_steps, injected);
+  EXPECT_EQ(run.metrics.failsafe_steps, injected - N);
+  EXPECT_EQ(run.metrics.infeasible_solves, injected);
+  const nlohmann::json json = to_json(run.metrics);
+  EXPECT_EQ(json.at("fallback_steps"), injected);
+  EXPECT_EQ(json.at("failsafe_steps"), injected - N);
+  EXPECT_EQ(json.at("infeasible_solves"), injected);
+  EXPECT_EQ(json.at("road_departures"), 0);
+  EXPECT_EQ(mpc.counters().shifted_plan, N);
+  EXPECT_EQ(mpc.counters().failsafe, injected - N);
+}
+
+// stop_at_departure ends the run at the first step with a corner outside the lane:
+// here the first, the car starting with its left corners over the lane edge.
+TEST(ClosedLoop, StopAtDepartureEndsAtTheFirstDeparture) {
+  const Road road = straight_road(100);
+  const VehicleParams car;
+  const double d_over_edge = road.widths(1.0).left - car.width / 2 + 0.2;
+  for (bool stop : {true, false}) {
+    MpcConfig config = load_mpc_config(default_mpc_file());
+    config.horizon_s = 2.0;
+    MpcController mpc(config, car);
+    const PlantParams params = load_plant(default_plant_file());
+    Plant plant(params, Plant::state_from_centre_pose(road.pose(0), 0.0, params));
+    ClosedLoopOptions options;
+    options.start_s = 1.0;
+    options.start_d = d_over_edge;
+    options.time_limit_s = stop ? 10.0 : 0.2;  // without the stop: a few steps (each a failing solve)
+    options.stop_at_departure = stop;
+    const RunResult run = run_closed_loop(road, mpc, plant, car, options);
+    ASSERT_FALSE(run.records.empty());
+    EXPECT_LT(run.records.front().edge_margin, 0.0);
+    if (stop) {
+      EXPECT_EQ(run.end, RunEnd::departed) << run_end_name(run.end);
+      EXPECT_EQ(run_end_name(run.end), "road_departure");
+      EXPECT_EQ(run.records.size(), 1u);
+      EXPECT_EQ(run.metrics.road_departures, 1);
+      EXPECT_FALSE(run.metrics.completed);
+    } else {
+      EXPECT_NE(run.end, RunEnd::departed);
+      EXPECT_GT(run.records.size(), 1u);
+    }
+  }
 }
