@@ -20,6 +20,7 @@ controller:
   horizon_s: 2.0
   long_horizon_s: 9.0       # the paper's long horizon (advroad compare)
   config: ../config/mpc.yaml
+  network: ../models/nndk_elu_3x16.json   # the NN kernel for --terminal nndk-adaptive
 end:
   time_limit_s: 300.0
 outputs:

@@ -113,7 +113,17 @@ struct Plan {
   TerminalMode mode = TerminalMode::none;
   int age = 0;  // steps since it was computed
   bool valid = false;
+  bool full_accel = false;  // solved with the full a_max (the planning margin's retry)
 };
+
+// After a solve that needed the full a_max, the next step tries the margin again
+// from that solution without its duals (the solution violates the margin's U(v): with
+// its duals a margin solve crawls to the iteration limit) and at most
+// kMarginTryIterations iterations, then the full a_max. kMarginRetryEvery > 1 would
+// skip margin tries after a full solve; measured on the mixed-bends road (tests/nndk),
+// 20 lets the car into a bend on full-a_max plans and off the road.
+constexpr int kMarginRetryEvery = 1;
+constexpr int kMarginTryIterations = 15;
 
 // Road screening (see PathFollowingNlp::screen_road_rows): a screened-out node must
 // keep this margin [m] to the lane edge at the solution, else its rows are added and
@@ -142,6 +152,8 @@ struct MpcController::Impl {
   MpcCounters counters;
   FaultInjection fault;
   int configured_max_iter = 3000;
+  int iteration_cap = 0;       // > 0: max_iter of the next solves (a margin try)
+  int full_accel_streak = 0;   // steps solved with the full a_max since the last margin try
   bool optimized_once = false;
   TerminalMode last_mode = TerminalMode::none;
 
@@ -455,7 +467,9 @@ struct MpcController::Impl {
 
   Ipopt::ApplicationReturnStatus solve(bool injected_failure, bool warm_duals, bool same_structure) {
     Ipopt::OptionsList& options = *app->Options();
-    options.SetIntegerValue("max_iter", injected_failure ? fault.max_iter : configured_max_iter);
+    options.SetIntegerValue("max_iter", injected_failure ? fault.max_iter
+                                        : iteration_cap > 0 ? std::min(iteration_cap, configured_max_iter)
+                                                            : configured_max_iter);
     options.SetStringValue("warm_start_init_point", warm_duals ? "yes" : "no");
     // Ipopt reports most failures by status, but some (e.g. INVALID_WARMSTART) escape
     // as exceptions: every one of them is a failed solve, never a crash.
@@ -537,19 +551,25 @@ struct MpcController::Impl {
     result.kmax_used = terminal.kmax_used;
     result.v_bar = terminal.v_bar;
     result.terminal_relaxed = terminal.capped;
-    fill_solve_data(measured, last_applied, road, terminal);
+    const bool after_full = plan.valid && plan.full_accel;
+    const bool try_margin = !after_full || ++full_accel_streak >= kMarginRetryEvery;
+    if (try_margin) full_accel_streak = 0;
+    fill_solve_data(measured, last_applied, road, terminal, !try_margin);
 
     // A change of terminal mode changes which variables are fixed (mu_{N+1} = 0 in
     // Z_DD), a change of the screened road rows the rows: then Ipopt must rebuild its
     // structure. Duals do not carry over a mode change.
     const bool rows_changed = nlp->screen_road_rows(start.x.data(), config.road_screening_margin);
     const bool same_structure = terminal.mode == last_mode && !rows_changed;
-    const bool warm_duals = start.has_duals && plan.valid && plan.mode == terminal.mode;
+    const bool warm_duals = start.has_duals && plan.valid && plan.mode == terminal.mode && !(after_full && try_margin);
     const bool injected = step_index >= fault.first_step && step_index <= fault.last_step;
     const auto t0 = std::chrono::steady_clock::now();
     retry_start = start;
     TerminalMode solved_mode = terminal.mode;
+    iteration_cap = after_full && try_margin ? kMarginTryIterations : 0;
     Ipopt::ApplicationReturnStatus status = solve_screened(terminal.mode, injected, warm_duals, same_structure, result);
+    iteration_cap = 0;
+    result.full_accel = !try_margin;
     if (!converged(status) && terminal.mode == TerminalMode::network && !injected) {
       // The network's set may be out of reach where Z_DD is not (it is no discriminating
       // domain for this lane, or the kmax rose): the same step again with Z_DD.
@@ -563,7 +583,7 @@ struct MpcController::Impl {
       solved_mode = zdd.mode;
       ++counters.terminal_retries;
     }
-    if (!converged(status) && !injected) {
+    if (!converged(status) && !injected && try_margin) {
       // The plan rode the margin's boundary and the plant's state left it: once more
       // from the same warm start (primal only) with the full a_max, still inside U(v).
       TerminalChoice full = terminal;
@@ -585,6 +605,7 @@ struct MpcController::Impl {
     if (converged(status) && nlp->max_violation() <= config.feasibility_tol) {
       plan.point = solution;
       plan.mode = solved_mode;
+      plan.full_accel = result.full_accel;
       plan.age = 0;
       plan.valid = true;
       result.solved = true;
@@ -621,6 +642,7 @@ struct MpcController::Impl {
   void reset() {
     plan = Plan{};
     kmax_filter.reset();
+    full_accel_streak = 0;
     counters = MpcCounters{};
   }
 };

@@ -241,12 +241,17 @@ std::vector<std::pair<std::string, Figure>> overlay_figures(const std::vector<La
   la.legend(LegendLoc::above);
   la.xlabel("distance along the path s [m]").ylabel("lateral offset d [m]").padding(0.02, 0.12);
   if (!runs.empty()) {
-    const std::vector<StepRecord>& first = runs.front().records;
-    const std::vector<double> s = column(first, &StepRecord::s);
-    sa.plot(s, column(first, &StepRecord::speed_limit), {.color = colors::black, .line = LineStyle::dashed, .width = 1, .label = "speed limit"});
+    // The limit and the bounds of the run that got furthest (a run that left the road
+    // early would cut them short).
+    const auto reach = [](const LabelledRun& r) { return r.records.empty() ? -kInf : r.records.back().s; };
+    const std::vector<StepRecord>& reference =
+        std::max_element(runs.begin(), runs.end(), [&](const LabelledRun& a, const LabelledRun& b) { return reach(a) < reach(b); })
+            ->records;
+    const std::vector<double> s = column(reference, &StepRecord::s);
+    sa.plot(s, column(reference, &StepRecord::speed_limit), {.color = colors::black, .line = LineStyle::dashed, .width = 1, .label = "speed limit"});
     // Bounds at mu = 0 (each run's heading differs; this is the lane less half the car).
-    const std::vector<double> up = map(first, [&](const StepRecord& r) { return road_bound_upper(0.0, r.lane_left, car); });
-    const std::vector<double> lo = map(first, [&](const StepRecord& r) { return road_bound_lower(0.0, r.lane_right, car); });
+    const std::vector<double> up = map(reference, [&](const StepRecord& r) { return road_bound_upper(0.0, r.lane_left, car); });
+    const std::vector<double> lo = map(reference, [&](const StepRecord& r) { return road_bound_lower(0.0, r.lane_right, car); });
     la.fill_between(s, up, std::vector<double>(s.size(), kInf), kOutside, 0.22, "outside the road bounds at mu = 0");
     la.fill_between(s, std::vector<double>(s.size(), -kInf), lo, kOutside, 0.22);
     la.plot(s, up, {.color = colors::black, .width = 1});

@@ -32,8 +32,9 @@ struct LabelledRun {
   std::vector<StepRecord> records;
 };
 
-// Several runs overlaid, by suffix: "speed" (v over s with the first run's speed
-// limit) and "lateral" (d over s with the road bounds at mu = 0 of the first run).
+// Several runs overlaid, by suffix: "speed" (v over s with the speed limit) and
+// "lateral" (d over s with the road bounds at mu = 0), the limit and bounds taken
+// from the run that got furthest along s.
 std::vector<std::pair<std::string, plot::Figure>> overlay_figures(const std::vector<LabelledRun>& runs, const VehicleParams& car,
                                                                  const std::string& title);
 

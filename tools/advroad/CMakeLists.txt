@@ -12,3 +12,6 @@ if(TARGET advroad_learn)
   add_executable(advroad-train train_main.cpp cmd_train.cpp)
   target_link_libraries(advroad-train PRIVATE advroad_cli_common advroad_learn)
 endif()
+
+# advroad compare and check: the table and the baseline rules (unit-tested in tests/gate).
+target_sources(advroad PRIVATE compare_table.cpp baseline.cpp)

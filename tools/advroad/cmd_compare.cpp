@@ -1,12 +1,349 @@
-// advroad compare (issue #6). Being written.
+// advroad compare: every terminal variant on every scenario, each as its own
+// `advroad run` process (libsumo holds one simulation per process), --jobs at a
+// time; then the paper's table (ours beside the paper's figures), lane-keeping rows
+// and overlay plots per road.
+//
+// A run that fails its task (leaves the road, say) is a result and goes into the
+// table; a run that produced no metrics (bad input, a crash) is an error of the
+// comparison: the table still gets written, and the exit code is 1.
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+
 #include "cli_common.hpp"
+#include "compare_table.hpp"
 #include "model/error.hpp"
+#include "model/vehicle.hpp"
+#include "mpc/mpc_config.hpp"
+#include "plot/run_plots.hpp"
+#include "scenario.hpp"
 
 namespace advroad::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+struct CompareOptions {
+  std::vector<std::string> scenarios;
+  std::string variants = kDefaultVariants;
+  int jobs = 2;
+  std::string out;
+};
+
+// One `advroad run` child.
+struct Job {
+  std::size_t road = 0;
+  std::string terminal;
+  double horizon_s = 0.0;
+  std::string label;  // "city dd-adaptive@2 (2 s)"
+  fs::path dir;
+  // After it ended:
+  std::optional<nlohmann::json> metrics;
+  std::string error;
+  double wall_s = 0.0;
+};
+
+struct Road {
+  Scenario scenario;
+  std::vector<std::size_t> job_of_variant;  // per --variants item
+};
+
+std::string fmt(const char* format, double v) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+// The same checks `advroad run` makes before it starts SUMO, so that a typo in the
+// 11th variant stops the comparison before the first run rather than after it.
+void check_run_settings(const Scenario& sc, const std::string& terminal, double horizon_s, const std::string& item) {
+  const std::string origin = sc.file + " with --variants item '" + item + "'";
+  MpcConfig config = load_mpc_config(sc.controller.config_file.empty() ? default_mpc_file() : sc.controller.config_file);
+  config.terminal = parse_terminal(terminal);
+  config.horizon_s = horizon_s;
+  validate(config, origin);
+  if (config.terminal == TerminalVariant::nndk_adaptive && sc.controller.network_file.empty() && config.nndk.network_file.empty())
+    throw InputError(origin + ": nndk-adaptive needs the network file (key controller.network, e.g. ../models/nndk_elu_3x16.json)");
+}
+
+fs::path self_executable() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot find the advroad executable through /proc/self/exe: " + ec.message());
+  return self;
+}
+
+// Forks and execs `advroad run`, its output going to DIR/run.log.
+pid_t launch(const Job& job, const Scenario& sc, const fs::path& self) {
+  std::vector<std::string> args = {"advroad",     "run", sc.file, "--terminal", job.terminal, "--horizon-s", format_seconds(job.horizon_s),
+                                   "--out",       job.dir.string()};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const std::string log = (job.dir / "run.log").string();
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error(std::string("cannot start a run: fork failed: ") + std::strerror(errno));
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      ::dup2(fd, STDOUT_FILENO);
+      ::dup2(fd, STDERR_FILENO);
+      ::close(fd);
+    }
+    ::execv(self.c_str(), argv.data());
+    std::fprintf(stderr, "advroad compare: cannot run %s: %s\n", self.c_str(), std::strerror(errno));
+    std::_Exit(127);
+  }
+  return pid;
+}
+
+// The last line of the run's log that says what went wrong (else its last line).
+std::string reason_from_log(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line, last, reason;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    last = line;
+    if (line.find("error:") != std::string::npos || line.find("failed:") != std::string::npos) reason = line;
+  }
+  return reason.empty() ? last : reason;
+}
+
+// Reads what a finished child left: metrics.json when it exited 0 (completed) or 1
+// (the task failed); anything else is an error of the comparison.
+void collect(Job& job, int status) {
+  const fs::path log = job.dir / "run.log";
+  const fs::path metrics = job.dir / "metrics.json";
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::string why;
+  if (WIFSIGNALED(status)) {
+    why = std::string("killed by signal ") + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
+  } else if (code != kOk && code != kFailed) {
+    why = "exit " + std::to_string(code);
+    if (const std::string reason = reason_from_log(log); !reason.empty()) why += ": " + reason;
+  } else if (!fs::exists(metrics)) {
+    why = "exit " + std::to_string(code) + " without metrics.json";
+  } else {
+    try {
+      std::ifstream in(metrics);
+      job.metrics = nlohmann::json::parse(in);
+      if (!job.metrics->is_object()) throw std::runtime_error("not a JSON object");
+      return;
+    } catch (const std::exception& e) {
+      job.metrics.reset();
+      why = metrics.string() + " is not readable: " + e.what();
+    }
+  }
+  job.error = why + " (log: " + log.string() + ")";
+}
+
+std::string summary(const Job& job) {
+  if (!job.metrics) return "ERROR, no metrics: " + job.error;
+  const nlohmann::json& m = *job.metrics;
+  auto num = [&](const char* key) { return m.contains(key) && m[key].is_number() ? m[key].get<double>() : NAN; };
+  const std::string outcome = m.value("outcome", std::string("?"));
+  std::string text = outcome + fmt(", %.0f m", num("distance_m")) + fmt(" in %.1f s", num("sim_time_s"));
+  text += fmt(", v max %.2f m/s", num("v_max_mps")) + fmt(", max |d| %.3f m", num("max_abs_d_m"));
+  text += fmt(", mean solve %.1f ms", 1e3 * num("solve_time_mean_s")) + fmt(", fallbacks %.0f", num("fallback_steps"));
+  return text + fmt(" [%.0f s wall]", job.wall_s);
+}
+
+// Runs the jobs, at most `parallel` at a time, printing a line per finished run.
+void run_jobs(std::vector<Job>& jobs, const std::vector<Road>& roads, int parallel) {
+  const fs::path self = self_executable();
+  std::map<pid_t, std::pair<std::size_t, Clock::time_point>> active;
+  std::size_t next = 0, done = 0;
+  while (done < jobs.size()) {
+    while (static_cast<int>(active.size()) < parallel && next < jobs.size()) {
+      active[launch(jobs[next], roads[jobs[next].road].scenario, self)] = {next, Clock::now()};
+      ++next;
+    }
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error(std::string("waiting for the runs failed: ") + std::strerror(errno));
+    }
+    const auto it = active.find(pid);
+    if (it == active.end()) continue;
+    Job& job = jobs[it->second.first];
+    job.wall_s = std::chrono::duration<double>(Clock::now() - it->second.second).count();
+    active.erase(it);
+    collect(job, status);
+    ++done;
+    std::fprintf(stderr, "[%zu/%zu] %s: %s\n", done, jobs.size(), job.label.c_str(), summary(job).c_str());
+  }
+}
+
+// Writes `text` to `path` through a temporary file, so that a reader never sees half.
+void write_file(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << text;
+    if (!out) throw std::runtime_error(path.string() + ": cannot be written");
+  }
+  fs::rename(tmp, path);
+}
+
+std::vector<std::string> write_overlays(const std::vector<VariantSpec>& variants, const std::vector<Road>& roads,
+                                        const std::vector<Job>& jobs, const fs::path& out) {
+  std::vector<std::string> written;
+  for (const Road& road : roads) {
+    std::vector<LabelledRun> runs;
+    for (std::size_t i = 0; i < variants.size(); ++i) {
+      const Job& job = jobs[road.job_of_variant[i]];
+      const fs::path log = job.dir / "log.csv";
+      if (!job.metrics || !fs::exists(log)) continue;
+      std::string label = job.terminal + " @ " + format_seconds(job.horizon_s) + " s";
+      const std::string outcome = job.metrics->value("outcome", std::string());
+      if (outcome != "completed") label += " (" + outcome + ")";
+      try {
+        runs.push_back({label, read_log_csv(log.string())});
+      } catch (const InputError& e) {
+        std::fprintf(stderr, "advroad compare: warning: %s left out of the plots: %s\n", job.label.c_str(), e.what());
+      }
+    }
+    if (runs.empty()) continue;
+    const VehicleParams car = load_vehicle(road.scenario.ego.vehicle_file);
+    for (const std::string& p : write_run_overlay(runs, car, (out / road.scenario.name).string(), road.scenario.name + ", terminal variants"))
+      written.push_back(p);
+  }
+  return written;
+}
+
+std::string markdown_document(const CompareOptions& o, const std::vector<VariantSpec>& variants, const std::vector<RoadRuns>& table,
+                              const std::vector<std::string>& plots, const fs::path& out, std::size_t runs) {
+  std::string doc = "# Terminal variants compared (advroad compare)\n\n";
+  doc += "Scenarios:";
+  for (const std::string& s : o.scenarios) doc += " " + s;
+  doc += ". " + std::to_string(runs) + " runs, " + std::to_string(o.jobs) + " at a time.\n\n";
+  doc += comparison_markdown(variants, table);
+  doc +=
+      "\nMean solve time: wall clock per MPC solve on this machine (parallel runs share its cores); the paper's "
+      "figures (in parentheses, SPEC section 7) are Julia/JuMP + IPOPT on an AMD 3900X. Mean combined "
+      "acceleration: sqrt(a_lat^2 + a_long^2) of the plant. `@long` is the scenario's controller.long_horizon_s.\n";
+  if (!plots.empty()) {
+    doc += "\nOverlay plots:";
+    for (const std::string& p : plots) doc += " " + fs::relative(p, out).string();
+    doc += "\n";
+  }
+  doc += "\nEach run's folder: <road>/<terminal>-<horizon>s/ (log.csv, metrics.json, plots, run.log).\n";
+  return doc;
+}
+
+int run(const CompareOptions& o) {
+  if (o.out.empty()) throw InputError("advroad compare needs --out DIR");
+  if (o.jobs < 1) throw InputError("--jobs must be at least 1");
+  const std::vector<VariantSpec> variants = parse_variants(o.variants);
+
+  // Everything is checked before the first run starts.
+  std::vector<Road> roads;
+  std::vector<Job> jobs;
+  std::map<std::string, std::size_t> job_index;  // folder -> job (two items may name the same run)
+  const fs::path out(o.out);
+  for (const std::string& file : o.scenarios) {
+    Road road{load_scenario(file), {}};
+    for (const Road& other : roads)
+      if (other.scenario.name == road.scenario.name)
+        throw InputError(file + ": scenario name '" + road.scenario.name + "' is also that of " + other.scenario.file +
+                         " (the run folders are named after it)");
+    const Scenario& sc = road.scenario;
+    for (const VariantSpec& v : variants) {
+      const double horizon = v.resolve(sc.controller.horizon_s, sc.controller.long_horizon_s);
+      check_run_settings(sc, v.terminal, horizon, v.text);
+      const fs::path dir = out / sc.name / run_folder_name(v.terminal, horizon);
+      auto [it, fresh] = job_index.emplace(dir.string(), jobs.size());
+      if (fresh) {
+        Job job;
+        job.road = roads.size();
+        job.terminal = v.terminal;
+        job.horizon_s = horizon;
+        job.label = sc.name + " " + v.text + " (" + format_seconds(horizon) + " s)";
+        job.dir = dir;
+        jobs.push_back(std::move(job));
+      }
+      road.job_of_variant.push_back(it->second);
+    }
+    roads.push_back(std::move(road));
+  }
+  for (const Job& job : jobs) {
+    std::error_code ec;
+    fs::create_directories(job.dir, ec);
+    if (ec || !fs::is_directory(job.dir)) throw InputError(job.dir.string() + ": folder cannot be created" + (ec ? ": " + ec.message() : ""));
+    for (const char* stale : {"metrics.json", "log.csv", "run.log"}) fs::remove(job.dir / stale, ec);
+  }
+
+  std::fprintf(stderr, "advroad compare: %zu runs (%zu scenarios x %zu variants), %d at a time, into %s\n", jobs.size(), roads.size(),
+               variants.size(), o.jobs, o.out.c_str());
+  run_jobs(jobs, roads, std::min<int>(o.jobs, static_cast<int>(jobs.size())));
+
+  std::vector<RoadRuns> table;
+  for (const Road& road : roads) {
+    RoadRuns r{road.scenario.name, road.scenario.controller.long_horizon_s, {}};
+    for (std::size_t j : road.job_of_variant) {
+      RunCell cell;
+      cell.terminal = jobs[j].terminal;
+      cell.horizon_s = jobs[j].horizon_s;
+      cell.metrics = jobs[j].metrics;
+      cell.error = jobs[j].error;
+      r.cells.push_back(std::move(cell));
+    }
+    table.push_back(std::move(r));
+  }
+  const std::vector<std::string> plots = write_overlays(variants, roads, jobs, out);
+  write_file(out / "table.csv", comparison_csv(variants, table));
+  write_file(out / "table.md", markdown_document(o, variants, table, plots, out, jobs.size()));
+
+  std::printf("%s\n", comparison_markdown(variants, table).c_str());
+  std::printf("table: %s, %s\n", (out / "table.md").c_str(), (out / "table.csv").c_str());
+  for (const std::string& p : plots) std::printf("plot: %s\n", p.c_str());
+  std::size_t failed = 0;
+  for (const Job& job : jobs) failed += !job.metrics;
+  if (failed == 0) {
+    std::printf("all %zu runs produced metrics\n", jobs.size());
+    return kOk;
+  }
+  std::fprintf(stderr, "advroad compare: %zu of %zu runs produced no metrics:\n", failed, jobs.size());
+  for (const Job& job : jobs)
+    if (!job.metrics) std::fprintf(stderr, "  %s: %s\n", job.label.c_str(), job.error.c_str());
+  return kFailed;
+}
+
+}  // namespace
 
 void add_compare_command(CLI::App& app, Action& action) {
-  CLI::App* cmd = app.add_subcommand("compare", "(not yet available)");
-  cmd->callback([&action] { action = [] () -> int { throw InputError("advroad compare is not available yet"); }; });
+  auto o = std::make_shared<CompareOptions>();
+  CLI::App* cmd = app.add_subcommand("compare", "Run terminal variants on scenarios (a process per run) and tabulate them beside the paper");
+  cmd->add_option("scenario", o->scenarios, "Scenario files (YAML)")->required();
+  cmd->add_option("--variants", o->variants,
+                  "Comma-separated TERMINAL@HORIZON items, one column each: HORIZON is seconds (dd-adaptive@2), 'long' "
+                  "(the scenario's controller.long_horizon_s: dd-fixed@long), or left out with the '@' (the scenario's "
+                  "controller.horizon_s). Terminals: none, zero-velocity, dd-fixed, dd-adaptive, nndk-adaptive")
+      ->capture_default_str();
+  cmd->add_option("--jobs", o->jobs, "Runs at a time (each is one advroad run process)")->capture_default_str();
+  cmd->add_option("--out", o->out,
+                  "Output folder: table.md, table.csv, <scenario>_speed.png and _lateral.png overlays, and each run's folder "
+                  "<scenario>/<terminal>-<horizon>s/")
+      ->required();
+  cmd->footer(
+      "Exit codes: 0 every run produced metrics (a run that failed its task, e.g. left the road, is a result in the "
+      "table); 1 some run produced none (listed; the table is still written); 2 bad input (nothing run).");
+  cmd->callback([o, &action] { action = [o] { return run(*o); }; });
 }
 
 }  // namespace advroad::cli
