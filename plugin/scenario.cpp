@@ -37,7 +37,12 @@ YAML::Node child(const YAML::Node& node, const char* key) {
 }
 
 void require_file(const std::string& origin, const std::string& key, const std::string& path) {
-  if (!fs::exists(path)) throw InputError(origin + ": " + key + " file not found: " + path);
+  // The error_code overload: a name the file system refuses (too long, say) is bad
+  // input too, not a filesystem_error.
+  std::error_code ec;
+  if (!fs::exists(path, ec)) {
+    throw InputError(origin + ": " + key + " file not found: " + path + (ec ? " (" + ec.message() + ")" : ""));
+  }
 }
 
 }  // namespace

@@ -91,8 +91,17 @@ double CurvatureSpline::max_abs_in(int interval, double u0, double u1) const {
   const auto consider = [&](double u) {
     if (u > u0 && u < u1) best = std::max(best, std::abs(cubic_value(c, u)));
   };
-  // Roots of 3 c3 u^2 + 2 c2 u + c1, in the cancellation-free form.
-  const double a = 3.0 * c[3], b = 2.0 * c[2], d = c[1];
+  // Roots of 3 c3 u^2 + 2 c2 u + c1, in the cancellation-free form. The roots do
+  // not depend on the scale of the coefficients: scaled by a power of two (exact,
+  // so the roots are bit for bit the unscaled ones), b^2 - 4ad cannot underflow
+  // on a (nearly) straight road, whose coefficients may be as small as 1e-300.
+  double a = 3.0 * c[3], b = 2.0 * c[2], d = c[1];
+  const double largest = std::max({std::abs(a), std::abs(b), std::abs(d)});
+  if (!(largest > 0.0 && std::isfinite(largest))) return best;  // constant (or not a number)
+  const int exponent = std::ilogb(largest);
+  a = std::ldexp(a, -exponent);
+  b = std::ldexp(b, -exponent);
+  d = std::ldexp(d, -exponent);
   if (a == 0.0) {
     if (b != 0.0) consider(-d / b);
     return best;

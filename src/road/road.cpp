@@ -14,6 +14,10 @@ namespace {
 constexpr double kExtrapolation = 20.0;
 // Foot-point accuracy: the residual is a distance [m].
 constexpr double kFootTolerance = 1e-12;
+// Knot intervals a road may hold (1000 km at the default 0.5 m spacing). The fit's
+// memory grows with them and knot indices are ints; a long drive stays far below
+// it with trim_before().
+constexpr double kMaxIntervals = 2e6;
 
 void require_positive_option(double value, const char* name) {
   if (std::isfinite(value) && value > 0.0) return;
@@ -58,6 +62,7 @@ Road::Road(const RoadOptions& options)
 Road Road::from_polyline(std::span<const PathPoint> points, const RoadOptions& options) {
   Road road(options);
   for (std::size_t i = 0; i < points.size(); ++i) validate_path_point(points[i], "polyline point " + std::to_string(i));
+  road.check_extent(points, "polyline point ");
   for (const PathPoint& point : points) road.append(point);
   if (road.vertex_count_ < 2) {
     std::ostringstream message;
@@ -73,6 +78,32 @@ Road Road::from_polyline(std::span<const PathPoint> points, const RoadOptions& o
 Road Road::from_pieces(const Pose2& start, std::span<const RoadPiece> pieces, const PieceRoadOptions& options) {
   const auto points = sample_pieces(start, pieces, options.transition_length, options.sample_spacing);
   return from_polyline(points, options.fit);
+}
+
+// Walks the points as append() will (same origin, same duplicate rule, same
+// arithmetic for s) and refuses them before anything changes if the road would
+// grow beyond kMaxIntervals, or to a length that is not finite (coordinates far
+// apart enough to overflow the distance).
+void Road::check_extent(std::span<const PathPoint> points, const std::string& what) const {
+  const bool fresh = vertex_count_ == 0;
+  if (points.empty()) return;
+  const Eigen::Vector2d origin = fresh ? Eigen::Vector2d(points[0].x, points[0].y) : origin_;
+  Eigen::Vector2d last = fresh ? Eigen::Vector2d::Zero() : samples_.last_vertex();
+  double s = fresh ? 0.0 : samples_.last_s();
+  const double longest = kMaxIntervals * options_.knot_spacing;
+  for (std::size_t i = fresh ? 1 : 0; i < points.size(); ++i) {
+    const Eigen::Vector2d relative = Eigen::Vector2d(points[i].x, points[i].y) - origin;
+    const double distance = (relative - last).norm();
+    if (distance <= options_.duplicate_distance) continue;  // append() drops it
+    s += distance;
+    last = relative;
+    if (std::isfinite(s) && s - start_ <= longest) continue;
+    std::ostringstream message;
+    message << what << i << ": the road would be " << s - start_ << " m long, more than the "
+            << static_cast<long>(kMaxIntervals) << " knot intervals (" << longest << " m at knot_spacing "
+            << options_.knot_spacing << " m) a road may hold";
+    throw InputError(message.str());
+  }
 }
 
 bool Road::append(const PathPoint& point) {
@@ -139,6 +170,7 @@ bool Road::boost_missed_vertices(double from) {
 std::size_t Road::extend(std::span<const PathPoint> points) {
   // Validate everything first: a bad point must not leave a half-grown road.
   for (std::size_t i = 0; i < points.size(); ++i) validate_path_point(points[i], "extension point " + std::to_string(i));
+  check_extent(points, "extension point ");
   const double old_end = end_;
   std::size_t appended = 0;
   for (const PathPoint& point : points) {
@@ -150,9 +182,9 @@ std::size_t Road::extend(std::span<const PathPoint> points) {
   // 3 coefficients, each 2 turn-rate samples, each 5 controls), so freeing the
   // controls from here on leaves kappa before old_end - refit_length untouched.
   const double h = options_.knot_spacing;
-  const int first_unchanged_interval =
-      static_cast<int>(std::ceil((old_end - options_.refit_length - geometry_.begin()) / h));
-  refit(std::max(0, first_unchanged_interval + 3 + CentrelineSpline::kDegree));
+  // (In double up to the clamp: a refit_length beyond the road must not overflow the int.)
+  const double first_unchanged_interval = std::ceil((old_end - options_.refit_length - geometry_.begin()) / h);
+  refit(static_cast<int>(std::max(0.0, first_unchanged_interval + 3 + CentrelineSpline::kDegree)));
   return appended;
 }
 
@@ -160,8 +192,9 @@ void Road::trim_before(double s) {
   // Keep what a later extend() may refit, and the samples its turn rates need.
   const double h = options_.knot_spacing;
   const double keep_from = std::min(s, end_ - options_.refit_length - 20.0 * h);
-  const int intervals = static_cast<int>(std::floor((keep_from - geometry_.begin()) / h));
-  if (!(intervals > 0)) return;
+  const double whole_intervals = std::floor((keep_from - geometry_.begin()) / h);
+  if (!(whole_intervals >= 1.0)) return;  // also a NaN s
+  const int intervals = static_cast<int>(std::min(whole_intervals, static_cast<double>(geometry_.interval_count())));
   geometry_.drop_front(intervals);
   kappa_.drop_front(intervals);
   start_ = geometry_.begin();

@@ -67,7 +67,8 @@ struct PieceRoadOptions {
 
 class Road final : public RoadView {
  public:
-  // Throws InputError for fewer than two distinct points or a bad point/option.
+  // Throws InputError for fewer than two distinct points, a bad point/option, or a
+  // road of more than 2e6 knot intervals (1000 km at the default spacing).
   static Road from_polyline(std::span<const PathPoint> points, const RoadOptions& options = {});
   // The pieces sampled by sample_pieces() and fitted as a polyline.
   static Road from_pieces(const Pose2& start, std::span<const RoadPiece> pieces,
@@ -98,7 +99,8 @@ class Road final : public RoadView {
   // Appends points at the far end; duplicates (also of the current last point)
   // are dropped, their attributes still apply from that s on. s of existing
   // points does not change; the road changes only after length() - refit_length.
-  // Returns the number of points appended.
+  // Returns the number of points appended. Throws InputError (and changes nothing)
+  // for a bad point or when the road would exceed 2e6 knot intervals.
   std::size_t extend(std::span<const PathPoint> points);
   // Forgets the road before s (kept: at least refit_length plus a margin behind
   // the end). s values, and everything at and after start(), do not change.
@@ -125,6 +127,7 @@ class Road final : public RoadView {
 
   explicit Road(const RoadOptions& options);
   bool append(const PathPoint& point);  // validated; false for a duplicate
+  void check_extent(std::span<const PathPoint> points, const std::string& what) const;
   std::vector<FitSample>::iterator first_sample_at(double s);
   void refit(int first_free_control);
   bool boost_missed_vertices(double from);

@@ -40,6 +40,14 @@ void validate(const KernelSpec& spec) {
   axis_ok("d", spec.d);
   axis_ok("mu", spec.mu);
   axis_ok("v", spec.v);
+  // Before anything multiplies the sizes in 64-bit integers.
+  const double cells = static_cast<double>(spec.d.n) * spec.mu.n * spec.v.n;
+  if (cells > kMaxKernelCells) {
+    std::ostringstream msg;
+    msg << "grid of " << spec.d.n << " x " << spec.mu.n << " x " << spec.v.n << " = " << cells << " cells is larger than the "
+        << kMaxKernelCells << " supported";
+    throw InputError(msg.str());
+  }
   if (spec.v.start < 0) throw InputError("grid axis v must start at 0 or above");
   if (spec.n_kappa < 2) throw InputError("adversary grid needs at least 2 curvature values, got " + std::to_string(spec.n_kappa));
   if (spec.n_delta < 2 || spec.n_accel < 2) throw InputError("input grids need at least 2 values per input");

@@ -91,9 +91,13 @@ struct KernelSpec {
 KernelSpec paper_spec(const VehicleParams& car, const LaneWidths& lane, double kappa_max, int nd = 101, int nmu = 81,
                       int nv = 135);
 
+// Cells a kernel may have (2^30, 120 times the paper's test grid): one byte each,
+// and the solver keeps more per cell.
+constexpr std::int64_t kMaxKernelCells = std::int64_t{1} << 30;
+
 // Throws InputError naming the value when the spec cannot be computed: kmax <= 0 or
-// beyond the steering bound, an axis with fewer than 2 points, a lane narrower than
-// the car, a non-positive sampling time.
+// beyond the steering bound, an axis with fewer than 2 points, more than
+// kMaxKernelCells cells, a lane narrower than the car, a non-positive sampling time.
 void validate(const KernelSpec& spec);
 
 }  // namespace advroad

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <unistd.h>
@@ -21,7 +22,27 @@ constexpr int kVersion = 1;
 
 json axis_json(const Axis& a) { return {{"start", a.start}, {"end", a.end}, {"n", a.n}}; }
 
-Axis axis_from(const json& j) { return {j.at("start").get<double>(), j.at("end").get<double>(), j.at("n").get<int>()}; }
+// An integer of the sidecar: a JSON integer within [lo, hi], lo <= 0 <= hi.
+// (get<int>() would turn 3.5 into 3, 1e20 into undefined behaviour, and wrap a
+// 64-bit value.) `key` names it in the error.
+std::int64_t integer_at(const json& obj, const char* name, const std::string& key, std::int64_t lo, std::int64_t hi,
+                        const std::string& side) {
+  const json& v = obj.at(name);
+  if (!v.is_number_integer()) throw InputError(side + ": '" + key + "' must be an integer, got " + v.dump());
+  const bool fits = v.is_number_unsigned() ? v.get<std::uint64_t>() <= static_cast<std::uint64_t>(hi)
+                                           : v.get<std::int64_t>() >= lo && v.get<std::int64_t>() <= hi;
+  if (!fits) throw InputError(side + ": '" + key + "' is " + v.dump() + ", out of range");
+  return v.get<std::int64_t>();
+}
+
+int int_at(const json& obj, const char* name, const std::string& key, const std::string& side) {
+  constexpr std::int64_t lo = std::numeric_limits<int>::min(), hi = std::numeric_limits<int>::max();
+  return static_cast<int>(integer_at(obj, name, key, lo, hi, side));
+}
+
+Axis axis_from(const json& j, const std::string& key, const std::string& side) {
+  return {j.at("start").get<double>(), j.at("end").get<double>(), int_at(j, "n", key + ".n", side)};
+}
 
 json vehicle_json(const VehicleParams& p) {
   return {{"wheelbase", p.wheelbase}, {"rear_to_centre", p.rear_to_centre}, {"length", p.length},
@@ -72,18 +93,18 @@ json sidecar_json(const Kernel& k, const std::string& data_file) {
             {"seconds", k.stats.seconds}}}};
 }
 
-KernelSpec spec_from(const json& j) {
+KernelSpec spec_from(const json& j, const std::string& side) {
   KernelSpec s;
   s.kappa_max = j.at("kappa_max");
   s.game = parse_game(j.at("game").get<std::string>());
   s.ts = j.at("ts");
   const json& g = j.at("grid");
-  s.d = axis_from(g.at("d"));
-  s.mu = axis_from(g.at("mu"));
-  s.v = axis_from(g.at("v"));
-  s.n_kappa = g.at("n_kappa");
-  s.n_delta = g.at("n_delta");
-  s.n_accel = g.at("n_accel");
+  s.d = axis_from(g.at("d"), "grid.d", side);
+  s.mu = axis_from(g.at("mu"), "grid.mu", side);
+  s.v = axis_from(g.at("v"), "grid.v", side);
+  s.n_kappa = int_at(g, "n_kappa", "grid.n_kappa", side);
+  s.n_delta = int_at(g, "n_delta", "grid.n_delta", side);
+  s.n_accel = int_at(g, "n_accel", "grid.n_accel", side);
   s.lane = {j.at("lane").at("left"), j.at("lane").at("right")};
   s.car = vehicle_from(j.at("vehicle"));
   return s;
@@ -179,19 +200,27 @@ Kernel read_kernel(const std::string& path, const std::optional<KernelSpec>& exp
   try {
     const json j = json::parse(read_all(side));
     if (j.at("format") != kFormat) throw InputError(side + ": not an advroad kernel sidecar");
-    if (j.at("version").get<int>() != kVersion)
-      throw InputError(side + ": sidecar version " + std::to_string(j.at("version").get<int>()) + " is not supported (expected " +
+    if (!j.at("version").is_number_integer() || j.at("version") != kVersion)
+      throw InputError(side + ": sidecar version " + j.at("version").dump() + " is not supported (expected " +
                        std::to_string(kVersion) + ")");
-    kernel.spec = spec_from(j);
+    kernel.spec = spec_from(j, side);
+    // Statistics are informative, so optional; present, they must be counts.
     const json& st = j.at("stats");
-    kernel.stats.passes = st.value("passes", 0);
-    kernel.stats.successor_evaluations = st.value("successor_evaluations", std::int64_t{0});
-    kernel.stats.constraint_cells = st.value("constraint_cells", std::int64_t{0});
+    const auto count = [&](const char* name, std::int64_t hi) {
+      return st.contains(name) ? integer_at(st, name, std::string("stats.") + name, 0, hi, side) : 0;
+    };
+    kernel.stats.passes = static_cast<int>(count("passes", std::numeric_limits<int>::max()));
+    kernel.stats.successor_evaluations = count("successor_evaluations", std::numeric_limits<std::int64_t>::max());
+    kernel.stats.constraint_cells = count("constraint_cells", std::numeric_limits<std::int64_t>::max());
     kernel.stats.seconds = st.value("seconds", 0.0);
   } catch (const json::exception& e) {
     throw InputError(side + ": malformed sidecar: " + e.what());
   }
-  validate(kernel.spec);
+  try {
+    validate(kernel.spec);
+  } catch (const InputError& e) {
+    throw InputError(side + ": " + e.what());
+  }
   if (expected) check_against(path, kernel.spec, *expected);
   const std::string data = read_all(path);
   std::size_t offset = 0;

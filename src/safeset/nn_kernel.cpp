@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <unistd.h>
@@ -66,6 +67,10 @@ class Reader {
   }
   int integer(const json& j, const std::string& key) const {
     if (!j.is_number_integer()) fail(key, "must be an integer, got " + j.dump());
+    // get<int>() would wrap a larger value (version 4294967297 would read as 1).
+    const bool fits = j.is_number_unsigned() ? j.get<std::uint64_t>() <= std::uint64_t{std::numeric_limits<int>::max()}
+                                             : j.get<std::int64_t>() >= std::numeric_limits<int>::min() && j.get<std::int64_t>() <= std::numeric_limits<int>::max();
+    if (!fits) fail(key, "is out of range, got " + j.dump());
     return j.get<int>();
   }
   std::string text(const json& j, const std::string& key) const {
@@ -156,7 +161,9 @@ void validate(const NnModel& m, const std::string& origin) {
   if (m.layers.back().weights.rows() != 1)
     fail("the output layer has " + std::to_string(m.layers.back().weights.rows()) + " rows, expected 1");
   for (int i = 0; i < 4; ++i) {
-    if (!std::isfinite(m.input_min[i]) || !std::isfinite(m.input_max[i]) || !(m.input_max[i] > m.input_min[i]))
+    // max - min finite too: the half range divides, and an infinite one makes every input NaN.
+    if (!std::isfinite(m.input_min[i]) || !std::isfinite(m.input_max[i]) || !(m.input_max[i] > m.input_min[i]) ||
+        !std::isfinite(m.input_max[i] - m.input_min[i]))
       fail(std::string("input normalisation of ") + kInputNames[i] + " needs finite min < max");
   }
   if (!(m.cutoff > 0 && m.cutoff < 1)) fail("cutoff must be in (0, 1)");
