@@ -13,11 +13,31 @@ endif()
 # no FMA contraction anywhere (the successor is computed with plain IEEE operations).
 add_compile_options(-Wall -Wextra -ffp-contract=off -fno-fast-math)
 
+# AddressSanitizer + UBSan for everything built here (tools/test --sanitize). Any
+# finding aborts the program, so a test with undefined behaviour fails.
+# float-cast-overflow is named because GCC's "undefined" leaves it out. Libraries
+# from Debian (SUMO, Ipopt, OpenCV, yaml-cpp) are not instrumented; the run-time
+# options and the few leak suppressions they need are in tests/sanitizers/.
 option(ADVROAD_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 if(ADVROAD_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  set(ADVROAD_SANITIZER_FLAGS -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all)
+  add_compile_options(${ADVROAD_SANITIZER_FLAGS} -fno-omit-frame-pointer)
+  add_link_options(${ADVROAD_SANITIZER_FLAGS})
 endif()
+
+# libFuzzer targets (tests/fuzz/): clang only, on by default with clang. They
+# compile their own coverage-instrumented copies of the libraries they fuzz, so
+# the ordinary libraries and tests of the same build stay uninstrumented.
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  set(advroad_fuzz_default ON)
+else()
+  set(advroad_fuzz_default OFF)
+endif()
+option(ADVROAD_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" ${advroad_fuzz_default})
+if(ADVROAD_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "ADVROAD_FUZZ needs clang (CMAKE_CXX_COMPILER=clang++); the compiler is ${CMAKE_CXX_COMPILER_ID}")
+endif()
+set(ADVROAD_FUZZ_SECONDS 20 CACHE STRING "How long ctest runs each fuzzer (-max_total_time)")
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -43,4 +63,7 @@ add_subdirectory(tools/advroad)
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
+  if(ADVROAD_SANITIZE)
+    include(tests/sanitizers/sanitizers.cmake)
+  endif()
 endif()

@@ -1,0 +1,3 @@
+name: m
+sumo: {net: net.xml}
+ego: {route: edge0}
