@@ -1,11 +1,21 @@
 #include "cosim.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iostream>
 #include <numbers>
 #include <set>
+#include <sstream>
+#include <thread>
 
 #include "model/error.hpp"
 #include "mpc/mpc_config.hpp"
@@ -31,20 +41,100 @@ struct SumoCloser {
   }
 };
 
+// SUMO reports a refused start (a malformed network, say) in several lines of its own
+// on stderr, libtraci its connection attempts on stdout. While SUMO starts, both go to
+// a file, so that the error can be one line with SUMO's reason; after a good start the
+// text is passed on to stderr. (An external sumo writes into a pipe of libtraci,
+// whose reader thread echoes the lines on our stdout and stderr.)
+class OutputToFile {
+ public:
+  explicit OutputToFile(const fs::path& file) : path_(file) {
+    flush();
+    const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0) return;
+    for (int i = 0; i < 2; ++i) {
+      saved_[i] = ::dup(kFds[i]);
+      if (saved_[i] >= 0) ::dup2(fd, kFds[i]);
+    }
+    ::close(fd);
+  }
+  ~OutputToFile() { restore(); }
+  OutputToFile(const OutputToFile&) = delete;
+  OutputToFile& operator=(const OutputToFile&) = delete;
+
+  void restore() {
+    flush();
+    for (int i = 0; i < 2; ++i) {
+      if (saved_[i] < 0) continue;
+      ::dup2(saved_[i], kFds[i]);
+      ::close(saved_[i]);
+      saved_[i] = -1;
+    }
+  }
+  std::string text() const {
+    std::ifstream in(path_);
+    std::ostringstream out;
+    out << in.rdbuf();
+    return out.str();
+  }
+
+ private:
+  // Only these two: fflush(nullptr) would also wait for the lock of libtraci's pipe
+  // from sumo, held by its reader thread (a deadlock).
+  static void flush() {
+    std::cout.flush();
+    std::cerr.flush();
+    std::fflush(stdout);
+    std::fflush(stderr);
+  }
+  static constexpr int kFds[2] = {STDOUT_FILENO, STDERR_FILENO};
+  fs::path path_;
+  int saved_[2] = {-1, -1};
+};
+
+// SUMO's error as one line: "Error: x\n In file 'f'\n At line 4" -> "x In file 'f' At
+// line 4" (the first "Error:" line and its indented continuation; else every line).
+std::string sumo_error_line(const std::string& text) {
+  std::istringstream in(text);
+  std::string out, all;
+  bool in_error = false, found = false;
+  for (std::string line; std::getline(in, line);) {
+    const bool continuation = !line.empty() && (line[0] == ' ' || line[0] == '\t');
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos) continue;
+    const std::string trimmed = line.substr(first, line.find_last_not_of(" \t\r") - first + 1);
+    all += (all.empty() ? "" : " ") + trimmed;
+    if (!found && trimmed.rfind("Error: ", 0) == 0) {
+      found = in_error = true;
+      out = trimmed.substr(7);
+    } else if (in_error && continuation) {
+      out += " " + trimmed;
+    } else {
+      in_error = false;
+    }
+  }
+  return found ? out : all;
+}
+
 MpcConfig controller_config(const Scenario& sc, const RunSettings& settings) {
   MpcConfig config = load_mpc_config(sc.controller.config_file.empty() ? default_mpc_file() : sc.controller.config_file);
-  config.terminal = parse_terminal(settings.terminal.value_or(sc.controller.terminal));
+  // Errors name where the value came from: the command line or the scenario file.
+  try {
+    config.terminal = parse_terminal(settings.terminal.value_or(sc.controller.terminal));
+  } catch (const InputError& e) {
+    throw InputError((settings.terminal ? std::string("--terminal") : sc.file + ": controller.terminal") + ": " + e.what());
+  }
   config.horizon_s = settings.horizon_s.value_or(sc.controller.horizon_s);
   if (sc.controller.lambda) config.adaptive_kmax.lambda = *sc.controller.lambda;
   if (!sc.controller.network_file.empty()) config.nndk.network_file = sc.controller.network_file;
-  validate(config, sc.file);
+  validate(config, settings.horizon_s ? "--horizon-s" : sc.file);
   if (std::abs(sc.sumo.step_length - config.ts) > 1e-12)
     throw InputError(sc.file + ": sumo.step_length " + std::to_string(sc.sumo.step_length) +
                      " must equal the controller's sampling time " + std::to_string(config.ts));
   return config;
 }
 
-std::vector<std::string> sumo_command(const Scenario& sc, const RunSettings& settings, int seed, const std::string& out_dir) {
+std::vector<std::string> sumo_command(const Scenario& sc, const RunSettings& settings, int seed, const fs::path& sumo_out_dir) {
   std::vector<std::string> args{settings.gui ? "sumo-gui" : "sumo", "-n", sc.sumo.net};
   auto joined = [](const std::vector<std::string>& files) {
     std::string out;
@@ -61,7 +151,7 @@ std::vector<std::string> sumo_command(const Scenario& sc, const RunSettings& set
   bool has_lateral = false;
   for (const std::string& a : sc.sumo.args) has_lateral = has_lateral || a == "--lateral-resolution";
   if (!has_lateral) args.insert(args.end(), {"--lateral-resolution", "0.8"});
-  if (sc.outputs.fcd) args.insert(args.end(), {"--fcd-output", (fs::path(out_dir) / "fcd.xml").string()});
+  if (sc.outputs.fcd) args.insert(args.end(), {"--fcd-output", (sumo_out_dir / "fcd.xml").string()});
   if (settings.gui) args.insert(args.end(), {"--start", "true", "--quit-on-end", "true"});
   args.insert(args.end(), sc.sumo.args.begin(), sc.sumo.args.end());
   return args;
@@ -90,24 +180,44 @@ class CoSimulation {
   CoSimulation(const Scenario& sc, const RunSettings& settings, CoSimResult& result)
       : sc_(sc), settings_(settings), result_(result) {}
 
-  void run(const CoSimObserver& observer, const std::string& out_dir) {
+  // Bad input throws InputError before SUMO's first simulation step with the ego.
+  void run(const CoSimObserver& observer, const fs::path& sumo_out_dir) {
     const MpcConfig config = controller_config(sc_, settings_);
     result_.terminal = terminal_name(config.terminal);
     result_.horizon_s = config.horizon_s;
     const VehicleParams car = load_vehicle(sc_.ego.vehicle_file);
     const PlantParams plant_params = load_plant(sc_.ego.plant_file.empty() ? default_plant_file() : sc_.ego.plant_file);
     MpcController mpc(config, car);
+    const TestHooks& hooks = settings_.test_hooks;
+    if (hooks.fault) mpc.set_fault_injection(*hooks.fault);
 
     std::unique_ptr<sumo::SumoApi> api =
         settings_.backend == sumo::Backend::traci ? sumo::make_traci_api() : sumo::make_libsumo_api();
     if (!std::getenv("SUMO_HOME")) ::setenv("SUMO_HOME", "/usr/share/sumo", 0);
-    try {
-      api->start(sumo_command(sc_, settings_, settings_.seed.value_or(sc_.seed), out_dir));
-    } catch (const sumo::SumoError& e) {
-      throw InputError(sc_.file + ": SUMO refused to start: " + e.what());
+    {
+      const fs::path log = sumo_out_dir / "sumo-start.log";  // removed after the start
+      OutputToFile capture(log);
+      try {
+        api->start(sumo_command(sc_, settings_, settings_.seed.value_or(sc_.seed), sumo_out_dir));
+      } catch (const sumo::SumoError& e) {
+        // An external sumo's messages reach us through libtraci's reader thread, which
+        // may still be echoing them: wait (at most 2 s) for SUMO's last line.
+        if (api->backend() == sumo::Backend::traci) {
+          for (int i = 0; i < 40 && capture.text().find("Quitting (on error)") == std::string::npos; ++i)
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+          std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        }
+        capture.restore();
+        const std::string reason = sumo_error_line(capture.text());
+        throw InputError(sc_.file + ": SUMO refused to start: " + (reason.empty() ? e.what() : reason));
+      }
+      capture.restore();
+      std::cerr << capture.text();
+      std::error_code ec;
+      fs::remove(log, ec);
     }
     SumoCloser closer{*api};
-    sumo::RouteLanes lanes(*api, sc_.ego.route, sc_.ego.lane);
+    sumo::RouteLanes lanes = route_lanes(*api, car);
     const double end_s = end_position(lanes, car);
 
     insert_ego(*api, car);
@@ -146,6 +256,10 @@ class CoSimulation {
         break;
       }
       push_pose(*api, plant, car);
+      if (hooks.remove_ego_at_s && api->time() >= *hooks.remove_ego_at_s - 1e-9 && !ego_removed_by_hook_) {
+        api->remove_vehicle(sc_.ego.id);
+        ego_removed_by_hook_ = true;
+      }
       api->step();
       ++result_.sumo_steps;
       if (!check_traffic(*api, others_seen)) break;
@@ -158,6 +272,26 @@ class CoSimulation {
   }
 
  private:
+  // The route's lanes in the network, each wide enough for the car; InputError naming
+  // the scenario file and the edge or lane otherwise.
+  sumo::RouteLanes route_lanes(sumo::SumoApi& api, const VehicleParams& car) const {
+    try {
+      sumo::RouteLanes lanes(api, sc_.ego.route, sc_.ego.lane);
+      for (const sumo::LaneSpan& span : lanes.lanes()) {
+        const double width = api.lane_width(span.lane);
+        if (!(width > car.width)) {
+          char msg[256];
+          std::snprintf(msg, sizeof msg, "lane '%s' is %.2f m wide, narrower than the car (%.2f m, %s)", span.lane.c_str(),
+                        width, car.width, sc_.ego.vehicle_file.c_str());
+          throw InputError(msg);
+        }
+      }
+      return lanes;
+    } catch (const InputError& e) {
+      throw InputError(sc_.file + ": ego.route in " + sc_.sumo.net + ": " + e.what());
+    }
+  }
+
   double end_position(const sumo::RouteLanes& lanes, const VehicleParams& car) const {
     const double route_end = lanes.total_length() - car.length - 2.0;
     if (sc_.end.edge.empty()) return route_end;
@@ -232,6 +366,7 @@ class CoSimulation {
   const Scenario& sc_;
   const RunSettings& settings_;
   CoSimResult& result_;
+  bool ego_removed_by_hook_ = false;
 };
 
 void write_outputs(const Scenario& sc, CoSimResult& result, const std::string& out_dir) {
@@ -242,7 +377,97 @@ void write_outputs(const Scenario& sc, CoSimResult& result, const std::string& o
   write_json((fs::path(out_dir) / "metrics.json").string(), cosim_metrics_json(sc, result));
 }
 
+// The nearest existing folder at or above `dir`; InputError when that is not a folder.
+fs::path existing_ancestor(const fs::path& dir) {
+  fs::path p = fs::absolute(dir).lexically_normal();
+  while (!p.empty() && !fs::exists(p) && p.has_relative_path()) p = p.parent_path();
+  if (!fs::is_directory(p))
+    throw InputError(dir.string() + ": output folder cannot be created: " + p.string() + " is not a folder");
+  return p;
+}
+
+// SUMO's outputs are written here while it runs: a fresh hidden folder inside the
+// nearest existing folder of the output path (so that moving them in is a rename on
+// the same file system). Creating it is also the check that the output folder can be
+// written, before anything runs. Removed with whatever it holds when it goes out of scope.
+class StagingFolder {
+ public:
+  explicit StagingFolder(const fs::path& out_dir) {
+    const fs::path base = existing_ancestor(out_dir);
+    std::string name = (base / ".advroad-run-XXXXXX").string();
+    if (!::mkdtemp(name.data()))
+      throw InputError(out_dir.string() + ": output folder is not writable (" + base.string() + ": " + std::strerror(errno) + ")");
+    path_ = name;
+  }
+  ~StagingFolder() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  StagingFolder(const StagingFolder&) = delete;
+  StagingFolder& operator=(const StagingFolder&) = delete;
+  const fs::path& path() const { return path_; }
+
+  // Moves every file into `dir` (created), replacing files of the same name.
+  void move_into(const fs::path& dir) const {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir)) throw InputError(dir.string() + ": output folder cannot be created: " + ec.message());
+    for (const fs::directory_entry& entry : fs::directory_iterator(path_)) {
+      const fs::path target = dir / entry.path().filename();
+      fs::rename(entry.path(), target, ec);
+      if (ec) {  // another file system after all: copy
+        fs::copy_file(entry.path(), target, fs::copy_options::overwrite_existing);
+        fs::remove(entry.path());
+      }
+    }
+  }
+
+ private:
+  fs::path path_;
+};
+
+std::optional<double> number_from_environment(const char* name) {
+  const char* text = std::getenv(name);
+  if (!text || !*text) return std::nullopt;
+  char* end = nullptr;
+  const double value = std::strtod(text, &end);
+  if (*end != '\0' || !std::isfinite(value) || value < 0)
+    throw InputError(std::string("test hook ") + name + "='" + text + "' must be a number >= 0");
+  return value;
+}
+
+std::optional<FaultInjection> fault_from_environment(const char* name) {
+  const char* text = std::getenv(name);
+  if (!text || !*text) return std::nullopt;
+  std::vector<long> fields;
+  const char* p = text;
+  for (;;) {
+    char* end = nullptr;
+    errno = 0;
+    const long value = std::strtol(p, &end, 10);
+    if (end == p || errno != 0 || value < 0 || value > 100000000) break;
+    fields.push_back(value);
+    p = end;
+    if (*p != ',') break;
+    ++p;
+  }
+  if (*p != '\0' || fields.size() < 2 || fields.size() > 3 || fields[1] < fields[0])
+    throw InputError(std::string("test hook ") + name + "='" + text + "' must be FIRST,LAST[,MAX_ITER] with 0 <= FIRST <= LAST");
+  FaultInjection fault;
+  fault.first_step = static_cast<int>(fields[0]);
+  fault.last_step = static_cast<int>(fields[1]);
+  fault.max_iter = fields.size() == 3 ? static_cast<int>(fields[2]) : 0;
+  return fault;
+}
+
 }  // namespace
+
+TestHooks test_hooks_from_environment() {
+  TestHooks hooks;
+  hooks.fault = fault_from_environment("ADVROAD_TEST_FAULT");
+  hooks.remove_ego_at_s = number_from_environment("ADVROAD_TEST_REMOVE_EGO_AT");
+  return hooks;
+}
 
 nlohmann::json cosim_metrics_json(const Scenario& sc, const CoSimResult& r) {
   nlohmann::json j = to_json(r.run.metrics);
@@ -263,32 +488,21 @@ nlohmann::json cosim_metrics_json(const Scenario& sc, const CoSimResult& r) {
 
 CoSimResult run_scenario(const Scenario& sc, const RunSettings& settings, const CoSimObserver& observer) {
   const std::string out_dir = settings.out_dir.empty() ? (sc.outputs.dir.empty() ? "out/" + sc.name : sc.outputs.dir) : settings.out_dir;
-  std::error_code ec;
-  fs::create_directories(out_dir, ec);
-  if (ec || !fs::is_directory(out_dir)) throw InputError(out_dir + ": output folder cannot be created: " + ec.message());
-  {
-    const fs::path probe = fs::path(out_dir) / ".advroad-write-test";
-    std::FILE* f = std::fopen(probe.c_str(), "w");
-    if (!f) throw InputError(out_dir + ": output folder is not writable");
-    std::fclose(f);
-    fs::remove(probe, ec);
-  }
+  const StagingFolder staging(out_dir);  // InputError when the output folder cannot be written
   CoSimResult result;
   result.out_dir = out_dir;
   result.terminal = settings.terminal.value_or(sc.controller.terminal);
   result.horizon_s = settings.horizon_s.value_or(sc.controller.horizon_s);
   CoSimulation sim(sc, settings, result);
   try {
-    sim.run(observer, out_dir);
-  } catch (const InputError& e) {
-    result.outcome = "error";
-    result.message = e.what();
-    write_outputs(sc, result, out_dir);
-    throw;
+    sim.run(observer, staging.path());
+  } catch (const InputError&) {
+    throw;  // nothing written; the staging folder goes with its partial SUMO outputs
   } catch (const std::exception& e) {
     result.outcome = "error";
     result.message = e.what();
   }
+  staging.move_into(out_dir);  // SUMO is closed: its outputs are complete
   write_outputs(sc, result, out_dir);
   return result;
 }

@@ -7,11 +7,30 @@
 #include <optional>
 #include <string>
 
+#include "mpc/controller.hpp"
 #include "scenario.hpp"
 #include "sim/closed_loop.hpp"
 #include "sumo_api.hpp"
 
 namespace advroad {
+
+// Test hooks: faults injected into a run to test the paths that a healthy run never
+// takes. `advroad run` reads them from the environment (test_hooks_from_environment);
+// they are not part of the scenario schema and not meant for normal use.
+struct TestHooks {
+  // ADVROAD_TEST_FAULT=FIRST,LAST[,MAX_ITER]: the controller's steps FIRST..LAST
+  // (0-based) run Ipopt with that iteration limit (default 0), so that they fail and
+  // the fallback chain (shifted plan, then fail-safe) takes over.
+  std::optional<FaultInjection> fault;
+  // ADVROAD_TEST_REMOVE_EGO_AT=T: the ego is removed from SUMO (Vehicle::remove) at
+  // the first step at or after SUMO time T [s], as if SUMO or another client had
+  // taken it out of the simulation.
+  std::optional<double> remove_ego_at_s;
+  bool any() const { return fault || remove_ego_at_s; }
+};
+
+// The hooks set in the environment; InputError naming the variable for a malformed value.
+TestHooks test_hooks_from_environment();
 
 struct RunSettings {
   sumo::Backend backend = sumo::Backend::libsumo;
@@ -20,6 +39,7 @@ struct RunSettings {
   std::optional<double> horizon_s;
   std::optional<int> seed;
   std::string out_dir;                     // overrides the scenario's outputs.dir
+  TestHooks test_hooks;
 };
 
 struct CoSimResult {
@@ -41,9 +61,13 @@ struct CoSimResult {
 // Live progress (one call per step).
 using CoSimObserver = std::function<void(const StepRecord&, const CoSimResult&)>;
 
-// Runs the scenario; writes log.csv, metrics.json and (if asked) fcd.xml into the
-// output folder in every case, bad input included (then rethrows the InputError).
-// SUMO is closed on every path, so its outputs are complete.
+// Runs the scenario and writes log.csv, metrics.json and (if asked) fcd.xml into the
+// output folder, also when the run fails (outcome and message in metrics.json).
+// Bad input (InputError: a configuration value, the route against the network, an
+// output folder that cannot be written) is found before the output folder is
+// created: then nothing is written and the error is rethrown. SUMO writes its
+// outputs into a staging folder beside the output folder, moved in once the run has
+// ended; SUMO is closed on every path, so its outputs are complete.
 CoSimResult run_scenario(const Scenario& scenario, const RunSettings& settings, const CoSimObserver& observer = {});
 
 // The metrics.json content of a result.

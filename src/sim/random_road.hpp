@@ -3,6 +3,12 @@
 // curvature is a random sequence of holds and clothoid transitions, bounded by
 // kmax and, per control step, by the steering-rate proposition's curvature-rate
 // bound (SPEC section 4), so every road is one the adversary of the game may play.
+// The pieces meet these bounds; the Road fitted through their sampled centreline (a
+// C2 curvature spline) rounds the kinks where a clothoid meets an arc and there
+// overshoots them slightly: over 2,000 roads of 70 m (kappa_max 0.05), |kappa| up to
+// 1.035 kappa_max and dkappa/ds up to 1.16 times the bound. The controllers (and the
+// plant's projection) see the fitted road, with its true maximum, so the test is, if
+// anything, harder than the game.
 #include <cstdint>
 #include <vector>
 

@@ -13,11 +13,12 @@ StressOutcome run_stress_case(const StressSetup& setup, const StressCase& c) {
   const Road road = random_road(setup.road, setup.car, setup.seed, c.road);
   MpcConfig config = setup.mpc;
   config.terminal = parse_terminal(c.variant);
-  MpcController mpc(config, setup.car);
+  MpcController mpc(config, setup.car, setup.network);
   Plant plant(setup.plant, Plant::state_from_centre_pose(road.pose(0.0), 0.0, setup.plant));
   ClosedLoopOptions options;
   options.time_limit_s = setup.time_limit_s;
   options.start_s = 1.0;
+  options.stop_at_departure = true;
   const RunResult run = run_closed_loop(road, mpc, plant, setup.car, options);
   StressOutcome o;
   o.road = c.road;

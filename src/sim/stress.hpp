@@ -1,12 +1,17 @@
 #pragma once
 // Stress test of the recursive-feasibility guarantee: every terminal variant on
-// every random adversarial road, closed loop on the plant, no SUMO.
+// every random adversarial road, closed loop on the plant, no SUMO. A run ends at
+// its first road departure (the guarantee is broken there; a controller that has
+// lost the road would spend the rest of the run in slow failing solves), so
+// road_departures is 0 or 1 per run.
 #include <cstdint>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "mpc/mpc_config.hpp"
+#include "mpc/terminal_function.hpp"
 #include "sim/plant.hpp"
 #include "sim/random_road.hpp"
 
@@ -22,7 +27,7 @@ struct StressOutcome {
   std::string variant;
   bool completed = false;
   std::string end;              // run_end_name
-  int road_departures = 0;      // steps with a corner outside the lane
+  int road_departures = 0;      // steps with a corner outside the lane (0 or 1: the run ends there)
   int infeasible_solves = 0;
   int fallback_steps = 0;
   int failsafe_steps = 0;       // steps where no fallback plan was left
@@ -38,6 +43,8 @@ struct StressSetup {
   VehicleParams car;
   PlantParams plant;
   double time_limit_s = 120.0;
+  // The nndk-adaptive network, loaded once (unused by the other variants).
+  std::shared_ptr<const SmoothTerminalFunction> network;
 };
 
 StressOutcome run_stress_case(const StressSetup& setup, const StressCase& c);

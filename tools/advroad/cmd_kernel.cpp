@@ -40,6 +40,8 @@ std::array<int, 3> parse_grid(const std::string& text) {
 
 KernelSpec make_spec(const KernelOptions& o, double kappa_max, std::array<int, 3> n) {
   const VehicleParams car = load_vehicle(o.vehicle_file);
+  if (!std::isfinite(o.half_width)) throw InputError("--half-width must be a finite number of metres, got " + std::to_string(o.half_width));
+  if (!(o.ts > 0) || !std::isfinite(o.ts)) throw InputError("--ts must be a positive number of seconds, got " + std::to_string(o.ts));
   if (!(o.half_width > car.half_width()))
     throw InputError("--half-width " + std::to_string(o.half_width) + " m is narrower than the car's half-width " +
                      std::to_string(car.half_width()) + " m");
@@ -67,7 +69,8 @@ void report(const Kernel& kernel, const std::string& path) {
 
 int run_single(const KernelOptions& o) {
   if (o.out.empty()) throw InputError("advroad kernel needs --out FILE (.bin or .npy), or --paper-set --out-dir DIR");
-  if (!(o.kappa_max > 0)) throw InputError("--kappa-max must be given and positive (got " + std::to_string(o.kappa_max) + ")");
+  if (!(o.kappa_max > 0) || !std::isfinite(o.kappa_max))
+    throw InputError("--kappa-max must be given and positive (got " + std::to_string(o.kappa_max) + ")");
   const KernelSpec spec = make_spec(o, o.kappa_max, parse_grid(o.grid));
   // Check the output location before minutes of work.
   const std::string ext = std::filesystem::path(o.out).extension().string();

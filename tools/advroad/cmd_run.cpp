@@ -1,4 +1,5 @@
 // advroad run: drive the ego through a scenario's SUMO traffic, headless.
+#include <cmath>
 #include <cstdio>
 
 #include "cli_common.hpp"
@@ -12,7 +13,7 @@ namespace {
 struct RunOptions {
   std::string scenario;
   std::string terminal;
-  double horizon_s = 0.0;
+  double horizon_s = std::nan("");  // NaN: the scenario's
   std::string out;
   std::string sumo_mode = "embedded";
   bool gui = false;
@@ -45,9 +46,11 @@ int run(const RunOptions& o) {
   if (o.gui && settings.backend != sumo::Backend::traci) throw InputError("--gui needs --sumo-mode traci (libsumo has no GUI)");
   settings.gui = o.gui;
   if (!o.terminal.empty()) settings.terminal = o.terminal;
-  if (o.horizon_s != 0.0) settings.horizon_s = o.horizon_s;
+  if (!std::isnan(o.horizon_s)) settings.horizon_s = o.horizon_s;
   if (o.seed >= 0) settings.seed = o.seed;
   settings.out_dir = o.out;
+  settings.test_hooks = test_hooks_from_environment();
+  if (settings.test_hooks.any()) std::fprintf(stderr, "advroad run: test hooks from the environment are active (ADVROAD_TEST_*)\n");
   const CoSimResult result = run_scenario(scenario, settings, progress_printer());
   if (stderr_is_terminal()) std::fprintf(stderr, "\n");
   const std::string title = scenario.name + ": " + result.terminal + " @ " + std::to_string(result.horizon_s).substr(0, 4) + " s";

@@ -1,10 +1,12 @@
 // advroad stress: every terminal variant on every random adversarial road, closed
 // loop on the plant (no SUMO). Runs as --jobs worker processes (Ipopt/MUMPS keep
 // global state, so processes rather than threads), each reporting finished runs
-// as JSON lines through a pipe.
+// as JSON lines through a pipe. Every input is checked before the output folder is
+// created; a worker that dies is reported, not silently missing from the tables.
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +14,7 @@
 
 #include "cli_common.hpp"
 #include "model/error.hpp"
+#include "mpc/nndk_terminal.hpp"
 #include "safeset/discriminating_domain.hpp"
 #include "sim/stress.hpp"
 
@@ -27,6 +30,7 @@ struct StressOptions {
   std::string out;
   double kappa_max = 0.05;
   double length_m = 300.0;
+  double run_up_m = 30.0;
   double half_width = 1.5;
   double speed_limit = 13.89;
   double steering_rate = 0.02;
@@ -34,6 +38,7 @@ struct StressOptions {
   std::string config = default_mpc_file();
   std::string vehicle = default_vehicle_file();
   std::string plant = default_plant_file();
+  std::string network;  // nndk-adaptive; empty: the --config file's mpc.nndk.network_file
 };
 
 std::vector<std::string> split(const std::string& text) {
@@ -57,10 +62,35 @@ void worker(const StressSetup& setup, const std::vector<StressCase>& cases, int 
   }
 }
 
+// The output folder: created (with its parents) only once every input is known to be
+// good, and probed for writing so that a long run does not fail at its end.
+void prepare_output_folder(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw InputError(dir.string() + ": output folder cannot be created" + (ec ? ": " + ec.message() : ""));
+  const std::filesystem::path probe = dir / ".advroad-write-test";
+  if (!std::ofstream(probe)) throw InputError(dir.string() + ": output folder is not writable");
+  std::filesystem::remove(probe, ec);
+}
+
+void check_positive(const char* option, double value) {
+  if (!(value > 0) || !std::isfinite(value))
+    throw InputError(std::string(option) + " " + std::to_string(value) + " must be a positive number");
+}
+
 int run(const StressOptions& o) {
   if (o.out.empty()) throw InputError("advroad stress needs --out DIR");
   if (o.roads < 1) throw InputError("--roads must be at least 1");
   if (o.jobs < 1) throw InputError("--jobs must be at least 1");
+  check_positive("--kappa-max", o.kappa_max);
+  check_positive("--length", o.length_m);
+  check_positive("--half-width", o.half_width);
+  check_positive("--speed-limit", o.speed_limit);
+  check_positive("--steering-rate", o.steering_rate);
+  check_positive("--time-limit", o.time_limit_s);
+  if (!(o.run_up_m >= 0 && o.run_up_m < o.length_m))
+    throw InputError("--run-up " + std::to_string(o.run_up_m) + " must be in [0, --length)");
   StressSetup setup;
   setup.car = load_vehicle(o.vehicle);
   setup.plant = load_plant(o.plant);
@@ -70,16 +100,30 @@ int run(const StressOptions& o) {
   setup.seed = o.seed;
   setup.time_limit_s = o.time_limit_s;
   setup.road = {o.kappa_max, o.length_m, o.half_width, o.speed_limit, o.steering_rate, setup.mpc.ts};
-  check_dd_parameters(o.kappa_max, setup.car, {o.half_width, o.half_width});
+  setup.road.straight_start_m = o.run_up_m;
+  try {
+    check_dd_parameters(o.kappa_max, setup.car, {o.half_width, o.half_width});
+  } catch (const InputError& e) {
+    throw InputError(std::string("--kappa-max / --half-width: ") + e.what());
+  }
   const std::vector<std::string> variants = split(o.variants);
   if (variants.empty()) throw InputError("--variants lists no variant");
   std::vector<StressCase> cases;
   for (int road = 0; road < o.roads; ++road)
     for (const std::string& v : variants) {
-      parse_terminal(v);  // every name checked before any work
+      try {
+        parse_terminal(v);  // every name checked before any work
+      } catch (const InputError& e) {
+        throw InputError(std::string("--variants: ") + e.what());
+      }
       cases.push_back({road, v});
     }
-  std::filesystem::create_directories(o.out);
+  if (std::find(variants.begin(), variants.end(), terminal_name(TerminalVariant::nndk_adaptive)) != variants.end()) {
+    const std::string file = o.network.empty() ? setup.mpc.nndk.network_file : o.network;
+    if (file.empty()) throw InputError("nndk-adaptive needs --network FILE (or mpc.nndk.network_file in --config)");
+    setup.network = load_nndk_terminal(file);  // InputError naming the file; loaded once for every worker
+  }
+  prepare_output_folder(o.out);
 
   int pipe_fds[2];
   if (::pipe(pipe_fds) != 0) throw std::runtime_error("cannot create a pipe");
@@ -119,7 +163,15 @@ int run(const StressOptions& o) {
                  r.failsafe_steps);
   }
   std::fclose(in);
-  for (pid_t pid : children) ::waitpid(pid, nullptr, 0);
+  for (pid_t pid : children) {
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+      errors.push_back("a worker process " + (WIFSIGNALED(status) ? "was killed by signal " + std::to_string(WTERMSIG(status))
+                                                                  : "exited with status " + std::to_string(WEXITSTATUS(status))));
+  }
+  if (done < cases.size())
+    errors.push_back(std::to_string(cases.size() - done) + " of " + std::to_string(cases.size()) + " runs did not report");
 
   std::sort(outcomes.begin(), outcomes.end(), [](const StressOutcome& a, const StressOutcome& b) {
     return a.road != b.road ? a.road < b.road : a.variant < b.variant;
@@ -134,9 +186,10 @@ int run(const StressOptions& o) {
   std::ofstream(dir / "stress.csv") << stress_table_csv(rows);
   nlohmann::json all = nlohmann::json::array();
   for (const StressOutcome& r : outcomes) all.push_back(to_json(r));
-  nlohmann::json summary = {{"roads", o.roads},        {"seed", o.seed},        {"kappa_max", o.kappa_max},
-                            {"length_m", o.length_m},  {"horizon_s", o.horizon_s}, {"steering_rate", o.steering_rate},
-                            {"runs", all},             {"errors", errors}};
+  nlohmann::json summary = {{"roads", o.roads},         {"seed", o.seed},           {"kappa_max", o.kappa_max},
+                            {"length_m", o.length_m},   {"run_up_m", o.run_up_m},   {"half_width", o.half_width},
+                            {"speed_limit", o.speed_limit}, {"horizon_s", o.horizon_s}, {"steering_rate", o.steering_rate},
+                            {"variants", variants},     {"runs", all},              {"errors", errors}};
   std::ofstream(dir / "stress.json") << summary.dump(1) << '\n';
   std::printf("%s", stress_table_markdown(rows).c_str());
   for (const std::string& e : errors) std::fprintf(stderr, "error: %s\n", e.c_str());
@@ -155,7 +208,8 @@ void add_stress_command(CLI::App& app, Action& action) {
   cmd->add_option("--jobs", o->jobs, "Worker processes")->capture_default_str();
   cmd->add_option("--out", o->out, "Output folder (stress.md, stress.csv, stress.json)");
   cmd->add_option("--kappa-max", o->kappa_max, "Curvature bound of the roads [1/m]")->capture_default_str();
-  cmd->add_option("--length", o->length_m, "Road length [m]")->capture_default_str();
+  cmd->add_option("--length", o->length_m, "Road length [m], the run-up included")->capture_default_str();
+  cmd->add_option("--run-up", o->run_up_m, "Straight at the start of every road, before the adversary plays [m]")->capture_default_str();
   cmd->add_option("--half-width", o->half_width, "Lane half-width [m]")->capture_default_str();
   cmd->add_option("--speed-limit", o->speed_limit, "Speed limit [m/s]")->capture_default_str();
   cmd->add_option("--steering-rate", o->steering_rate, "Steering-rate limit of the proposition [rad/step]")->capture_default_str();
@@ -163,6 +217,7 @@ void add_stress_command(CLI::App& app, Action& action) {
   cmd->add_option("--config", o->config, "MPC configuration")->capture_default_str();
   cmd->add_option("--vehicle", o->vehicle, "Vehicle parameters")->capture_default_str();
   cmd->add_option("--plant", o->plant, "Plant parameters")->capture_default_str();
+  cmd->add_option("--network", o->network, "NNDK network for nndk-adaptive (default: mpc.nndk.network_file of --config)");
   cmd->callback([o, &action] { action = [o] { return run(*o); }; });
 }
 

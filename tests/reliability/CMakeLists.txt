@@ -1,0 +1,36 @@
+# Reliability (issue #7): the safety guarantee under stress, bad input, injected faults.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+set(ADVROAD $<TARGET_FILE:advroad>)
+set(REL ${CMAKE_CURRENT_BINARY_DIR})
+set(NETWORK ${PROJECT_SOURCE_DIR}/models/nndk_elu_3x16.json)
+
+# --- Stress test of the guarantee ----------------------------------------------------
+# Short random adversarial roads (10 m run-up, then 45 m of curvature at up to
+# kmax = 0.05 1/m, changing at the steering-rate bound), 2 s horizon, the same road
+# family (seed 1) for every variant: road i is the same road in each run below.
+# The variants with a discriminating terminal set must drive every road without a
+# departure and without ever running out of fallback plans; `none` must fail.
+# Road counts, from the CPU time per road (idle machine, Release): dd-adaptive and
+# dd-fixed ~1.2 s, so 200 roads; nndk-adaptive ~1.7 s (some network solves fail and
+# are repeated with Z_DD), 50 roads to keep CI under its budget; none ~3 s, most of
+# it in the failing solves before it leaves the road, so 20 roads.
+set(STRESS_ROADS --length 55 --run-up 10 --horizon-s 2 --seed 1 --jobs 2)
+set(CHECK_STRESS ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_stress.py)
+
+# stress_case(NAME ROADS VARIANTS CHECK...): the stress run, then its check of stress.json.
+function(stress_case name roads variants)
+  add_test(NAME stress.${name}
+           COMMAND ${ADVROAD} stress --roads ${roads} --variants ${variants} --network ${NETWORK} ${STRESS_ROADS}
+                   --out ${REL}/stress/${name})
+  add_test(NAME stress.${name}.check COMMAND ${CHECK_STRESS} ${REL}/stress/${name}/stress.json ${ARGN})
+  set_tests_properties(stress.${name} PROPERTIES LABELS "stress;slow" PROCESSORS 2 TIMEOUT 2400
+                       FIXTURES_SETUP stress_${name})
+  set_tests_properties(stress.${name}.check PROPERTIES LABELS "stress;slow" FIXTURES_REQUIRED stress_${name})
+endfunction()
+
+stress_case(discriminating_domain 200 dd-adaptive,dd-fixed --safe dd-adaptive,dd-fixed)
+stress_case(nndk 50 nndk-adaptive --safe nndk-adaptive)
+stress_case(no_terminal_set 20 none --fails none)
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/bad_input.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/fault_injection.cmake)

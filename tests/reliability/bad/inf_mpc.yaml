@@ -1,0 +1,4 @@
+# An MPC weight that is infinite.
+mpc:
+  weights:
+    q_d: .inf
