@@ -10,10 +10,11 @@ set(NETWORK ${PROJECT_SOURCE_DIR}/models/nndk_elu_3x16.json)
 # family (seed 1) for every variant: road i is the same road in each run below.
 # The variants with a discriminating terminal set must drive every road without a
 # departure and without ever running out of fallback plans; `none` must fail.
-# Road counts, from the CPU time per road (idle machine, Release): dd-adaptive and
-# dd-fixed ~1.2 s, so 200 roads; nndk-adaptive ~1.7 s (some network solves fail and
-# are repeated with Z_DD), 50 roads to keep CI under its budget; none ~3 s, most of
-# it in the failing solves before it leaves the road, so 20 roads.
+# Road counts, from the measured wall time of these runs (idle machine, Release, 2
+# jobs): dd-adaptive + dd-fixed 302 s for 400 runs (~1.5 s CPU per run), so 200
+# roads; nndk-adaptive 49 s for 50 (~1.9 s; some network solves fail and are
+# repeated with Z_DD), 50 roads to keep CI under its budget; none 39 s for 20
+# (~3.9 s, most of it in the failing solves before it leaves the road).
 set(STRESS_ROADS --length 55 --run-up 10 --horizon-s 2 --seed 1 --jobs 2)
 set(CHECK_STRESS ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_stress.py)
 
