@@ -41,6 +41,15 @@ mpc:
   # 100+ (nndk-adaptive, ending in the fail-safe policy) failed steps.
   planning_accel_fraction: 0.9
 
+  # A full-a_max solve (the car outside the margin) bounds node k's speed by
+  # max(sqrt(a_margin / |kappa(s_k)|), v_0 - b_r t_k), b_r = this fraction of a_max,
+  # so that its plan brakes back inside the margin; without it the plan postpones its
+  # braking to the horizon's end every step and the car holds the full a_max through
+  # a long bend. Measured, country road (2 s, dd-adaptive, idle): Ipopt iterations
+  # per step 5.64 -> 4.64, mean solve 8.62 -> 7.19 ms, 0 fallbacks either way; a bend
+  # entered above the margin (tests/sim: FullAccelerationPlans...) 8.95 -> 8.62 m/s.
+  recovery_brake_fraction: 0.2
+
   # Warm start (one step after a solve): the previous solution without its first stage,
   # plus one new stage. Up to this horizon the new stage is inserted before the plan's
   # final braking phase (shaped by the terminal set, it follows the end of the

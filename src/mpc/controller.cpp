@@ -119,10 +119,9 @@ struct Plan {
 // After a solve that needed the full a_max, the next step tries the margin again
 // from that solution without its duals (the solution violates the margin's U(v): with
 // its duals a margin solve crawls to the iteration limit) and at most
-// kMarginTryIterations iterations, then the full a_max. kMarginRetryEvery > 1 would
-// skip margin tries after a full solve; measured on the mixed-bends road (tests/nndk),
-// 20 lets the car into a bend on full-a_max plans and off the road.
-constexpr int kMarginRetryEvery = 1;
+// kMarginTryIterations iterations, then the full a_max. Skipping margin tries for a
+// fixed number of steps instead (measured on the mixed-bends road, tests/nndk: 20)
+// lets the car into a bend on full-a_max plans and off the road.
 constexpr int kMarginTryIterations = 15;
 
 // Road screening (see PathFollowingNlp::screen_road_rows): a screened-out node must
@@ -153,7 +152,6 @@ struct MpcController::Impl {
   FaultInjection fault;
   int configured_max_iter = 3000;
   int iteration_cap = 0;       // > 0: max_iter of the next solves (a margin try)
-  int full_accel_streak = 0;   // steps solved with the full a_max since the last margin try
   bool optimized_once = false;
   TerminalMode last_mode = TerminalMode::none;
 
@@ -461,8 +459,26 @@ struct MpcController::Impl {
       // Never below what braking at b from v_0 reaches: a limit drop inside the horizon
       // or an overspeed measurement keeps the NLP feasible (and forces braking now).
       data.speed_limit[k] = std::max(road.speed_limit(s), measured.v - brake_decel() * config.ts * k);
+      if (full_accel) data.speed_limit[k] = std::min(data.speed_limit[k], recovery_speed(measured.v, road, s, k));
       data.lanes[k] = road.widths(s);
     }
+  }
+
+  // Speed the car could hold at the margin in the road's curvature at s: beyond it,
+  // following the road needs more than the margin's a_max on its own.
+  double margin_curve_speed(const RoadView& road, double s) const {
+    const double kappa = std::abs(road.curvature(s).kappa);
+    return kappa > 0.0 ? std::sqrt(plan_car.a_comb_max / kappa) : std::numeric_limits<double>::infinity();
+  }
+
+  // A full-a_max plan must bring the car back inside the margin: above the margin's
+  // curve speed, node k's speed falls by at least b_r per second from v_0. Without it
+  // the plan postpones its braking to the horizon's end every step and the car holds
+  // the full a_max through a long bend (measured on the country road: 145 steps in
+  // one bend, each a failed margin solve and a full retry).
+  double recovery_speed(double v0, const RoadView& road, double s, int k) const {
+    const double b_r = config.recovery_brake_fraction * car.a_comb_max;
+    return std::max(margin_curve_speed(road, s), v0 - b_r * config.ts * k);
   }
 
   Ipopt::ApplicationReturnStatus solve(bool injected_failure, bool warm_duals, bool same_structure) {
@@ -552,8 +568,10 @@ struct MpcController::Impl {
     result.v_bar = terminal.v_bar;
     result.terminal_relaxed = terminal.capped;
     const bool after_full = plan.valid && plan.full_accel;
-    const bool try_margin = !after_full || ++full_accel_streak >= kMarginRetryEvery;
-    if (try_margin) full_accel_streak = 0;
+    // After a full-a_max step, no margin try while the car is too fast for the margin
+    // in the curvature where it is: that try fails (15 iterations each). Measured on
+    // the country road, with the recovery bounds: without this 5 fallback steps.
+    const bool try_margin = !after_full || measured.v <= margin_curve_speed(road, measured.s);
     fill_solve_data(measured, last_applied, road, terminal, !try_margin);
 
     // A change of terminal mode changes which variables are fixed (mu_{N+1} = 0 in
@@ -642,7 +660,6 @@ struct MpcController::Impl {
   void reset() {
     plan = Plan{};
     kmax_filter.reset();
-    full_accel_streak = 0;
     counters = MpcCounters{};
   }
 };

@@ -118,6 +118,8 @@ void validate(const MpcConfig& c, const std::string& origin) {
     fail("feasibility_brake_fraction", c.feasibility_brake_fraction, "must be in (0, 1]");
   if (!(c.planning_accel_fraction > 0 && c.planning_accel_fraction <= 1))
     fail("planning_accel_fraction", c.planning_accel_fraction, "must be in (0, 1]");
+  if (!(c.recovery_brake_fraction >= 0 && c.recovery_brake_fraction <= 1))
+    fail("recovery_brake_fraction", c.recovery_brake_fraction, "must be in [0, 1]");
   check_ipopt_options(c.ipopt_options, origin);
 }
 
@@ -171,6 +173,7 @@ MpcConfig load_mpc_config(const std::string& path) {
       .number("feasibility_tol", c.feasibility_tol)
       .number("feasibility_brake_fraction", c.feasibility_brake_fraction)
       .number("planning_accel_fraction", c.planning_accel_fraction)
+      .number("recovery_brake_fraction", c.recovery_brake_fraction)
       .number("warm_start_insertion_max_horizon_s", c.warm_start_insertion_max_horizon_s)
       .integer("malloc_top_pad_mb", c.malloc_top_pad_mb)
       .number("road_screening_margin", c.road_screening_margin)

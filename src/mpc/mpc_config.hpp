@@ -79,6 +79,11 @@ struct MpcConfig {
   // rides U(v)'s boundary infeasible at the next step (Ipopt then fails for tens of
   // steps entering a bend at the terminal set's speed).
   double planning_accel_fraction = 0.9;
+  // A full-a_max solve (the car is outside the margin) bounds each node's speed by
+  // max(margin curve speed sqrt(a_margin / |kappa(s_k)|), v_0 - b_r t_k), b_r = this
+  // fraction of a_max: its plan brakes back inside the margin instead of postponing
+  // the braking to the horizon's end, step after step.
+  double recovery_brake_fraction = 0.2;
   // Up to this horizon the warm start inserts its new stage before the plan's final
   // braking phase (which the terminal set shapes) instead of appending it at the end;
   // longer horizons end on road-driven braking and do better with the plain shift.

@@ -46,6 +46,8 @@ TEST(MpcConfig, BundledFileMatchesTheDocumentedDefaults) {
   EXPECT_EQ(file.nndk.cutoff, defaults.nndk.cutoff);
   EXPECT_EQ(file.feasibility_tol, defaults.feasibility_tol);
   EXPECT_EQ(file.feasibility_brake_fraction, defaults.feasibility_brake_fraction);
+  EXPECT_EQ(file.planning_accel_fraction, defaults.planning_accel_fraction);
+  EXPECT_EQ(file.recovery_brake_fraction, defaults.recovery_brake_fraction);
   EXPECT_EQ(file.warm_start_insertion_max_horizon_s, defaults.warm_start_insertion_max_horizon_s);
   EXPECT_EQ(file.malloc_top_pad_mb, defaults.malloc_top_pad_mb);
   EXPECT_EQ(file.road_screening_margin, defaults.road_screening_margin);
@@ -67,6 +69,9 @@ TEST(MpcConfig, UnknownKeysAreRejectedWithAHint) {
   EXPECT_NE(error_of(write_temp("mpc_bad4.yaml", "mpc:\n  ipopt:\n    max_iter: lots\n")).find("max_iter"),
             std::string::npos);
   EXPECT_NE(error_of(write_temp("mpc_bad5.yaml", "mpc:\n  horizon_s: 2.01\n")).find("whole number"),
+            std::string::npos);
+  EXPECT_NE(error_of(write_temp("mpc_bad6.yaml", "mpc:\n  recovery_brake_fraction: 1.5\n"))
+                .find("recovery_brake_fraction"),
             std::string::npos);
 }
 

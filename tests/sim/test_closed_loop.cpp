@@ -93,6 +93,47 @@ TEST(ClosedLoop, FixedKmaxHoldsTheTightestBendsSpeedEverywhere) {
   EXPECT_LT(run.metrics.v_max_mps, steady + 1.6 * 2.0);
 }
 
+// The country road's tight turn (s = 1516 to 1590 m): from a straight, a bend whose
+// entry (R = 49.3 m) sets kmax, then 80 m at R = 51.5 m. The margin solve fails at
+// the entry and the car is then above the margin's speed there, sqrt(0.9 a_max R) =
+// 8.61 m/s. Its full-a_max plans' recovery bounds (recovery_brake_fraction) bring it
+// back under that speed; without them each plan postpones its braking to the
+// horizon's end and the car holds about 8.95 m/s at the full a_max through the bend.
+double speed_late_in_long_bend(double recovery_brake_fraction, RunResult* out = nullptr) {
+  const RoadPiece pieces[] = {RoadPiece::straight(60.0, 22.22), RoadPiece::arc(12.0, 1.0 / 49.3, 11.11),
+                              RoadPiece::arc(80.0, 1.0 / 51.5, 11.11), RoadPiece::straight(40, kLimit)};
+  const Road road = Road::from_pieces({0, 0, 0}, pieces);
+  MpcConfig config = load_mpc_config(default_mpc_file());
+  config.recovery_brake_fraction = recovery_brake_fraction;
+  const VehicleParams car;
+  MpcController mpc(config, car);
+  const PlantParams params = load_plant(default_plant_file());
+  Plant plant(params, Plant::state_from_centre_pose(road.pose(0), 0.0, params));
+  ClosedLoopOptions options;
+  options.start_s = 1.0;
+  options.start_v = 10.8;
+  options.end_s = 160.0;
+  RunResult run = run_closed_loop(road, mpc, plant, car, options);
+  double v_late = 0.0;  // highest speed over s = 100 to 135 m (the bend ends at 152 m)
+  for (const StepRecord& r : run.records)
+    if (r.s > 100.0 && r.s < 135.0) v_late = std::max(v_late, r.v);
+  std::printf("recovery_brake_fraction %.2f: v max over s = 100 to 135 m %.3f m/s, fallbacks %d, departures %d\n",
+              recovery_brake_fraction, v_late, run.metrics.fallback_steps, run.metrics.road_departures);
+  if (out) *out = std::move(run);
+  return v_late;
+}
+
+TEST(ClosedLoop, FullAccelerationPlansBrakeBackInsideThePlanningMargin) {
+  RunResult run;
+  const double margin_speed = std::sqrt(0.9 * 1.6 * 51.5);
+  EXPECT_LT(speed_late_in_long_bend(0.2, &run), margin_speed + 0.05);
+  EXPECT_TRUE(run.metrics.completed);
+  EXPECT_EQ(run.metrics.road_departures, 0);
+  EXPECT_EQ(run.metrics.fallback_steps, 0);
+  // Without the recovery bounds the car stays above the margin's speed.
+  EXPECT_GT(speed_late_in_long_bend(0.0), margin_speed + 0.2);
+}
+
 // Ipopt made to fail (iteration limit 0) for 60 steps on the straight before the
 // sharp bend: the controller drives its last plan shifted for N = 40 steps, then the
 // fail-safe policy for 20; afterwards it solves again and still takes the bend. The
