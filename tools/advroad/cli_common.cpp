@@ -5,12 +5,24 @@
 
 #include <cstdio>
 #include <exception>
+#include <fstream>
+#include <system_error>
 
 #include "model/error.hpp"
 
 namespace advroad::cli {
 
 bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) != 0; }
+
+void prepare_output_folder(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw InputError(dir.string() + ": output folder cannot be created" + (ec ? ": " + ec.message() : ""));
+  const std::filesystem::path probe = dir / ".advroad-write-test";
+  if (!std::ofstream(probe)) throw InputError(dir.string() + ": output folder is not writable");
+  std::filesystem::remove(probe, ec);
+}
 
 int parse_and_run(CLI::App& app, const Action& action, int argc, char** argv, const char* program) {
   try {

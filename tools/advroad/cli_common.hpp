@@ -2,6 +2,7 @@
 // Shared conventions of the advroad subcommands: exit codes and error reporting.
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <functional>
 #include <string>
 
@@ -29,6 +30,11 @@ void configure_train_command(CLI::App& app, Action& action);
 // Parses argv and runs the chosen action, mapping errors to the exit codes above:
 // a parse error or InputError -> kBadInput, any other exception -> kFailed.
 int parse_and_run(CLI::App& app, const Action& action, int argc, char** argv, const char* program);
+
+// An output folder: created with its parents and probed for writing, so that a long
+// job does not fail at its end; InputError naming the folder when it cannot be.
+// Call it once every input is known to be good (bad input leaves nothing behind).
+void prepare_output_folder(const std::filesystem::path& dir);
 
 // Whether stderr is a terminal (live progress lines) or a log (plain lines).
 bool stderr_is_terminal();

@@ -282,9 +282,8 @@ int run(const CompareOptions& o) {
     roads.push_back(std::move(road));
   }
   for (const Job& job : jobs) {
+    prepare_output_folder(job.dir);
     std::error_code ec;
-    fs::create_directories(job.dir, ec);
-    if (ec || !fs::is_directory(job.dir)) throw InputError(job.dir.string() + ": folder cannot be created" + (ec ? ": " + ec.message() : ""));
     for (const char* stale : {"metrics.json", "log.csv", "run.log"}) fs::remove(job.dir / stale, ec);
   }
 

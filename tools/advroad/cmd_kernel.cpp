@@ -95,7 +95,7 @@ int run_single(const KernelOptions& o) {
 // twice the points per axis, named as the reference does.
 int run_paper_set(const KernelOptions& o) {
   if (o.out_dir.empty()) throw InputError("--paper-set needs --out-dir DIR");
-  std::filesystem::create_directories(o.out_dir);
+  prepare_output_folder(o.out_dir);
   const double training[] = {0.1, 0.05, 0.04, 0.03, 0.02, 0.01, 0.005, 0.004, 0.003, 0.002, 0.0015, 0.00125, 0.001};
   const double test[] = {0.015, 0.0035};
   struct Job {

@@ -62,18 +62,6 @@ void worker(const StressSetup& setup, const std::vector<StressCase>& cases, int 
   }
 }
 
-// The output folder: created (with its parents) only once every input is known to be
-// good, and probed for writing so that a long run does not fail at its end.
-void prepare_output_folder(const std::filesystem::path& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir))
-    throw InputError(dir.string() + ": output folder cannot be created" + (ec ? ": " + ec.message() : ""));
-  const std::filesystem::path probe = dir / ".advroad-write-test";
-  if (!std::ofstream(probe)) throw InputError(dir.string() + ": output folder is not writable");
-  std::filesystem::remove(probe, ec);
-}
-
 void check_positive(const char* option, double value) {
   if (!(value > 0) || !std::isfinite(value))
     throw InputError(std::string(option) + " " + std::to_string(value) + " must be a positive number");
