@@ -27,18 +27,24 @@ Road straight_road(double length) {
   return Road::from_pieces({0, 0, 0}, pieces);
 }
 
-RunResult drive(const Road& road, const std::string& terminal, double horizon_s, double time_limit = 90.0) {
-  MpcConfig config = load_mpc_config(default_mpc_file());
-  config.terminal = parse_terminal(terminal);
-  config.horizon_s = horizon_s;
+// The closed loop with config/mpc.yaml and config/plant.yaml, the car starting at
+// s = 1 m on the centre line.
+RunResult run_on(const Road& road, const MpcConfig& config, ClosedLoopOptions options) {
   const VehicleParams car;
   MpcController mpc(config, car);
   const PlantParams params = load_plant(default_plant_file());
   Plant plant(params, Plant::state_from_centre_pose(road.pose(0), 0.0, params));
-  ClosedLoopOptions options;
   options.start_s = 1.0;
+  return run_closed_loop(road, mpc, plant, car, options);
+}
+
+RunResult drive(const Road& road, const std::string& terminal, double horizon_s, double time_limit = 90.0) {
+  MpcConfig config = load_mpc_config(default_mpc_file());
+  config.terminal = parse_terminal(terminal);
+  config.horizon_s = horizon_s;
+  ClosedLoopOptions options;
   options.time_limit_s = time_limit;
-  RunResult run = run_closed_loop(road, mpc, plant, car, options);
+  RunResult run = run_on(road, config, options);
   const RunMetrics& m = run.metrics;
   std::printf("%-14s %.0f s: %s, v max %.2f m/s, departures %d, min margin %.3f m, fallbacks %d (fail-safe %d), solve %.2f ms\n",
               terminal.c_str(), horizon_s, run_end_name(run.end).c_str(), m.v_max_mps, m.road_departures, m.min_edge_margin_m,
@@ -105,15 +111,10 @@ double speed_late_in_long_bend(double recovery_brake_fraction, RunResult* out = 
   const Road road = Road::from_pieces({0, 0, 0}, pieces);
   MpcConfig config = load_mpc_config(default_mpc_file());
   config.recovery_brake_fraction = recovery_brake_fraction;
-  const VehicleParams car;
-  MpcController mpc(config, car);
-  const PlantParams params = load_plant(default_plant_file());
-  Plant plant(params, Plant::state_from_centre_pose(road.pose(0), 0.0, params));
   ClosedLoopOptions options;
-  options.start_s = 1.0;
   options.start_v = 10.8;
   options.end_s = 160.0;
-  RunResult run = run_closed_loop(road, mpc, plant, car, options);
+  RunResult run = run_on(road, config, options);
   double v_late = 0.0;  // highest speed over s = 100 to 135 m (the bend ends at 152 m)
   for (const StepRecord& r : run.records)
     if (r.s > 100.0 && r.s < 135.0) v_late = std::max(v_late, r.v);
