@@ -45,9 +45,10 @@ mpc:
   # max(sqrt(a_margin / |kappa(s_k)|), v_0 - b_r t_k), b_r = this fraction of a_max,
   # so that its plan brakes back inside the margin; without it the plan postpones its
   # braking to the horizon's end every step and the car holds the full a_max through
-  # a long bend. Measured, country road (2 s, dd-adaptive, idle): Ipopt iterations
-  # per step 5.64 -> 4.64, mean solve 8.62 -> 7.19 ms, 0 fallbacks either way; a bend
-  # entered above the margin (tests/sim: FullAccelerationPlans...) 8.95 -> 8.62 m/s.
+  # a long bend. Measured, country road (2 s, dd-adaptive, idle, with and without in
+  # turns): Ipopt iterations per step 5.64 -> 4.64, mean solve 6.6 -> 5.5 to 5.85 ms,
+  # 0 fallbacks either way; a bend entered above the margin (tests/sim:
+  # FullAccelerationPlans...) 8.98 -> 8.62 m/s late in the bend.
   recovery_brake_fraction: 0.2
 
   # Warm start (one step after a solve): the previous solution without its first stage,
