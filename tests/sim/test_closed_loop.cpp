@@ -27,8 +27,8 @@ Road straight_road(double length) {
   return Road::from_pieces({0, 0, 0}, pieces);
 }
 
-// The closed loop with config/mpc.yaml and config/plant.yaml, the car starting at
-// s = 1 m on the centre line.
+// The closed loop with this MPC configuration and config/plant.yaml, the car starting
+// at s = 1 m on the centre line.
 RunResult run_on(const Road& road, const MpcConfig& config, ClosedLoopOptions options) {
   const VehicleParams car;
   MpcController mpc(config, car);
@@ -104,7 +104,7 @@ TEST(ClosedLoop, FixedKmaxHoldsTheTightestBendsSpeedEverywhere) {
 // the entry and the car is then above the margin's speed there, sqrt(0.9 a_max R) =
 // 8.61 m/s. Its full-a_max plans' recovery bounds (recovery_brake_fraction) bring it
 // back under that speed; without them each plan postpones its braking to the
-// horizon's end and the car holds about 8.95 m/s at the full a_max through the bend.
+// horizon's end and the car holds about 8.98 m/s at the full a_max through the bend.
 double speed_late_in_long_bend(double recovery_brake_fraction, RunResult* out = nullptr) {
   const RoadPiece pieces[] = {RoadPiece::straight(60.0, 22.22), RoadPiece::arc(12.0, 1.0 / 49.3, 11.11),
                               RoadPiece::arc(80.0, 1.0 / 51.5, 11.11), RoadPiece::straight(40, kLimit)};
