@@ -1,0 +1,101 @@
+// The controller replaces Ipopt 3.11's getrusage-based CpuTime() and SysTime() by a
+// monotonic clock (src/mpc/controller.cpp). These tests check that libipopt itself
+// uses the replacement, not only code compiled against its header.
+#include <gtest/gtest.h>
+
+#include <coin/IpIpoptApplication.hpp>
+#include <coin/IpSolveStatistics.hpp>
+#include <coin/IpTNLP.hpp>
+#include <coin/IpUtils.hpp>
+#include <dlfcn.h>
+
+#include <chrono>
+#include <thread>
+
+namespace advroad {
+namespace {
+
+// min (x - 1)^2, x in [-10, 10]; every objective evaluation sleeps, so the solve takes
+// wall time but almost no CPU time.
+class SleepyQuadratic final : public Ipopt::TNLP {
+ public:
+  static constexpr auto kSleep = std::chrono::milliseconds(5);
+  int evaluations = 0;
+
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
+                    IndexStyleEnum& style) override {
+    n = 1;
+    m = 0;
+    nnz_jac = 0;
+    nnz_h = 1;
+    style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Ipopt::Index, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index, Ipopt::Number*,
+                       Ipopt::Number*) override {
+    x_l[0] = -10.0;
+    x_u[0] = 10.0;
+    return true;
+  }
+  bool get_starting_point(Ipopt::Index, bool, Ipopt::Number* x, bool, Ipopt::Number*, Ipopt::Number*, Ipopt::Index,
+                          bool, Ipopt::Number*) override {
+    x[0] = -5.0;
+    return true;
+  }
+  bool eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
+    std::this_thread::sleep_for(kSleep);
+    ++evaluations;
+    f = (x[0] - 1.0) * (x[0] - 1.0);
+    return true;
+  }
+  bool eval_grad_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number* g) override {
+    g[0] = 2.0 * (x[0] - 1.0);
+    return true;
+  }
+  bool eval_g(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Index, Ipopt::Number*) override { return true; }
+  bool eval_jac_g(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Index, Ipopt::Index, Ipopt::Index*, Ipopt::Index*,
+                  Ipopt::Number*) override {
+    return true;
+  }
+  bool eval_h(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Number obj_factor, Ipopt::Index, const Ipopt::Number*,
+              bool, Ipopt::Index, Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) override {
+    if (values == nullptr) {
+      iRow[0] = 0;
+      jCol[0] = 0;
+    } else {
+      values[0] = 2.0 * obj_factor;
+    }
+    return true;
+  }
+  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*,
+                         const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {}
+};
+
+TEST(IpoptClock, TheDynamicLinkerBindsIpoptsClockToTheReplacement) {
+  void* libipopt = dlopen("libipopt.so.1", RTLD_LAZY | RTLD_NOLOAD);
+  ASSERT_NE(libipopt, nullptr) << "libipopt is not loaded";
+  void* own = dlsym(libipopt, "_ZN5Ipopt7CpuTimeEv");
+  void* bound = dlsym(RTLD_DEFAULT, "_ZN5Ipopt7CpuTimeEv");
+  dlclose(libipopt);
+  ASSERT_NE(own, nullptr);
+  EXPECT_EQ(bound, reinterpret_cast<void*>(&Ipopt::CpuTime));
+  EXPECT_NE(bound, own) << "Ipopt's calls would still reach its getrusage clock";
+}
+
+TEST(IpoptClock, IpoptsCpuTimeOfASolveCountsTheTimeItWaited) {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetIntegerValue("print_level", 0);
+  app->Options()->SetStringValue("sb", "yes");
+  ASSERT_EQ(app->Initialize(), Ipopt::Solve_Succeeded);
+  Ipopt::SmartPtr<SleepyQuadratic> nlp = new SleepyQuadratic;
+  ASSERT_EQ(app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp))), Ipopt::Solve_Succeeded);
+  ASSERT_GT(nlp->evaluations, 0);
+  const double slept = nlp->evaluations * std::chrono::duration<double>(SleepyQuadratic::kSleep).count();
+  // getrusage would report almost nothing for time spent asleep.
+  EXPECT_GE(app->Statistics()->TotalCpuTime(), 0.9 * slept);
+  EXPECT_EQ(app->Statistics()->TotalSysTime(), 0.0);
+}
+
+}  // namespace
+}  // namespace advroad
