@@ -12,8 +12,9 @@
 // (quadratic costs) are differentiated once at construction and only scaled by the
 // objective factor; the linear parts (x_{k+1} - x_k, -Ts a) contribute nothing; the
 // nonlinear pieces are differentiated with nested AutoDiff over their own few
-// variables: each trapezoid half over (s, d, mu, v, delta) (5), combined acceleration
-// over (v, delta, a) (3), road over (d, mu) (2), Z_DD over (d, v) (2).
+// variables: the trapezoid rates once per node over its state (s, d, mu, v) (4, both
+// halves that touch the node at once) and once per half over (v, delta) (2), combined
+// acceleration over (v, delta, a) (3), road over (d, mu) (2), Z_DD over (d, v) (2).
 #include <coin/IpTNLP.hpp>
 
 #include <memory>
@@ -135,7 +136,7 @@ class PathFollowingNlp final : public Ipopt::TNLP {
   double accel_limit() const;  // data_.accel_limit or the car's a_comb_max
   double network_value(const double* terminal_node, Eigen::Vector3d* gradient, Eigen::Matrix3d* hessian) const;
 
-  void add_half_hessian(const double* x, int stage, bool right, const double* lambda, double* values) const;
+  void add_node_rate_hessian(const double* x, int node, const double* lambda, double* values) const;
 
   OcpLayout layout_;
   double ts_;
