@@ -121,11 +121,14 @@ mpc:
     sb: "yes"
     linear_solver: mumps
     # MUMPS: no permuting / scaling (the KKT matrix is well scaled; the colleague's
-    # measurement: 13 -> 8 ms at N = 40), AMD ordering (N = 280, ms per step: AMD 21.6,
-    # AMF 21.9, METIS 22.3, QAMD 24.8, SCOTCH 41.1, PORD ~2x; automatic choice slower).
+    # measurement: 13 -> 8 ms at N = 40), AMF ordering. ms per Ipopt iteration, city
+    # road, orderings run in turns (this machine's noise is +-10 %): N = 40 AMD 1.00 /
+    # 1.04, AMF 0.94 / 0.98, METIS 0.97 / 0.97, QAMD 1.04 / 1.06 (country road: AMD
+    # 1.04 / 1.07, AMF 0.99 / 0.99); N = 180 AMD 3.33 / 3.16 / 3.24, AMF 2.86 / 3.38 /
+    # 2.90, METIS 2.91; N = 280 AMD 5.23, AMF 4.22. (SCOTCH and PORD: 2x slower.)
     mumps_permuting_scaling: 0
     mumps_scaling: 0
-    mumps_pivot_order: 0
+    mumps_pivot_order: 2
     mumps_mem_percent: 100
     # tol 1e-5 instead of 1e-6: at mu = 1e-6 the barrier problem already meets 1e-5,
     # tol 1e-6 forces a further mu reduction (N = 280: 6.9 -> 2.3 iterations per solve).

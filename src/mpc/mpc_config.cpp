@@ -61,7 +61,7 @@ std::vector<std::pair<std::string, std::string>> MpcConfig::default_ipopt_option
           {"linear_solver", "mumps"},
           {"mumps_permuting_scaling", "0"},
           {"mumps_scaling", "0"},
-          {"mumps_pivot_order", "0"},
+          {"mumps_pivot_order", "2"},
           {"mumps_mem_percent", "100"},
           {"tol", "1e-5"},
           {"constr_viol_tol", "1e-8"},
