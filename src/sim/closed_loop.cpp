@@ -54,6 +54,7 @@ StepRecord ClosedLoop::step(const Road& road) {
   r.iterations = result.iterations;
   r.status = result.status == result.ipopt_status ? result.status : result.status + ":" + result.ipopt_status;
   r.fallback = result.fallback;
+  r.full_accel = result.fallback == Fallback::none && result.full_accel;
   const Pose2 centre = plant_.centre_pose();
   r.x = centre.x;
   r.y = centre.y;

@@ -28,6 +28,7 @@ RunMetrics compute_metrics(const std::vector<StepRecord>& records, bool complete
     m.lat_acc_max = std::max(m.lat_acc_max, std::abs(r.a_lat));
     if (r.fallback != Fallback::none) ++m.fallback_steps;
     if (r.fallback == Fallback::failsafe) ++m.failsafe_steps;
+    if (r.full_accel) ++m.full_accel_steps;
     if (r.fallback != Fallback::none) ++m.infeasible_solves;
     sum_time += r.solve_time_s;
     sum_iter += r.iterations;
@@ -62,6 +63,7 @@ nlohmann::json to_json(const RunMetrics& m) {
           {"infeasible_solves", m.infeasible_solves},
           {"fallback_steps", m.fallback_steps},
           {"failsafe_steps", m.failsafe_steps},
+          {"full_accel_steps", m.full_accel_steps},
           {"solve_time_mean_s", m.solve_time_mean_s},
           {"solve_time_p95_s", m.solve_time_p95_s},
           {"solve_time_max_s", m.solve_time_max_s},

@@ -24,6 +24,9 @@ struct StepRecord {
   int iterations = 0;
   std::string status;
   Fallback fallback = Fallback::none;
+  // The plan applied was solved with the full a_max: the planning margin was given up
+  // (MpcConfig::planning_accel_fraction). Not in log.csv.
+  bool full_accel = false;
   // Global pose of the car's centre, and (in SUMO) the lane it is on.
   double x = 0.0, y = 0.0, yaw = 0.0;
   std::string lane_id;

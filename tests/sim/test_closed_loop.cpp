@@ -118,8 +118,11 @@ double speed_late_in_long_bend(double recovery_brake_fraction, RunResult* out = 
   double v_late = 0.0;  // highest speed over s = 100 to 135 m (the bend ends at 152 m)
   for (const StepRecord& r : run.records)
     if (r.s > 100.0 && r.s < 135.0) v_late = std::max(v_late, r.v);
-  std::printf("recovery_brake_fraction %.2f: v max over s = 100 to 135 m %.3f m/s, fallbacks %d, departures %d\n",
-              recovery_brake_fraction, v_late, run.metrics.fallback_steps, run.metrics.road_departures);
+  std::printf(
+      "recovery_brake_fraction %.2f: v max over s = 100 to 135 m %.3f m/s, full-a_max steps %d, fallbacks %d, "
+      "departures %d\n",
+      recovery_brake_fraction, v_late, run.metrics.full_accel_steps, run.metrics.fallback_steps,
+      run.metrics.road_departures);
   if (out) *out = std::move(run);
   return v_late;
 }
@@ -131,8 +134,14 @@ TEST(ClosedLoop, FullAccelerationPlansBrakeBackInsideThePlanningMargin) {
   EXPECT_TRUE(run.metrics.completed);
   EXPECT_EQ(run.metrics.road_departures, 0);
   EXPECT_EQ(run.metrics.fallback_steps, 0);
-  // Without the recovery bounds the car stays above the margin's speed.
-  EXPECT_GT(speed_late_in_long_bend(0.0), margin_speed + 0.2);
+  // The margin is given up at the entry, and metrics.json says how often.
+  EXPECT_GT(run.metrics.full_accel_steps, 0);
+  EXPECT_EQ(to_json(run.metrics).at("full_accel_steps"), run.metrics.full_accel_steps);
+  // Without the recovery bounds the car stays above the margin's speed, on full-a_max
+  // plans for longer.
+  RunResult without;
+  EXPECT_GT(speed_late_in_long_bend(0.0, &without), margin_speed + 0.2);
+  EXPECT_GT(without.metrics.full_accel_steps, run.metrics.full_accel_steps);
 }
 
 // Ipopt made to fail (iteration limit 0) for 60 steps on the straight before the
