@@ -142,14 +142,6 @@ struct Plan {
 // lets the car into a bend on full-a_max plans and off the road.
 constexpr int kMarginTryIterations = 15;
 
-// A full-a_max retry after a margin solve that used all of max_iter gets at most this
-// many iterations. On the country road (2 s, dd-adaptive) such retries either
-// converged within 12 to 25 iterations or ran to max_iter (100) and ended in the
-// fallback anyway. Measured there with three MUMPS orderings: 4.92 / 4.93 / 4.93 ->
-// 4.83 / 4.85 / 4.85 Ipopt iterations per step, the same fallback steps (4 / 6 / 6)
-// and edge margins.
-constexpr int kRetryAfterExhaustedIterations = 40;
-
 // Road screening (see PathFollowingNlp::screen_road_rows): a screened-out node must
 // keep this margin [m] to the lane edge at the solution, else its rows are added and
 // the solve repeated, at most kMaxScreeningRepeats times.
@@ -637,10 +629,7 @@ struct MpcController::Impl {
       start.has_duals = false;
       fill_solve_data(measured, last_applied, road, full, true);
       nlp->screen_road_rows(start.x.data(), config.road_screening_margin);
-      if (status == Ipopt::Maximum_Iterations_Exceeded && iteration_count() >= configured_max_iter)
-        iteration_cap = kRetryAfterExhaustedIterations;
       status = solve_screened(full.mode, false, false, false, result);
-      iteration_cap = 0;
       ++counters.full_accel_retries;
       result.full_accel = true;
     }
