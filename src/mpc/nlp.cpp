@@ -617,9 +617,14 @@ void PathFollowingNlp::add_node_rate_hessian(const double* x, int node, const do
   const double h = ts_ / 2.0;
   const double* z = x + L.var(node, 0);
   const int first_stage = std::max(node - 1, 0), last_stage = std::min(node, L.N);
+  // -Ts/2 lambda of each half's rate rows, and their sum over the halves.
+  std::array<std::array<double, 3>, 2> half_w{};
   std::array<double, 3> w{0.0, 0.0, 0.0};
   for (int stage = first_stage; stage <= last_stage; ++stage)
-    for (int i = 0; i < 3; ++i) w[i] -= h * lambda[L.stage_row(stage) + i];
+    for (int i = 0; i < 3; ++i) {
+      half_w[stage - first_stage][i] = -h * lambda[L.stage_row(stage) + i];
+      w[i] += half_w[stage - first_stage][i];
+    }
 
   // Any delta gives the same state block; the first half's is used.
   const double delta_any = x[L.var(first_stage, kDelta)];
@@ -638,14 +643,13 @@ void PathFollowingNlp::add_node_rate_hessian(const double* x, int node, const do
     }
 
   for (int stage = first_stage; stage <= last_stage; ++stage) {
-    const double* lam = lambda + L.stage_row(stage);
-    const double w0 = -h * lam[0], w1 = -h * lam[1], w2 = -h * lam[2];
+    const std::array<double, 3>& wh = half_w[stage - first_stage];
     HessianMatrix<2> HV;  // (v, delta)
     hessian<2>(
         [&](const auto& y) -> ScalarOf<decltype(y)> {
           using T = ScalarOf<decltype(y)>;
           const auto r = nonlinear_rates<T>({T(z[kS]), T(z[kD]), T(z[kMu]), y[0], y[1]}, c, s_at, wheelbase);
-          return w0 * r[0] + w1 * r[1] + w2 * r[2];
+          return wh[0] * r[0] + wh[1] * r[1] + wh[2] * r[2];
         },
         {z[kV], x[L.var(stage, kDelta)]}, HV);
     const bool right = stage < node;  // the right half of stage node-1

@@ -26,10 +26,12 @@ RunMetrics compute_metrics(const std::vector<StepRecord>& records, bool complete
     sum_comb += comb;
     m.comb_acc_max = std::max(m.comb_acc_max, comb);
     m.lat_acc_max = std::max(m.lat_acc_max, std::abs(r.a_lat));
-    if (r.fallback != Fallback::none) ++m.fallback_steps;
+    if (r.fallback != Fallback::none) {
+      ++m.fallback_steps;
+      ++m.infeasible_solves;
+    }
     if (r.fallback == Fallback::failsafe) ++m.failsafe_steps;
     if (r.full_accel) ++m.full_accel_steps;
-    if (r.fallback != Fallback::none) ++m.infeasible_solves;
     sum_time += r.solve_time_s;
     sum_iter += r.iterations;
     times.push_back(r.solve_time_s);
