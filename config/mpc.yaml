@@ -119,7 +119,13 @@ mpc:
   ipopt:
     print_level: 0
     sb: "yes"
-    linear_solver: mumps
+    # pardiso: advroad's sparse LDL^T (src/mpc/sparse_ldlt.hpp), bound into Ipopt in
+    # place of its Pardiso interface's library (src/mpc/ipopt_ldlt_binding.hpp); no
+    # Pardiso library is loaded. MUMPS spends most of its time in per-call overhead on
+    # systems this small. ms per Ipopt iteration, 2 s horizon, dd-adaptive, the two run
+    # in turns (2026-12-15, idle machine): city 0.89 / 0.94 -> 0.36 / 0.36, country
+    # 1.00 / 1.00 -> 0.33 / 0.32 (README). `mumps` still works (options below).
+    linear_solver: pardiso
     # MUMPS: no permuting / scaling (the KKT matrix is well scaled; the colleague's
     # measurement: 13 -> 8 ms at N = 40), AMF ordering. ms per Ipopt iteration, city
     # road, orderings run in turns (this machine's noise is +-10 %): N = 40 AMD 1.00 /

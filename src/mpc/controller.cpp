@@ -12,6 +12,7 @@
 
 #include "model/error.hpp"
 #include "mpc/adaptive_kmax.hpp"
+#include "mpc/ipopt_ldlt_binding.hpp"
 #include "mpc/admissible.hpp"
 #include "mpc/nlp.hpp"
 #include "mpc/nndk_terminal.hpp"
@@ -195,6 +196,9 @@ struct MpcController::Impl {
     for (const auto& [name, value] : config.ipopt_options) {
       apply_option(*app, name, value);
       if (name == "max_iter") configured_max_iter = std::stoi(value);
+      if (name == "linear_solver" && value == "pardiso" && !mpc::ldlt_bound_into_ipopt())
+        throw InputError("Ipopt option linear_solver = pardiso selects advroad's sparse LDL^T, but Ipopt's "
+                         "Pardiso entry points are not bound to it (see src/mpc/ipopt_ldlt_binding.hpp)");
     }
     if (app->Initialize() != Ipopt::Solve_Succeeded) throw InputError("Ipopt could not be initialised");
     optimized_once = false;

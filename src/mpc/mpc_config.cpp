@@ -58,7 +58,7 @@ int MpcConfig::horizon_steps() const { return static_cast<int>(std::lround(horiz
 std::vector<std::pair<std::string, std::string>> MpcConfig::default_ipopt_options() {
   return {{"print_level", "0"},
           {"sb", "yes"},
-          {"linear_solver", "mumps"},
+          {"linear_solver", "pardiso"},  // advroad's sparse LDL^T (mpc/ipopt_ldlt_binding.hpp)
           {"mumps_permuting_scaling", "0"},
           {"mumps_scaling", "0"},
           {"mumps_pivot_order", "2"},

@@ -1,0 +1,260 @@
+#include "mpc/sparse_ldlt.hpp"
+
+#include <Eigen/OrderingMethods>
+#include <Eigen/SparseCore>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace advroad::mpc {
+
+namespace {
+
+// A diagonal entry this much smaller than the node's largest coupling marks the node
+// as delayed (see elimination_order).
+constexpr double kDelayedDiagonal = 1e-8;
+
+void check_pattern(int n, const int* row_start, const int* col_index, int base) {
+  if (n <= 0) throw std::invalid_argument("sparse LDL^T: matrix size " + std::to_string(n) + " must be > 0");
+  if (row_start[0] != base) throw std::invalid_argument("sparse LDL^T: row_start[0] must be the index base");
+  for (int i = 0; i < n; ++i) {
+    const int begin = row_start[i] - base, end = row_start[i + 1] - base;
+    if (end < begin) throw std::invalid_argument("sparse LDL^T: row_start decreases at row " + std::to_string(i));
+    bool has_diagonal = false;
+    for (int p = begin; p < end; ++p) {
+      const int j = col_index[p] - base;
+      if (j < i || j >= n)
+        throw std::invalid_argument("sparse LDL^T: entry (" + std::to_string(i) + ", " + std::to_string(j) +
+                                    ") is not in the upper triangle of a " + std::to_string(n) + " x " +
+                                    std::to_string(n) + " matrix");
+      has_diagonal = has_diagonal || j == i;
+    }
+    if (!has_diagonal) throw std::invalid_argument("sparse LDL^T: row " + std::to_string(i) + " has no diagonal entry");
+  }
+}
+
+// The elimination order. Without pivoting, a node whose diagonal is (close to) zero
+// must not be eliminated before a neighbour it is coupled to: its pivot would be zero.
+// In a KKT matrix these are the constraint rows, and variables whose Hessian diagonal
+// vanishes (here, at standstill, the terms proportional to v). Such "delayed" nodes
+// are told apart by the values at analysis (as Pardiso's analysis uses them; Ipopt
+// analyses again whenever a pivot had to be perturbed). The other nodes are ordered
+// first, by AMD on the pattern they keep once the delayed nodes are eliminated (their
+// own couplings plus a clique over the neighbours of each delayed node). A delayed
+// node coupled (by a nonzero value) to such a node is placed right after the last of
+// them: its pivot is then -J H^-1 J^T over them, negative for a constraint row. A
+// delayed node coupled only to delayed nodes follows the last of those (its pivot is
+// then -J D^-1 J^T over them, positive for a variable behind its constraint rows).
+std::vector<int> elimination_order(int n, const int* row_start, const int* col_index, int base,
+                                   const double* values) {
+  // Adjacency (both triangles, no diagonal), with whether the coupling is nonzero now.
+  struct Link {
+    int node;
+    bool nonzero;
+  };
+  std::vector<std::vector<Link>> links(n);
+  std::vector<double> diagonal(n, 0.0), largest_coupling(n, 0.0);
+  for (int i = 0; i < n; ++i)
+    for (int p = row_start[i] - base; p < row_start[i + 1] - base; ++p) {
+      const int j = col_index[p] - base;
+      const double value = values ? std::abs(values[p]) : 1.0;
+      if (j == i) {
+        diagonal[i] = value;
+        continue;
+      }
+      links[i].push_back({j, value != 0.0});
+      links[j].push_back({i, value != 0.0});
+      largest_coupling[i] = std::max(largest_coupling[i], value);
+      largest_coupling[j] = std::max(largest_coupling[j], value);
+    }
+  std::vector<char> delayed(n, 0);
+  if (values)
+    for (int i = 0; i < n; ++i) delayed[i] = !(diagonal[i] > kDelayedDiagonal * largest_coupling[i]);
+
+  std::vector<int> kept, index_in_kept(n, -1);
+  for (int i = 0; i < n; ++i)
+    if (!delayed[i]) {
+      index_in_kept[i] = static_cast<int>(kept.size());
+      kept.push_back(i);
+    }
+  const int m = static_cast<int>(kept.size());
+  std::vector<Eigen::Triplet<double, int>> entries;
+  for (int a = 0; a < m; ++a) {
+    entries.emplace_back(a, a, 1.0);
+    for (const Link& link : links[kept[a]])
+      if (index_in_kept[link.node] >= 0) entries.emplace_back(a, index_in_kept[link.node], 1.0);
+  }
+  for (int z = 0; z < n; ++z) {
+    if (!delayed[z]) continue;
+    for (const Link& u : links[z])
+      for (const Link& w : links[z])
+        if (index_in_kept[u.node] >= 0 && index_in_kept[w.node] >= 0)
+          entries.emplace_back(index_in_kept[u.node], index_in_kept[w.node], 1.0);
+  }
+  std::vector<int> position(n, -1);  // of the kept nodes
+  std::vector<int> kept_in_order(m);
+  if (m > 0) {
+    Eigen::SparseMatrix<double, Eigen::ColMajor, int> pattern(m, m);
+    pattern.setFromTriplets(entries.begin(), entries.end());
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> amd;
+    Eigen::AMDOrdering<int>()(pattern, amd);
+    // As Eigen's own Cholesky uses it: the inverse gives each node its position.
+    const Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> position_of = amd.inverse();
+    for (int a = 0; a < m; ++a) {
+      position[kept[a]] = position_of.indices()[a];
+      kept_in_order[position_of.indices()[a]] = kept[a];
+    }
+  }
+
+  // Delayed nodes: behind the last kept node they are coupled to (level 0), else behind
+  // the last level-0 node they are coupled to (level 1), else at the very end.
+  std::vector<int> anchor(n, -1);
+  for (int z = 0; z < n; ++z)
+    if (delayed[z])
+      for (const Link& link : links[z])
+        if (link.nonzero && !delayed[link.node]) anchor[z] = std::max(anchor[z], position[link.node]);
+  std::vector<std::vector<int>> behind(m), behind_level1(m);
+  std::vector<int> at_end;
+  for (int z = 0; z < n; ++z) {
+    if (!delayed[z]) continue;
+    if (anchor[z] >= 0) {
+      behind[anchor[z]].push_back(z);
+      continue;
+    }
+    int last = -1;
+    for (const Link& link : links[z])
+      if (link.nonzero && delayed[link.node]) last = std::max(last, anchor[link.node]);
+    (last >= 0 ? behind_level1[last] : at_end).push_back(z);
+  }
+  std::vector<int> new_of_old(n);
+  int next = 0;
+  for (int pos = 0; pos < m; ++pos) {
+    new_of_old[kept_in_order[pos]] = next++;
+    for (int z : behind[pos]) new_of_old[z] = next++;
+    for (int z : behind_level1[pos]) new_of_old[z] = next++;
+  }
+  for (int z : at_end) new_of_old[z] = next++;
+  return new_of_old;
+}
+
+}  // namespace
+
+void SparseLdlt::analyze(int n, const int* row_start, const int* col_index, int base, const double* values) {
+  check_pattern(n, row_start, col_index, base);
+  n_ = n;
+  new_of_old_ = elimination_order(n, row_start, col_index, base, values);
+  const int nnz = row_start[n] - base;
+
+  // The upper triangle of C = P A P^T by column: entry (i, j) of A lands in column
+  // max(P i, P j) at row min(P i, P j).
+  c_start_.assign(n + 1, 0);
+  for (int i = 0; i < n; ++i)
+    for (int p = row_start[i] - base; p < row_start[i + 1] - base; ++p)
+      ++c_start_[std::max(new_of_old_[i], new_of_old_[col_index[p] - base]) + 1];
+  for (int k = 0; k < n; ++k) c_start_[k + 1] += c_start_[k];
+  std::vector<int> next(c_start_.begin(), c_start_.end() - 1);
+  c_row_.resize(nnz);
+  c_slot_of_input_.resize(nnz);
+  for (int i = 0; i < n; ++i)
+    for (int p = row_start[i] - base; p < row_start[i + 1] - base; ++p) {
+      const int a = new_of_old_[i], b = new_of_old_[col_index[p] - base];
+      const int slot = next[std::max(a, b)]++;
+      c_row_[slot] = std::min(a, b);
+      c_slot_of_input_[p] = slot;
+    }
+  c_value_.assign(nnz, 0.0);
+
+  // Elimination tree and column counts of L (Davis, LDL: ldl_symbolic).
+  parent_.assign(n, -1);
+  flag_.assign(n, -1);
+  l_count_.assign(n, 0);
+  for (int k = 0; k < n; ++k) {
+    flag_[k] = k;
+    for (int p = c_start_[k]; p < c_start_[k + 1]; ++p)
+      for (int i = c_row_[p]; i < k && flag_[i] != k; i = parent_[i]) {
+        if (parent_[i] == -1) parent_[i] = k;
+        ++l_count_[i];
+        flag_[i] = k;
+      }
+  }
+  l_start_.assign(n + 1, 0);
+  for (int k = 0; k < n; ++k) l_start_[k + 1] = l_start_[k] + l_count_[k];
+  l_row_.resize(l_start_[n]);
+  l_value_.resize(l_start_[n]);
+  d_.assign(n, 0.0);
+  y_.assign(n, 0.0);
+  pattern_.assign(n, 0);
+  work_.assign(n, 0.0);
+}
+
+LdltInertia SparseLdlt::factorize(const double* values) {
+  std::fill(c_value_.begin(), c_value_.end(), 0.0);
+  for (std::size_t k = 0; k < c_slot_of_input_.size(); ++k) c_value_[c_slot_of_input_[k]] += values[k];
+
+  LdltInertia inertia;
+  const int n = n_;
+  // Up-looking: row k of L from a sparse triangular solve whose pattern is the reach
+  // of column k's entries in the elimination tree (Davis, LDL: ldl_numeric).
+  for (int k = 0; k < n; ++k) {
+    y_[k] = 0.0;
+    int top = n;
+    flag_[k] = k;
+    l_count_[k] = 0;
+    for (int p = c_start_[k]; p < c_start_[k + 1]; ++p) {
+      int i = c_row_[p];
+      y_[i] += c_value_[p];
+      int len = 0;
+      for (; flag_[i] != k; i = parent_[i]) {
+        pattern_[len++] = i;
+        flag_[i] = k;
+      }
+      while (len > 0) pattern_[--top] = pattern_[--len];
+    }
+    double pivot = y_[k];
+    double magnitude = std::abs(y_[k]);  // of the terms that make up the pivot
+    y_[k] = 0.0;
+    for (; top < n; ++top) {
+      const int i = pattern_[top];
+      const double yi = y_[i];
+      y_[i] = 0.0;
+      const int begin = l_start_[i], end = begin + l_count_[i];
+      for (int p = begin; p < end; ++p) y_[l_row_[p]] -= l_value_[p] * yi;
+      const double l_ki = yi / d_[i];
+      pivot -= l_ki * yi;
+      magnitude += std::abs(l_ki * yi);
+      l_row_[end] = k;
+      l_value_[end] = l_ki;
+      ++l_count_[i];
+    }
+    // A pivot lost to cancellation (or a structural zero) gets the threshold, with
+    // its sign; an exact zero counts as positive.
+    const double threshold = pivot_tolerance * std::max(magnitude, 1.0);
+    if (!(std::abs(pivot) > threshold)) {
+      pivot = std::signbit(pivot) ? -threshold : threshold;
+      ++inertia.perturbed;
+    }
+    d_[k] = pivot;
+    (pivot > 0 ? inertia.positive : inertia.negative) += 1;
+  }
+  return inertia;
+}
+
+void SparseLdlt::solve(double* rhs) const {
+  const int n = n_;
+  for (int i = 0; i < n; ++i) work_[new_of_old_[i]] = rhs[i];
+  for (int j = 0; j < n; ++j) {
+    const double xj = work_[j];
+    for (int p = l_start_[j]; p < l_start_[j + 1]; ++p) work_[l_row_[p]] -= l_value_[p] * xj;
+  }
+  for (int j = 0; j < n; ++j) work_[j] /= d_[j];
+  for (int j = n - 1; j >= 0; --j) {
+    double xj = work_[j];
+    for (int p = l_start_[j]; p < l_start_[j + 1]; ++p) xj -= l_value_[p] * work_[l_row_[p]];
+    work_[j] = xj;
+  }
+  for (int i = 0; i < n; ++i) rhs[i] = work_[new_of_old_[i]];
+}
+
+}  // namespace advroad::mpc

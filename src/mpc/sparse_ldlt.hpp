@@ -1,0 +1,66 @@
+#pragma once
+// Sparse LDL^T factorisation of a symmetric, possibly indefinite matrix, with its
+// inertia: the linear solver of the MPC's interior-point steps.
+//
+// Why our own: MUMPS, the only sparse indefinite solver Debian's Ipopt can use, spends
+// most of its time in per-call overhead on matrices this small (the N = 40 KKT system
+// is 495 x 495 with about 2500 nonzeros): 0.5 ms per factorisation, 60 % of a closed
+// loop's CPU. An up-looking LDL^T (the algorithm of T. Davis's LDL) over a
+// fill-reducing ordering (Eigen's AMD), with the structure analysed once, does the
+// same work without the overhead.
+//
+// No dynamic pivoting: a pivot smaller than pivot_tolerance times the largest diagonal
+// magnitude is replaced by that threshold with the pivot's sign (static pivoting, as
+// Pardiso does) and counted, so the caller can tell. Ipopt, the caller here, refines
+// every solution against the unperturbed system and raises its own regularisation
+// when the refinement does not converge. The inertia is read from D (Sylvester's law
+// of inertia: P A P^T = L D L^T has the inertia of D).
+#include <cstdint>
+#include <vector>
+
+namespace advroad::mpc {
+
+struct LdltInertia {
+  int positive = 0;
+  int negative = 0;
+  int perturbed = 0;  // pivots replaced by +-threshold
+};
+
+class SparseLdlt {
+ public:
+  // The pattern: row i of the upper triangle (columns >= i) is
+  // col_index[row_start[i] .. row_start[i + 1]), indices `base`-based (1 for Fortran).
+  // Every diagonal entry must be present. Throws std::invalid_argument otherwise.
+  // `values` (optional, in pattern order) tell which diagonal entries are zero: those
+  // nodes are ordered after their neighbours (see elimination_order in the .cpp).
+  void analyze(int n, const int* row_start, const int* col_index, int base, const double* values = nullptr);
+
+  // Factorises the matrix whose values come in the order of the analysed pattern.
+  LdltInertia factorize(const double* values);
+
+  // Solves A x = b in place for one right-hand side.
+  void solve(double* rhs) const;
+
+  int size() const { return n_; }
+  int nonzeros_in_factor() const { return l_start_.empty() ? 0 : l_start_.back(); }
+  double pivot_tolerance = 1e-14;
+
+ private:
+  int n_ = 0;
+  std::vector<int> new_of_old_;      // permutation: row i of A is row new_of_old_[i] of P A P^T
+  std::vector<int> c_start_;         // upper triangle of P A P^T, by column (CSC), diagonal last
+  std::vector<int> c_row_;
+  std::vector<int> c_slot_of_input_; // input value k goes to C's slot c_slot_of_input_[k]
+  std::vector<double> c_value_;
+  std::vector<int> parent_;          // elimination tree
+  std::vector<int> l_start_;         // L (strictly lower, CSC), column sizes from the analysis
+  std::vector<int> l_row_;
+  std::vector<double> l_value_;
+  std::vector<double> d_;
+  // Work arrays of factorize(), kept to avoid allocation per call.
+  std::vector<double> y_;
+  std::vector<int> pattern_, flag_, l_count_;
+  mutable std::vector<double> work_;
+};
+
+}  // namespace advroad::mpc

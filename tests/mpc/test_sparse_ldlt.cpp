@@ -1,0 +1,220 @@
+// The sparse LDL^T behind the controller's Ipopt solves (src/mpc/sparse_ldlt.hpp):
+// solutions against dense Eigen, inertia against the eigenvalues, KKT matrices whose
+// zero diagonal needs the delayed ordering, degenerate input.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include "mpc/sparse_ldlt.hpp"
+
+namespace advroad::mpc {
+namespace {
+
+// A symmetric matrix as the upper-triangle CSR (0-based) the solver takes.
+struct UpperCsr {
+  int n = 0;
+  std::vector<int> row_start, col;
+  std::vector<double> value;
+};
+
+UpperCsr upper_csr(const Eigen::MatrixXd& a) {
+  UpperCsr m;
+  m.n = static_cast<int>(a.rows());
+  m.row_start.push_back(0);
+  for (int i = 0; i < m.n; ++i) {
+    for (int j = i; j < m.n; ++j)
+      if (j == i || a(i, j) != 0.0) {  // every diagonal entry is stored, zero or not
+        m.col.push_back(j);
+        m.value.push_back(a(i, j));
+      }
+    m.row_start.push_back(static_cast<int>(m.col.size()));
+  }
+  return m;
+}
+
+struct Factored {
+  LdltInertia inertia;
+  Eigen::VectorXd x;
+};
+
+Factored factor_and_solve(const Eigen::MatrixXd& a, const Eigen::VectorXd& b, bool use_values = true) {
+  const UpperCsr m = upper_csr(a);
+  SparseLdlt ldlt;
+  ldlt.analyze(m.n, m.row_start.data(), m.col.data(), 0, use_values ? m.value.data() : nullptr);
+  Factored out;
+  out.inertia = ldlt.factorize(m.value.data());
+  out.x = b;
+  ldlt.solve(out.x.data());
+  return out;
+}
+
+// [H J^T; J 0]: a stage-wise KKT matrix like the controller's, H positive definite
+// and banded, J with an identity block (x_{k+1}) and a coupling to x_k.
+Eigen::MatrixXd kkt_matrix(int stages, int states, std::mt19937& rng, bool zero_hessian_entry = false) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int nx = stages * states, nc = (stages - 1) * states;
+  Eigen::MatrixXd k = Eigen::MatrixXd::Zero(nx + nc, nx + nc);
+  for (int i = 0; i < nx; ++i) {
+    k(i, i) = 2.0 + u(rng);
+    if (i + 1 < nx && (i + 1) % states != 0) k(i, i + 1) = k(i + 1, i) = 0.3 * u(rng);
+  }
+  if (zero_hessian_entry) k(states + 1, states + 1) = 0.0;  // e.g. a term proportional to v at v = 0
+  for (int s = 0; s + 1 < stages; ++s)
+    for (int r = 0; r < states; ++r) {
+      const int row = nx + s * states + r;
+      k(row, (s + 1) * states + r) = k((s + 1) * states + r, row) = 1.0;
+      for (int c = 0; c < states; ++c) {
+        const double value = c == r ? -1.0 : 0.2 * u(rng);
+        k(row, s * states + c) = k(s * states + c, row) = value;
+      }
+    }
+  return k;
+}
+
+int negative_eigenvalues(const Eigen::MatrixXd& a) {
+  const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(a).eigenvalues();
+  return static_cast<int>((ev.array() < 0).count());
+}
+
+TEST(SparseLdlt, SolvesAPositiveDefiniteSystem) {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int n = 60;
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < n; ++i) {
+    a(i, i) = 4.0;
+    for (int j : {i + 1, i + 7})
+      if (j < n) a(i, j) = a(j, i) = u(rng);
+  }
+  const Eigen::VectorXd b = Eigen::VectorXd::NullaryExpr(n, [&] { return u(rng); });
+  const Factored f = factor_and_solve(a, b);
+  EXPECT_EQ(f.inertia.positive, n);
+  EXPECT_EQ(f.inertia.negative, 0);
+  EXPECT_EQ(f.inertia.perturbed, 0);
+  EXPECT_LT((a * f.x - b).norm(), 1e-12 * b.norm());
+}
+
+TEST(SparseLdlt, GivesTheInertiaOfAnIndefiniteMatrix) {
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int n = 40;
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < n; ++i) {
+    a(i, i) = (i % 3 == 0 ? -1.0 : 1.0) * (2.0 + u(rng));
+    for (int j : {i + 1, i + 5})
+      if (j < n) a(i, j) = a(j, i) = 0.8 * u(rng);
+  }
+  const Eigen::VectorXd b = Eigen::VectorXd::NullaryExpr(n, [&] { return u(rng); });
+  const Factored f = factor_and_solve(a, b);
+  EXPECT_EQ(f.inertia.negative, negative_eigenvalues(a));
+  EXPECT_EQ(f.inertia.positive + f.inertia.negative, n);
+  EXPECT_EQ(f.inertia.perturbed, 0);
+  EXPECT_LT((a * f.x - b).norm(), 1e-10 * b.norm());
+}
+
+TEST(SparseLdlt, FactorisesAKktMatrixWithoutPerturbingAPivot) {
+  std::mt19937 rng(3);
+  const int stages = 12, states = 5;
+  const Eigen::MatrixXd k = kkt_matrix(stages, states, rng);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(k.rows(), -1.0, 1.0);
+  const Factored f = factor_and_solve(k, b);
+  // The constraint rows' pivots are the negative ones: (n_x, n_c) is the KKT inertia.
+  EXPECT_EQ(f.inertia.negative, (stages - 1) * states);
+  EXPECT_EQ(f.inertia.negative, negative_eigenvalues(k));
+  EXPECT_EQ(f.inertia.perturbed, 0);
+  EXPECT_LT((k * f.x - b).norm(), 1e-10 * b.norm());
+}
+
+TEST(SparseLdlt, OrdersAVariableWithAZeroHessianDiagonalBehindItsConstraints) {
+  std::mt19937 rng(4);
+  const int stages = 10, states = 4;
+  const Eigen::MatrixXd k = kkt_matrix(stages, states, rng, /*zero_hessian_entry=*/true);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(k.rows(), 1.0, 2.0);
+  const Factored f = factor_and_solve(k, b);
+  EXPECT_EQ(f.inertia.negative, negative_eigenvalues(k));
+  EXPECT_EQ(f.inertia.perturbed, 0);
+  EXPECT_LT((k * f.x - b).norm(), 1e-10 * b.norm());
+}
+
+TEST(SparseLdlt, WithoutTheValuesAZeroDiagonalIsPerturbedNotDividedBy) {
+  // Row 2 is a constraint on variable 0 alone: the node of least degree, so AMD, blind
+  // to its zero diagonal, eliminates it first.
+  Eigen::Matrix4d k;
+  k << 2.0, 0.5, 1.0, 0.3,  //
+      0.5, 3.0, 0.0, 0.4,   //
+      1.0, 0.0, 0.0, 0.0,   //
+      0.3, 0.4, 0.0, 2.0;
+  const Eigen::Vector4d b(1.0, 2.0, 3.0, 4.0);
+  const Factored blind = factor_and_solve(k, b, /*use_values=*/false);
+  EXPECT_EQ(blind.inertia.perturbed, 1);
+  EXPECT_TRUE(blind.x.allFinite());
+  // With the values the row is delayed behind variable 0: nothing is perturbed and the
+  // answer is exact.
+  const Factored f = factor_and_solve(k, b);
+  EXPECT_EQ(f.inertia.perturbed, 0);
+  EXPECT_EQ(f.inertia.negative, 1);
+  EXPECT_LT((k * f.x - b).norm(), 1e-12);
+}
+
+TEST(SparseLdlt, ASingularMatrixGivesPerturbedPivotsAndFiniteNumbers) {
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(4, 4);
+  a(0, 0) = 1.0;
+  a(1, 1) = 2.0;
+  a(0, 1) = a(1, 0) = 0.5;
+  a(3, 3) = 1.0;  // row 2 is all zero
+  const Factored f = factor_and_solve(a, Eigen::Vector4d(1.0, 1.0, 0.0, 1.0));
+  EXPECT_EQ(f.inertia.perturbed, 1);
+  EXPECT_EQ(f.inertia.positive + f.inertia.negative, 4);
+  EXPECT_TRUE(f.x.allFinite());
+  EXPECT_NEAR(f.x(3), 1.0, 1e-12);
+}
+
+TEST(SparseLdlt, RefactorisesNewValuesOnTheAnalysedPattern) {
+  std::mt19937 rng(5);
+  const Eigen::MatrixXd k1 = kkt_matrix(6, 3, rng);
+  Eigen::MatrixXd k2 = k1;
+  for (int i = 0; i < 18; ++i) k2(i, i) += 1.5;
+  const UpperCsr m1 = upper_csr(k1), m2 = upper_csr(k2);
+  ASSERT_EQ(m1.col, m2.col);
+  SparseLdlt ldlt;
+  ldlt.analyze(m1.n, m1.row_start.data(), m1.col.data(), 0, m1.value.data());
+  const Eigen::VectorXd b = Eigen::VectorXd::Ones(k1.rows());
+  for (const auto* pair : {&m1, &m2}) {
+    const Eigen::MatrixXd& k = pair == &m1 ? k1 : k2;
+    ldlt.factorize(pair->value.data());
+    Eigen::VectorXd x = b;
+    ldlt.solve(x.data());
+    EXPECT_LT((k * x - b).norm(), 1e-10 * b.norm());
+  }
+}
+
+TEST(SparseLdlt, TakesOneBasedIndices) {
+  Eigen::MatrixXd a(2, 2);
+  a << 4.0, 1.0, 1.0, 3.0;
+  const std::vector<int> row_start = {1, 3, 4}, col = {1, 2, 2};
+  const std::vector<double> value = {4.0, 1.0, 3.0};
+  SparseLdlt ldlt;
+  ldlt.analyze(2, row_start.data(), col.data(), 1, value.data());
+  ldlt.factorize(value.data());
+  Eigen::Vector2d x(1.0, 2.0);
+  ldlt.solve(x.data());
+  EXPECT_LT((a * x - Eigen::Vector2d(1.0, 2.0)).norm(), 1e-14);
+}
+
+TEST(SparseLdlt, RejectsAPatternItCannotFactorise) {
+  SparseLdlt ldlt;
+  const std::vector<int> no_diagonal_start = {0, 1, 2}, no_diagonal_col = {1, 1};  // row 0 lacks (0, 0)
+  EXPECT_THROW(ldlt.analyze(2, no_diagonal_start.data(), no_diagonal_col.data(), 0), std::invalid_argument);
+  const std::vector<int> lower_start = {0, 1, 3}, lower_col = {0, 0, 1};  // (1, 0) is below the diagonal
+  EXPECT_THROW(ldlt.analyze(2, lower_start.data(), lower_col.data(), 0), std::invalid_argument);
+  const std::vector<int> empty = {0};
+  EXPECT_THROW(ldlt.analyze(0, empty.data(), empty.data(), 0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace advroad::mpc
