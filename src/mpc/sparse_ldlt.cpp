@@ -49,12 +49,9 @@ void check_pattern(int n, const int* row_start, const int* col_index, int base) 
 // then -J D^-1 J^T over them, positive for a variable behind its constraint rows).
 std::vector<int> elimination_order(int n, const int* row_start, const int* col_index, int base,
                                    const double* values) {
-  // Adjacency (both triangles, no diagonal), with whether the coupling is nonzero now.
-  struct Link {
-    int node;
-    bool nonzero;
-  };
-  std::vector<std::vector<Link>> links(n);
+  // Adjacency (both triangles, no diagonal) as CSR, with whether each coupling is
+  // nonzero now.
+  std::vector<int> adj_start(n + 1, 0);
   std::vector<double> diagonal(n, 0.0), largest_coupling(n, 0.0);
   for (int i = 0; i < n; ++i)
     for (int p = row_start[i] - base; p < row_start[i + 1] - base; ++p) {
@@ -64,15 +61,28 @@ std::vector<int> elimination_order(int n, const int* row_start, const int* col_i
         diagonal[i] = value;
         continue;
       }
-      links[i].push_back({j, value != 0.0});
-      links[j].push_back({i, value != 0.0});
+      ++adj_start[i + 1];
+      ++adj_start[j + 1];
       largest_coupling[i] = std::max(largest_coupling[i], value);
       largest_coupling[j] = std::max(largest_coupling[j], value);
     }
+  for (int i = 0; i < n; ++i) adj_start[i + 1] += adj_start[i];
+  std::vector<int> adj(adj_start[n]), fill(adj_start.begin(), adj_start.end() - 1);
+  std::vector<char> adj_nonzero(adj_start[n]);
+  for (int i = 0; i < n; ++i)
+    for (int p = row_start[i] - base; p < row_start[i + 1] - base; ++p) {
+      const int j = col_index[p] - base;
+      if (j == i) continue;
+      const char nonzero = values ? values[p] != 0.0 : 1;
+      adj_nonzero[fill[i]] = nonzero;
+      adj[fill[i]++] = j;
+      adj_nonzero[fill[j]] = nonzero;
+      adj[fill[j]++] = i;
+    }
+
   std::vector<char> delayed(n, 0);
   if (values)
     for (int i = 0; i < n; ++i) delayed[i] = !(diagonal[i] > kDelayedDiagonal * largest_coupling[i]);
-
   std::vector<int> kept, index_in_kept(n, -1);
   for (int i = 0; i < n; ++i)
     if (!delayed[i]) {
@@ -80,26 +90,40 @@ std::vector<int> elimination_order(int n, const int* row_start, const int* col_i
       kept.push_back(i);
     }
   const int m = static_cast<int>(kept.size());
-  std::vector<Eigen::Triplet<double, int>> entries;
-  for (int a = 0; a < m; ++a) {
-    entries.emplace_back(a, a, 1.0);
-    for (const Link& link : links[kept[a]])
-      if (index_in_kept[link.node] >= 0) entries.emplace_back(a, index_in_kept[link.node], 1.0);
-  }
-  for (int z = 0; z < n; ++z) {
-    if (!delayed[z]) continue;
-    for (const Link& u : links[z])
-      for (const Link& w : links[z])
-        if (index_in_kept[u.node] >= 0 && index_in_kept[w.node] >= 0)
-          entries.emplace_back(index_in_kept[u.node], index_in_kept[w.node], 1.0);
-  }
+
+  // The kept nodes' pattern for AMD, complete (both triangles and the diagonal, no
+  // duplicates): own couplings plus, through each delayed neighbour, its kept
+  // neighbours.
   std::vector<int> position(n, -1);  // of the kept nodes
   std::vector<int> kept_in_order(m);
   if (m > 0) {
+    std::vector<int> col_start{0}, rows, mark(m, -1);
+    auto add = [&](int a, int b) {
+      if (mark[b] != a) {
+        mark[b] = a;
+        rows.push_back(b);
+      }
+    };
+    for (int a = 0; a < m; ++a) {
+      const int i = kept[a];
+      add(a, a);
+      for (int p = adj_start[i]; p < adj_start[i + 1]; ++p) {
+        const int j = adj[p];
+        if (!delayed[j]) {
+          add(a, index_in_kept[j]);
+          continue;
+        }
+        for (int q = adj_start[j]; q < adj_start[j + 1]; ++q)
+          if (!delayed[adj[q]]) add(a, index_in_kept[adj[q]]);
+      }
+      col_start.push_back(static_cast<int>(rows.size()));
+    }
     Eigen::SparseMatrix<double, Eigen::ColMajor, int> pattern(m, m);
-    pattern.setFromTriplets(entries.begin(), entries.end());
+    pattern.resizeNonZeros(static_cast<Eigen::Index>(rows.size()));
+    std::copy(col_start.begin(), col_start.end(), pattern.outerIndexPtr());
+    std::copy(rows.begin(), rows.end(), pattern.innerIndexPtr());
     Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> amd;
-    Eigen::AMDOrdering<int>()(pattern, amd);
+    Eigen::internal::minimum_degree_ordering(pattern, amd);  // what Eigen's AMDOrdering calls
     // As Eigen's own Cholesky uses it: the inverse gives each node its position.
     const Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> position_of = amd.inverse();
     for (int a = 0; a < m; ++a) {
@@ -113,29 +137,37 @@ std::vector<int> elimination_order(int n, const int* row_start, const int* col_i
   std::vector<int> anchor(n, -1);
   for (int z = 0; z < n; ++z)
     if (delayed[z])
-      for (const Link& link : links[z])
-        if (link.nonzero && !delayed[link.node]) anchor[z] = std::max(anchor[z], position[link.node]);
-  std::vector<std::vector<int>> behind(m), behind_level1(m);
-  std::vector<int> at_end;
+      for (int p = adj_start[z]; p < adj_start[z + 1]; ++p)
+        if (adj_nonzero[p] && !delayed[adj[p]]) anchor[z] = std::max(anchor[z], position[adj[p]]);
+  std::vector<int> level1_anchor(n, -1);
+  for (int z = 0; z < n; ++z)
+    if (delayed[z] && anchor[z] < 0)
+      for (int p = adj_start[z]; p < adj_start[z + 1]; ++p)
+        if (adj_nonzero[p] && delayed[adj[p]]) level1_anchor[z] = std::max(level1_anchor[z], anchor[adj[p]]);
+  // Bucket the delayed nodes by slot: 2 * anchor (level 0) or 2 * anchor + 1 (level 1)
+  // behind the kept node at that position; slot 2 m: the end.
+  std::vector<int> slot_start(2 * m + 2, 0), slot_of(n, -1);
   for (int z = 0; z < n; ++z) {
     if (!delayed[z]) continue;
-    if (anchor[z] >= 0) {
-      behind[anchor[z]].push_back(z);
-      continue;
-    }
-    int last = -1;
-    for (const Link& link : links[z])
-      if (link.nonzero && delayed[link.node]) last = std::max(last, anchor[link.node]);
-    (last >= 0 ? behind_level1[last] : at_end).push_back(z);
+    slot_of[z] = anchor[z] >= 0 ? 2 * anchor[z] : level1_anchor[z] >= 0 ? 2 * level1_anchor[z] + 1 : 2 * m;
+    ++slot_start[slot_of[z] + 1];
   }
+  for (int k = 0; k <= 2 * m; ++k) slot_start[k + 1] += slot_start[k];
+  std::vector<int> in_slot(slot_start.back()), next_in_slot(slot_start.begin(), slot_start.end() - 1);
+  for (int z = 0; z < n; ++z)
+    if (delayed[z]) in_slot[next_in_slot[slot_of[z]]++] = z;
+
   std::vector<int> new_of_old(n);
   int next = 0;
+  auto place_slot = [&](int slot) {
+    for (int k = slot_start[slot]; k < slot_start[slot + 1]; ++k) new_of_old[in_slot[k]] = next++;
+  };
   for (int pos = 0; pos < m; ++pos) {
     new_of_old[kept_in_order[pos]] = next++;
-    for (int z : behind[pos]) new_of_old[z] = next++;
-    for (int z : behind_level1[pos]) new_of_old[z] = next++;
+    place_slot(2 * pos);
+    place_slot(2 * pos + 1);
   }
-  for (int z : at_end) new_of_old[z] = next++;
+  place_slot(2 * m);
   return new_of_old;
 }
 
