@@ -5,9 +5,10 @@
 # Measurements quoted below: this 2-core machine, shared with other builds and a
 # training job (expect +-20 % noise, CPU times), warm solves of tests/mpc/bench_mpc.cpp
 # (alternating R = 60 m / R = 30 m bends, limit 15 m/s, dd-adaptive) unless stated.
-# With everything below, median warm solve N = 40 / 180 / 280: 3.2 / 13.2 / 16.5 ms
-# wall at load ~3.9 (3.8 / 16.9 / 22.1 ms at load ~4.5), 3.1 / 3.9 / 3.8 Ipopt
-# iterations on average, no fallbacks.
+# With everything below, median warm solve N = 40 / 180 / 280: 1.2 / 3.9 to 4.2 /
+# 5.6 to 5.7 ms wall on the idle machine (2026-12-15; MUMPS in the same minutes:
+# 2.1 to 2.8 / 8.6 to 12.3 / 17.3 to 17.9 ms), 3.0 / 3.6 / 3.7 Ipopt iterations on
+# average, no fallbacks.
 mpc:
   horizon_s: 2.0          # prediction horizon [s]; N = horizon_s / ts (paper: 2, 9, 14 s)
   ts: 0.05                # sampling time [s] (SPEC: 0.05)

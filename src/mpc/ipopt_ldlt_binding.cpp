@@ -35,23 +35,25 @@ struct Handle {
   bool factorised = false;
 };
 
-Handle*& handle_of(void** pt) { return *reinterpret_cast<Handle**>(pt); }
-
+// The solver lives in the first slot of Pardiso's handle array.
 int run_phase(void** pt, int phase, int n, const double* a, const int* ia, const int* ja, int nrhs, int* iparm,
               double* b) {
-  Handle*& handle = handle_of(pt);
+  auto* handle = static_cast<Handle*>(pt[0]);
   if (phase == -1 || phase == 0) {
     delete handle;
-    handle = nullptr;
+    pt[0] = nullptr;
     return kNoError;
   }
   const int first = phase / 10, last = phase % 10;
   if (first < 1 || first > 3 || last < first || last > 3) return kInputInconsistent;
-  if (!handle) handle = new Handle;
+  if (!handle) {
+    handle = new Handle;
+    pt[0] = handle;
+  }
   if (first == 1) {
+    handle->analysed = handle->factorised = false;  // stays so if the analysis throws
     handle->ldlt.analyze(n, ia, ja, 1, a);
     handle->analysed = true;
-    handle->factorised = false;
   }
   if (!handle->analysed || handle->ldlt.size() != n) return kInputInconsistent;
   if (first <= 2 && last >= 2) {
