@@ -516,8 +516,8 @@ struct MpcController::Impl {
         optimized_once = true;
         return app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
       }
-      // Same fixed variables and sizes: Ipopt reuses its structure (MUMPS still
-      // redoes its analysis: Ipopt 3.11 resets it on every re-initialisation).
+      // Same fixed variables and sizes: Ipopt reuses its structure (the linear solver
+      // still redoes its analysis: Ipopt 3.11 resets it on every re-initialisation).
       options.SetStringValue("warm_start_same_structure", same_structure ? "yes" : "no");
       return app->ReOptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
     } catch (...) {

@@ -216,5 +216,51 @@ TEST(SparseLdlt, RejectsAPatternItCannotFactorise) {
   EXPECT_THROW(ldlt.analyze(0, empty.data(), empty.data(), 0), std::invalid_argument);
 }
 
+// Random symmetric matrices of the KKT kind, 300 of them: random sizes and patterns,
+// a random share of zero diagonal entries (constraint rows, vanishing Hessian
+// entries), random magnitudes over eight decades. Whatever the input, the solver must
+// return finite numbers and an inertia that adds up. When it perturbed no pivot, the
+// inertia must be the matrix's, and the factorisation must serve Ipopt, which refines
+// each solution against the true matrix: a few refinement steps reach the accuracy
+// the matrix's condition allows. (Without pivoting, element growth can cost digits
+// in the first solve; that is what the refinement is for.)
+TEST(SparseLdlt, RandomKktLikeMatricesGiveTheirInertiaOrSayTheyPerturbed) {
+  std::mt19937 rng(2026);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), unit(0.0, 1.0);
+  int exact = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int n = 2 + static_cast<int>(unit(rng) * 40);
+    const double density = 0.05 + 0.3 * unit(rng), zero_share = 0.6 * unit(rng);
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+    for (int i = 0; i < n; ++i) {
+      a(i, i) = unit(rng) < zero_share ? 0.0 : u(rng) * std::pow(10.0, 4.0 * u(rng));
+      for (int j = i + 1; j < n; ++j)
+        if (unit(rng) < density) a(i, j) = a(j, i) = u(rng) * std::pow(10.0, 2.0 * u(rng));
+    }
+    const Eigen::VectorXd b = Eigen::VectorXd::NullaryExpr(n, [&] { return u(rng); });
+    const UpperCsr m = upper_csr(a);
+    SparseLdlt ldlt;
+    ldlt.analyze(m.n, m.row_start.data(), m.col.data(), 0, m.value.data());
+    const LdltInertia inertia = ldlt.factorize(m.value.data());
+    Eigen::VectorXd x = b;
+    ldlt.solve(x.data());
+    ASSERT_EQ(inertia.positive + inertia.negative, n) << "trial " << trial;
+    ASSERT_TRUE(x.allFinite()) << "trial " << trial;
+    if (inertia.perturbed > 0) continue;
+    const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(a).eigenvalues();
+    const double condition = ev.cwiseAbs().maxCoeff() / ev.cwiseAbs().minCoeff();
+    if (!(condition < 1e8)) continue;  // numerically singular: no exact answer to check
+    ++exact;
+    EXPECT_EQ(inertia.negative, static_cast<int>((ev.array() < 0).count())) << "trial " << trial;
+    for (int step = 0; step < 3; ++step) {
+      Eigen::VectorXd correction = b - a * x;
+      ldlt.solve(correction.data());
+      x += correction;
+    }
+    EXPECT_LT((a * x - b).norm(), 1e-14 * condition * (a.norm() * x.norm() + b.norm())) << "trial " << trial;
+  }
+  EXPECT_GT(exact, 100);  // most trials are checked in full
+}
+
 }  // namespace
 }  // namespace advroad::mpc
