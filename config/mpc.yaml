@@ -68,10 +68,15 @@ mpc:
   # 0 keeps all rows.
   road_screening_margin: 0.3
 
-  # glibc M_TOP_PAD [MB], process-wide: MUMPS frees its workspace after every
-  # factorisation and glibc trims the heap, so each factorisation page-faults it back
-  # in. N = 280: 54,600 -> 1,900 page faults per 100 solves, about 20 % less CPU.
-  # 0 leaves malloc alone.
+  # The shifted plan (the fallback after a failed solve) drives its stored inputs
+  # without feedback. Once the plant's lateral offset d is more than this [m] from the
+  # plan's d at that step, the fail-safe policy takes over. 0: drive the plan to its end.
+  shifted_plan_max_deviation: 0.15
+
+  # glibc M_TOP_PAD [MB], process-wide, for linear_solver mumps: MUMPS frees its
+  # workspace after every factorisation and glibc trims the heap, so each
+  # factorisation page-faults it back in. N = 280: 54,600 -> 1,900 page faults per
+  # 100 solves, about 20 % less CPU. 0 leaves malloc alone.
   malloc_top_pad_mb: 16
 
   # The paper gives no weights. Chosen for smooth path following at 20 Hz:

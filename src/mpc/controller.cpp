@@ -659,7 +659,7 @@ struct MpcController::Impl {
     }
 
     result.status = "fallback";
-    if (plan.valid && plan.age + 1 <= N()) {
+    if (plan.valid && plan.age + 1 <= N() && plan_still_describes(measured, plan.age + 1)) {
       ++plan.age;
       ++counters.shifted_plan;
       result.fallback = Fallback::shifted_plan;
@@ -677,6 +677,15 @@ struct MpcController::Impl {
     }
     extend_with_failsafe(result, road);
     return result;
+  }
+
+  // The shifted plan's inputs are driven without feedback: over many steps the plant
+  // drifts from the plan's states (the model has no slip), and the plan's safety is
+  // the model's. Measured, country road at the 14 s horizon with decay_quantum 0.2:
+  // 190 shifted-plan steps in a row, d drifting from 0.22 to 0.58 m, a road departure.
+  bool plan_still_describes(const PathState<double>& measured, int node) const {
+    const double tolerance = config.shifted_plan_max_deviation;
+    return tolerance <= 0.0 || std::abs(measured.d - plan.point.x[layout.var(node, kD)]) <= tolerance;
   }
 
   void reset() {

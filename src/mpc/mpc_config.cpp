@@ -120,6 +120,8 @@ void validate(const MpcConfig& c, const std::string& origin) {
     fail("planning_accel_fraction", c.planning_accel_fraction, "must be in (0, 1]");
   if (!(c.recovery_brake_fraction >= 0 && c.recovery_brake_fraction <= 1))
     fail("recovery_brake_fraction", c.recovery_brake_fraction, "must be in [0, 1]");
+  if (!(c.shifted_plan_max_deviation >= 0) || !std::isfinite(c.shifted_plan_max_deviation))
+    fail("shifted_plan_max_deviation", c.shifted_plan_max_deviation, "must be >= 0");
   check_ipopt_options(c.ipopt_options, origin);
 }
 
@@ -174,6 +176,7 @@ MpcConfig load_mpc_config(const std::string& path) {
       .number("feasibility_brake_fraction", c.feasibility_brake_fraction)
       .number("planning_accel_fraction", c.planning_accel_fraction)
       .number("recovery_brake_fraction", c.recovery_brake_fraction)
+      .number("shifted_plan_max_deviation", c.shifted_plan_max_deviation)
       .number("warm_start_insertion_max_horizon_s", c.warm_start_insertion_max_horizon_s)
       .integer("malloc_top_pad_mb", c.malloc_top_pad_mb)
       .number("road_screening_margin", c.road_screening_margin)

@@ -92,6 +92,11 @@ struct MpcConfig {
   // edges at the warm start are left out of the NLP (checked at the solution, re-solved
   // with them if violated: exact). 0 keeps all rows.
   double road_screening_margin = 0.3;
+  // The shifted plan (the fallback after a failed solve) drives its stored inputs
+  // without feedback. Once the plant's lateral offset d is more than this [m] from
+  // the plan's d at that step, the plan no longer describes the car and the fail-safe
+  // policy takes over. 0: never (the plan is driven to its end).
+  double shifted_plan_max_deviation = 0.15;
   // A converged point is accepted only when every constraint and bound holds within
   // this absolute tolerance (checked by the controller, not trusted from Ipopt).
   double feasibility_tol = 1e-5;

@@ -150,6 +150,47 @@ TEST(MpcClosedLoop, FaultInjectionFallsBackToShiftedPlanThenFailsafe) {
   EXPECT_GT(solved_after, 50);
 }
 
+// The shifted plan drives stored inputs without feedback. When the plant drifts off
+// it (here a lateral push of 1 cm per step, as from a model mismatch), the fail-safe
+// policy takes over once d is shifted_plan_max_deviation from the plan's d; with the
+// guard off (0) the plan is driven to its end, drift and all.
+TEST(MpcClosedLoop, ADriftingPlantEndsTheShiftedPlanEarly) {
+  const SegmentRoad road = mpc_test::straight_then_bend(300.0, 30.0, M_PI / 2, 150.0, 10.0);
+  const VehicleParams car;
+  struct Outcome {
+    int shifted = 0, failsafe = 0;
+    double d_at_switch = 0.0;
+  };
+  auto run = [&](double max_deviation) {
+    MpcConfig config = short_horizon(TerminalVariant::dd_adaptive);
+    config.shifted_plan_max_deviation = max_deviation;
+    MpcController controller(config, car);
+    const int first = 60, last = first + controller.horizon_steps() - 1;
+    controller.set_fault_injection({first, last, 0});
+    PathState<double> x{0, 0.0, 0, 0};
+    Input<double> u{0.0, 0.0};
+    Outcome out;
+    double d_entering = 0.0;
+    for (int step = 0; step <= last; ++step) {
+      if (step == first) d_entering = x.d;
+      const MpcStepResult r = controller.step(x, u, road);
+      if (r.fallback == Fallback::failsafe && out.failsafe++ == 0) out.d_at_switch = x.d - d_entering;
+      out.shifted += r.fallback == Fallback::shifted_plan;
+      u = r.input;
+      x = kinematic_plant(x, u, road, car.wheelbase, config.ts);
+      if (step >= first) x.d += 0.01;
+    }
+    return out;
+  };
+  const Outcome guarded = run(0.15), unguarded = run(0.0);
+  EXPECT_EQ(unguarded.shifted, 40);
+  EXPECT_EQ(unguarded.failsafe, 0);
+  EXPECT_GT(guarded.failsafe, 0);
+  EXPECT_LT(guarded.shifted, 20);  // about 15 pushes of 1 cm
+  EXPECT_GT(guarded.d_at_switch, 0.14);
+  EXPECT_LT(guarded.d_at_switch, 0.2);
+}
+
 TEST(MpcController, NndkWithoutNetworkFileThrows) {
   try {
     MpcController controller(short_horizon(TerminalVariant::nndk_adaptive), VehicleParams{});
