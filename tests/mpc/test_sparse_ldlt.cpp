@@ -99,6 +99,18 @@ TEST(SparseLdlt, SolvesAPositiveDefiniteSystem) {
   EXPECT_LT((a * f.x - b).norm(), 1e-12 * b.norm());
 }
 
+TEST(SparseLdlt, EliminatesAnArrowMatrixsHubLast) {
+  // Node 0 is coupled to every other node. Eliminated first it would fill L
+  // completely (n (n - 1) / 2 entries); the fill-reducing order takes it last.
+  const int n = 50;
+  Eigen::MatrixXd a = Eigen::MatrixXd::Identity(n, n) * 4.0;
+  for (int i = 1; i < n; ++i) a(0, i) = a(i, 0) = 0.1;
+  const UpperCsr m = upper_csr(a);
+  SparseLdlt ldlt;
+  ldlt.analyze(m.n, m.row_start.data(), m.col.data(), 0, m.value.data());
+  EXPECT_EQ(ldlt.nonzeros_in_factor(), n - 1);
+}
+
 TEST(SparseLdlt, GivesTheInertiaOfAnIndefiniteMatrix) {
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
