@@ -4,8 +4,8 @@
 //
 // Why our own: MUMPS, the only sparse indefinite solver Debian's Ipopt can use, spends
 // most of its time in per-call overhead on matrices this small (the N = 40 KKT system
-// is 495 x 495 with about 2500 nonzeros): 0.5 ms per factorisation, 60 % of a closed
-// loop's CPU. An up-looking LDL^T (the algorithm of T. Davis's LDL) over a
+// is 495 x 495, about 4,000 nonzeros in L): 0.5 ms per factorisation, 60 % of a
+// closed loop's CPU. An up-looking LDL^T (the algorithm of T. Davis's LDL) over a
 // fill-reducing ordering (Eigen's AMD), with the structure analysed once, does the
 // same work without the overhead.
 //
