@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <initializer_list>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -76,6 +77,21 @@ Eigen::MatrixXd kkt_matrix(int stages, int states, std::mt19937& rng, bool zero_
   return k;
 }
 
+// A symmetric banded matrix: diagonal(i) on the diagonal, couplings scale * U(-1, 1)
+// at the given offsets above it (and mirrored below).
+template <typename Diagonal>
+Eigen::MatrixXd banded_matrix(int n, Diagonal diagonal, std::initializer_list<int> offsets, double scale,
+                              std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < n; ++i) {
+    a(i, i) = diagonal(i);
+    for (int offset : offsets)
+      if (i + offset < n) a(i, i + offset) = a(i + offset, i) = scale * u(rng);
+  }
+  return a;
+}
+
 int negative_eigenvalues(const Eigen::MatrixXd& a) {
   const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(a).eigenvalues();
   return static_cast<int>((ev.array() < 0).count());
@@ -85,12 +101,7 @@ TEST(SparseLdlt, SolvesAPositiveDefiniteSystem) {
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const int n = 60;
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
-  for (int i = 0; i < n; ++i) {
-    a(i, i) = 4.0;
-    for (int j : {i + 1, i + 7})
-      if (j < n) a(i, j) = a(j, i) = u(rng);
-  }
+  const Eigen::MatrixXd a = banded_matrix(n, [](int) { return 4.0; }, {1, 7}, 1.0, rng);
   const Eigen::VectorXd b = Eigen::VectorXd::NullaryExpr(n, [&] { return u(rng); });
   const Factored f = factor_and_solve(a, b);
   EXPECT_EQ(f.inertia.positive, n);
@@ -115,12 +126,8 @@ TEST(SparseLdlt, GivesTheInertiaOfAnIndefiniteMatrix) {
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const int n = 40;
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
-  for (int i = 0; i < n; ++i) {
-    a(i, i) = (i % 3 == 0 ? -1.0 : 1.0) * (2.0 + u(rng));
-    for (int j : {i + 1, i + 5})
-      if (j < n) a(i, j) = a(j, i) = 0.8 * u(rng);
-  }
+  const Eigen::MatrixXd a =
+      banded_matrix(n, [&](int i) { return (i % 3 == 0 ? -1.0 : 1.0) * (2.0 + u(rng)); }, {1, 5}, 0.8, rng);
   const Eigen::VectorXd b = Eigen::VectorXd::NullaryExpr(n, [&] { return u(rng); });
   const Factored f = factor_and_solve(a, b);
   EXPECT_EQ(f.inertia.negative, negative_eigenvalues(a));
