@@ -227,7 +227,7 @@ struct MpcController::Impl {
   void shift_rows(const std::vector<double>& src, std::vector<double>& dst, int shift) const {
     for (int k = 0; k <= N(); ++k) {
       const int from = std::min(k + shift, N());
-      std::copy_n(src.begin() + layout.stage_row(from), OcpLayout::kStageRows, dst.begin() + layout.stage_row(k));
+      std::copy_n(src.begin() + layout.stage_row(from), layout.stage_rows, dst.begin() + layout.stage_row(k));
     }
     std::copy(src.begin() + layout.terminal_row(), src.end(), dst.begin() + layout.terminal_row());
   }
@@ -350,7 +350,7 @@ struct MpcController::Impl {
           start.z_lower[b + i] = old.z_lower[src + i];
           start.z_upper[b + i] = old.z_upper[src + i];
         }
-        std::copy_n(old.lambda.begin() + layout.stage_row(stage_source(j)), OcpLayout::kStageRows,
+        std::copy_n(old.lambda.begin() + layout.stage_row(stage_source(j)), layout.stage_rows,
                     start.lambda.begin() + layout.stage_row(j));
       }
     }

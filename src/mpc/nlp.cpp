@@ -1,50 +1,51 @@
 #include "mpc/nlp.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <tuple>
 
-#include "mpc/autodiff.hpp"
+#include "mpc/stage_pieces.hpp"
+#include "mpc/terminal_pieces.hpp"
 
 namespace advroad::mpc {
 namespace {
 
-constexpr double kInf = 2e19;  // beyond Ipopt's nlp_{lower,upper}_bound_inf
+constexpr double kInf = kInfBound;
 
-// Lower-triangle pattern within one node (s d mu v delta a): slot number or -1.
-// Zero entries: (delta, s|d|mu) (the steering enters only through v tan(delta)/L),
-// (a, anything but a) (a enters linearly except in a^2 terms).
-constexpr int kIntraSlot[6][6] = {
-    {0, -1, -1, -1, -1, -1},    // s
-    {1, 2, -1, -1, -1, -1},     // d
-    {3, 4, 5, -1, -1, -1},      // mu
-    {6, 7, 8, 9, -1, -1},       // v
-    {-1, -1, -1, 10, 11, -1},   // delta
-    {-1, -1, -1, -1, -1, 12}};  // a
-constexpr int kIntraEntries = 13;
-constexpr int kStateIntraEntries = 10;  // the s..v block, all a terminal node has
-constexpr int kCrossEntries = 3;        // (v, delta_prev), (delta, delta_prev), (a, a_prev)
-
-// Jacobian entries per stage: trapezoid rows 8 + 6 + 9 + 3, U(v) 3, road 4 x 2.
-constexpr int kStageJacobianEntries = 26 + 3 + 8;
+std::vector<std::unique_ptr<OcpPiece>> variant_terminal_pieces(TerminalVariant variant) {
+  std::vector<std::unique_ptr<OcpPiece>> pieces;
+  const bool dd_rows = variant == TerminalVariant::dd_fixed || variant == TerminalVariant::dd_adaptive ||
+                       variant == TerminalVariant::nndk_adaptive;
+  if (dd_rows) pieces.push_back(make_zdd_speed_rows_piece());
+  if (variant == TerminalVariant::nndk_adaptive) pieces.push_back(make_network_row_piece());
+  return pieces;
+}
 
 }  // namespace
 
 PathFollowingNlp::PathFollowingNlp(int N, double ts, TerminalVariant variant, const VehicleParams& car,
                                    const MpcWeights& weights, std::shared_ptr<const SmoothTerminalFunction> network)
+    : PathFollowingNlp(N, ts, car, weights, variant_terminal_pieces(variant), std::move(network)) {}
+
+PathFollowingNlp::PathFollowingNlp(int N, double ts, const VehicleParams& car, const MpcWeights& weights,
+                                   std::vector<std::unique_ptr<OcpPiece>> terminal_constraints,
+                                   std::shared_ptr<const SmoothTerminalFunction> network)
     : ts_(ts), car_(car), weights_(weights), network_(std::move(network)) {
   layout_.N = N;
-  const bool dd_rows = variant == TerminalVariant::dd_fixed || variant == TerminalVariant::dd_adaptive ||
-                       variant == TerminalVariant::nndk_adaptive;
-  layout_.terminal_dd_rows = dd_rows ? 2 : 0;
-  layout_.terminal_nn_rows = variant == TerminalVariant::nndk_adaptive ? 1 : 0;
+  add_pieces(path_following_stage_pieces());
+  std::vector<std::unique_ptr<OcpPiece>> terminal;
+  terminal.push_back(make_terminal_cost_piece());
+  for (auto& piece : terminal_constraints) terminal.push_back(std::move(piece));
+  add_pieces(std::move(terminal));
 
   const int nodes = layout_.num_nodes();
   data_.speed_limit.assign(nodes, car.v_cap);
   data_.lanes.assign(nodes, LaneWidths{});
   curvature_.assign(nodes, CurvatureSample{});
   node_s_.assign(nodes, 0.0);
+  build_structure();
   start_.x.assign(layout_.num_vars(), 0.0);
   start_.z_lower.assign(layout_.num_vars(), 0.0);
   start_.z_upper.assign(layout_.num_vars(), 0.0);
@@ -56,10 +57,8 @@ PathFollowingNlp::PathFollowingNlp(int N, double ts, TerminalVariant variant, co
   scratch_gu_.resize(layout_.num_rows());
   scratch_g_.resize(layout_.num_rows());
   scratch_lambda_.resize(layout_.num_rows());
-  build_structure();
-  build_constant_hessian();
   scratch_jac_.resize(jac_rows_.size());
-  road_active_.assign(nodes, 1);
+  build_constant_hessian();
   update_active_rows();
 }
 
@@ -67,114 +66,128 @@ PathFollowingNlp::PathFollowingNlp(int N, double ts, TerminalVariant variant, co
 // Structure
 // ---------------------------------------------------------------------------------
 
-int PathFollowingNlp::node_offset(int node) const {
-  return node == 0 ? 0 : kIntraEntries + (kIntraEntries + kCrossEntries) * (node - 1);
+void PathFollowingNlp::add_pieces(std::vector<std::unique_ptr<OcpPiece>> pieces) {
+  for (auto& piece : pieces) {
+    Assembled a;
+    a.piece = std::move(piece);
+    pieces_.push_back(std::move(a));
+  }
 }
 
-int PathFollowingNlp::intra_slot(int node, int i, int j) const {
-  if (i < j) std::swap(i, j);
-  const int local = kIntraSlot[i][j];
-  if (local < 0) return -1;
-  if (node == layout_.N + 1 && local >= kStateIntraEntries) return -1;
-  return node_offset(node) + local;
-}
-
-int PathFollowingNlp::cross_v_delta_slot(int node) const {
-  return node_offset(node) + (node == layout_.N + 1 ? kStateIntraEntries : kIntraEntries);
-}
-
-int PathFollowingNlp::cross_rate_slot(int node, int input) const {
-  return node_offset(node) + kIntraEntries + (input == kDelta ? 1 : 2);
+PieceContext PathFollowingNlp::context() const {
+  PieceContext ctx;
+  ctx.layout = &layout_;
+  ctx.data = &data_;
+  ctx.car = &car_;
+  ctx.weights = &weights_;
+  ctx.ts = ts_;
+  ctx.curvature = curvature_.data();
+  ctx.node_s = node_s_.data();
+  ctx.accel_limit = accel_limit();
+  ctx.network = network_.get();
+  return ctx;
 }
 
 void PathFollowingNlp::build_structure() {
-  const OcpLayout& L = layout_;
-  auto jac = [&](int row, int col) {
-    jac_rows_.push_back(row);
-    jac_cols_.push_back(col);
-  };
-  for (int k = 0; k <= L.N; ++k) {
-    const int r = L.stage_row(k);
-    const int a = k, b = k + 1;  // nodes at the two ends of the stage
-    for (int i : {kS, kD, kMu, kV}) jac(r + 0, L.var(a, i));
-    for (int i : {kS, kD, kMu, kV}) jac(r + 0, L.var(b, i));
-    for (int i : {kD, kMu, kV}) jac(r + 1, L.var(a, i));
-    for (int i : {kD, kMu, kV}) jac(r + 1, L.var(b, i));
-    for (int i : {kS, kD, kMu, kV, kDelta}) jac(r + 2, L.var(a, i));
-    for (int i : {kS, kD, kMu, kV}) jac(r + 2, L.var(b, i));
-    jac(r + 3, L.var(a, kV));
-    jac(r + 3, L.var(a, kA));
-    jac(r + 3, L.var(b, kV));
-    for (int i : {kV, kDelta, kA}) jac(r + OcpLayout::kInputSetRow, L.var(a, i));
-    for (int q = 0; q < 4; ++q) {
-      jac(r + OcpLayout::kRoadRow + q, L.var(b, kD));
-      jac(r + OcpLayout::kRoadRow + q, L.var(b, kMu));
-    }
+  OcpLayout& L = layout_;
+  std::size_t scratch = 0;
+  for (Assembled& a : pieces_) {
+    const OcpPiece& p = *a.piece;
+    a.instances = L.instances(p.kind());
+    a.rows = p.rows();
+    a.vars = static_cast<int>(p.variables().size());
+    a.jac_entries = static_cast<int>(p.jacobian_entries().size());
+    a.hess_entries = static_cast<int>(p.hessian_entries().size());
+    a.first_row.assign(a.instances, 0);
+    a.active.assign(*p.row_group() ? a.instances : 0, 1);
+    scratch = std::max<std::size_t>({scratch, static_cast<std::size_t>(a.jac_entries),
+                                     static_cast<std::size_t>(a.vars)});
+    PieceContext ctx;
+    ctx.layout = &L;
+    a.var_index.clear();
+    for (int i = 0; i < a.instances; ++i)
+      for (const VarRef& ref : p.variables()) {
+        const int node = p.base_node(ctx, i) + ref.node;
+        a.var_index.push_back(node >= 0 ? L.var(node, ref.local) : -1);
+      }
   }
-  assert(static_cast<int>(jac_rows_.size()) == kStageJacobianEntries * L.num_stages());
-  const int terminal = L.N + 1;
-  int row = L.terminal_row();
-  for (int q = 0; q < L.terminal_dd_rows; ++q, ++row) {
-    jac(row, L.var(terminal, kD));
-    jac(row, L.var(terminal, kV));
-  }
-  for (int q = 0; q < L.terminal_nn_rows; ++q, ++row) {
-    for (int i : {kD, kMu, kV}) jac(row, L.var(terminal, i));
-  }
+  scratch_piece_.assign(scratch, 0.0);
 
-  // Hessian lower triangle, in slot order.
-  constexpr int kPairs[kIntraEntries][2] = {{0, 0}, {1, 0}, {1, 1}, {2, 0}, {2, 1}, {2, 2}, {3, 0},
-                                            {3, 1}, {3, 2}, {3, 3}, {4, 3}, {4, 4}, {5, 5}};
-  auto hess = [&](int row, int col) {
-    hess_rows_.push_back(row);
-    hess_cols_.push_back(col);
-  };
-  for (int k = 0; k <= terminal; ++k) {
-    assert(static_cast<int>(hess_rows_.size()) == node_offset(k));
-    const int entries = k == terminal ? kStateIntraEntries : kIntraEntries;
-    for (int e = 0; e < entries; ++e) hess(L.var(k, kPairs[e][0]), L.var(k, kPairs[e][1]));
-    if (k >= 1) hess(L.var(k, kV), L.var(k - 1, kDelta));
-    if (k >= 1 && k < terminal) {
-      hess(L.var(k, kDelta), L.var(k - 1, kDelta));
-      hess(L.var(k, kA), L.var(k - 1, kA));
+  // Rows and Jacobian entries, stage by stage in the pieces' order, then the terminal
+  // pieces'.
+  L.stage_rows = L.terminal_rows = 0;
+  for (const Assembled& a : pieces_) (a.piece->kind() == PieceKind::stage ? L.stage_rows : L.terminal_rows) += a.rows;
+  jac_rows_.clear();
+  jac_cols_.clear();
+  int row = 0;
+  auto place = [&](Assembled& a, int instance) {
+    a.first_row[instance] = row;
+    a.jac_index.resize(static_cast<std::size_t>(a.instances) * a.jac_entries, -1);
+    const auto entries = a.piece->jacobian_entries();
+    for (int e = 0; e < a.jac_entries; ++e) {
+      const int col = a.var_index[instance * a.vars + entries[e].second];
+      if (col < 0) continue;
+      a.jac_index[instance * a.jac_entries + e] = static_cast<int>(jac_rows_.size());
+      jac_rows_.push_back(row + entries[e].first);
+      jac_cols_.push_back(col);
     }
+    row += a.rows;
+  };
+  for (int k = 0; k <= L.N; ++k)
+    for (Assembled& a : pieces_)
+      if (a.piece->kind() == PieceKind::stage) place(a, k);
+  for (Assembled& a : pieces_)
+    if (a.piece->kind() == PieceKind::terminal) place(a, 0);
+
+  // Hessian: the union of the pieces' entries (lower triangle, global indices), ordered
+  // by the row's node, then within the node before the coupling to the previous node,
+  // then by local index: the banded order the linear solver sees.
+  auto node_of = [](int v) { return v / OcpLayout::kNodeVars; };
+  auto local_of = [](int v) { return v % OcpLayout::kNodeVars; };
+  auto key = [&](int r, int c) { return std::make_tuple(node_of(r), -node_of(c), local_of(r), local_of(c)); };
+  std::map<std::tuple<int, int, int, int>, std::pair<int, int>> pattern;
+  auto global_pair = [&](const Assembled& a, int instance, const std::pair<int, int>& e) {
+    const int i = a.var_index[instance * a.vars + e.first], j = a.var_index[instance * a.vars + e.second];
+    return std::make_pair(std::max(i, j), std::min(i, j));
+  };
+  for (const Assembled& a : pieces_) {
+    const auto entries = a.piece->hessian_entries();
+    for (int i = 0; i < a.instances; ++i)
+      for (const auto& e : entries) {
+        const auto [r, c] = global_pair(a, i, e);
+        if (c >= 0) pattern[key(r, c)] = {r, c};
+      }
+  }
+  hess_rows_.clear();
+  hess_cols_.clear();
+  std::map<std::pair<int, int>, int> slot_of;
+  for (const auto& [k, rc] : pattern) {
+    slot_of[rc] = static_cast<int>(hess_rows_.size());
+    hess_rows_.push_back(rc.first);
+    hess_cols_.push_back(rc.second);
+  }
+  for (Assembled& a : pieces_) {
+    const auto entries = a.piece->hessian_entries();
+    a.hess_slot.assign(static_cast<std::size_t>(a.instances) * a.hess_entries, -1);
+    for (int i = 0; i < a.instances; ++i)
+      for (int e = 0; e < a.hess_entries; ++e) {
+        const auto rc = global_pair(a, i, entries[e]);
+        if (rc.second >= 0) a.hess_slot[i * a.hess_entries + e] = slot_of.at(rc);
+      }
   }
 }
 
-// The quadratic cost terms have constant Hessians: differentiate them once (any point
+// The quadratic cost pieces have constant Hessians: differentiate them once (any point
 // will do) and scale by the objective factor at every evaluation.
 void PathFollowingNlp::build_constant_hessian() {
   constant_hessian_.assign(hess_rows_.size(), 0.0);
-  const MpcWeights& w = weights_;
-  HessianMatrix<2> h_track;
-  hessian<2>([&](const auto& y) { return tracking_cost(y[0], y[1], w); }, {0.0, 0.0}, h_track);
-  HessianMatrix<1> h_long;
-  hessian<1>([&](const auto& y) { return longitudinal_comfort_cost(y[0], w); }, {0.0}, h_long);
-  HessianMatrix<4> h_rate;  // (delta, a, delta_prev, a_prev)
-  hessian<4>([&](const auto& y) { return input_rate_cost(y[0], y[1], y[2], y[3], w); }, {0.0, 0.0, 0.0, 0.0},
-             h_rate);
-  HessianMatrix<3> h_term;  // (s, d, mu)
-  hessian<3>([&](const auto& y) { return terminal_cost(y[0], y[1], y[2], w); }, {0.0, 0.0, 0.0}, h_term);
-
-  double* H = constant_hessian_.data();
-  for (int k = 0; k <= layout_.N; ++k) {
-    H[intra_slot(k, kD, kD)] += h_track(0, 0);
-    H[intra_slot(k, kMu, kD)] += h_track(1, 0);
-    H[intra_slot(k, kMu, kMu)] += h_track(1, 1);
-    H[intra_slot(k, kA, kA)] += h_long(0, 0);
-    H[intra_slot(k, kDelta, kDelta)] += h_rate(0, 0);
-    H[intra_slot(k, kA, kA)] += h_rate(1, 1);
-    if (k >= 1) {  // u_{-1} is data, not a variable
-      H[intra_slot(k - 1, kDelta, kDelta)] += h_rate(2, 2);
-      H[intra_slot(k - 1, kA, kA)] += h_rate(3, 3);
-      H[cross_rate_slot(k, kDelta)] += h_rate(2, 0);
-      H[cross_rate_slot(k, kA)] += h_rate(3, 1);
-    }
+  const std::vector<double> x(layout_.num_vars(), 0.0);
+  const PieceContext ctx = context();
+  for (const Assembled& a : pieces_) {
+    if (!a.piece->constant_hessian()) continue;
+    const HessianSink sink(a.hess_slot.data(), a.hess_entries, constant_hessian_.data());
+    a.piece->add_hessian(ctx, x.data(), 1.0, RowMultipliers(nullptr, a.first_row.data()), nullptr, sink);
   }
-  const int t = layout_.N + 1;
-  const int term_vars[3] = {kS, kD, kMu};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j <= i; ++j) H[intra_slot(t, term_vars[i], term_vars[j])] += h_term(i, j);
 }
 
 // ---------------------------------------------------------------------------------
@@ -193,32 +206,8 @@ void PathFollowingNlp::update_curvature(const double* x) {
   curvature_valid_ = true;
 }
 
-HalfPoint PathFollowingNlp::half_point(const double* x, int node, int stage) const {
-  const int b = layout_.var(node, 0);
-  return {x[b + kS], x[b + kD], x[b + kMu], x[b + kV], x[layout_.var(stage, kDelta)]};
-}
-
 double PathFollowingNlp::accel_limit() const {
   return data_.accel_limit > 0.0 ? data_.accel_limit : car_.a_comb_max;
-}
-
-// The network learnt the kernel of U(v) with the car's a_max. For a_max' = f a_max the
-// kernel is, up to the discrete-time input grid of the kernel game, the same set with
-// speeds scaled by sqrt(f) (time scaled by 1/sqrt(f): the same paths, every
-// acceleration times f), so the row is h(d, mu, v / sqrt(f)); f = 1 is the network as is.
-double PathFollowingNlp::network_value(const double* zt, Eigen::Vector3d* gradient, Eigen::Matrix3d* hessian) const {
-  const double scale = std::sqrt(car_.a_comb_max / accel_limit());
-  const double h = network_->evaluate({zt[kD], zt[kMu], zt[kV] * scale}, data_.kmax, gradient, hessian);
-  if (gradient) (*gradient)(2) *= scale;
-  if (hessian) {
-    hessian->row(2) *= scale;
-    hessian->col(2) *= scale;
-  }
-  return h;
-}
-
-double PathFollowingNlp::effective_dd_kmax() const {
-  return data_.terminal_mode == TerminalMode::discriminating_domain ? data_.kmax : 0.0;
 }
 
 void PathFollowingNlp::bounds(double* x_l, double* x_u, double* g_l, double* g_u) const {
@@ -274,28 +263,9 @@ void PathFollowingNlp::bounds(double* x_l, double* x_u, double* g_l, double* g_u
       break;
     }
   }
-  const double a2 = accel_limit() * accel_limit();
-  for (int k = 0; k <= L.N; ++k) {
-    const int r = L.stage_row(k);
-    for (int q = 0; q < OcpLayout::kDynamicsRows; ++q) g_l[r + q] = g_u[r + q] = 0.0;
-    g_l[r + OcpLayout::kInputSetRow] = -kInf;
-    g_u[r + OcpLayout::kInputSetRow] = a2;
-    for (int q = 0; q < 4; ++q) {
-      g_l[r + OcpLayout::kRoadRow + q] = -kInf;
-      g_u[r + OcpLayout::kRoadRow + q] = 0.0;
-    }
-  }
-  int row = L.terminal_row();
-  for (int q = 0; q < L.terminal_dd_rows; ++q, ++row) {
-    g_l[row] = -kInf;
-    g_u[row] = 0.0;
-  }
-  for (int q = 0; q < L.terminal_nn_rows; ++q, ++row) {
-    // Inactive (Z_DD fallback): the row evaluates to 0, strictly inside [-1, 1].
-    const bool active = data_.terminal_mode == TerminalMode::network;
-    g_l[row] = active ? data_.nn_cutoff : -1.0;
-    g_u[row] = active ? kInf : 1.0;
-  }
+  const PieceContext ctx = context();
+  for (const Assembled& a : pieces_)
+    for (int i = 0; i < a.instances; ++i) a.piece->bounds(ctx, i, g_l + a.first_row[i], g_u + a.first_row[i]);
 }
 
 double PathFollowingNlp::violation(const double* x) {
@@ -316,17 +286,52 @@ double PathFollowingNlp::violation(const double* x) {
 
 void PathFollowingNlp::update_active_rows() {
   const OcpLayout& L = layout_;
+  std::vector<char> row_on(L.num_rows(), 1);
+  for (const Assembled& a : pieces_)
+    for (int i = 0; i < static_cast<int>(a.active.size()); ++i)
+      if (!a.active[i]) std::fill_n(row_on.begin() + a.first_row[i], a.rows, 0);
   active_rows_.clear();
   full_to_active_.assign(L.num_rows(), -1);
   for (int row = 0; row < L.num_rows(); ++row) {
-    const bool road_row = row < L.terminal_row() && row % OcpLayout::kStageRows >= OcpLayout::kRoadRow;
-    if (road_row && !road_active_[row / OcpLayout::kStageRows + 1]) continue;
+    if (!row_on[row]) continue;
     full_to_active_[row] = static_cast<int>(active_rows_.size());
     active_rows_.push_back(row);
   }
   active_jac_.clear();
   for (std::size_t e = 0; e < jac_rows_.size(); ++e)
     if (full_to_active_[jac_rows_[e]] >= 0) active_jac_.push_back(static_cast<int>(e));
+}
+
+PathFollowingNlp::RowOwner PathFollowingNlp::row_owner(int row) const {
+  for (int p = 0; p < num_pieces(); ++p) {
+    const Assembled& a = pieces_[p];
+    for (int i = 0; i < a.instances; ++i)
+      if (row >= a.first_row[i] && row < a.first_row[i] + a.rows) return {p, i, row - a.first_row[i]};
+  }
+  return {};
+}
+
+// Sets the instances of the group's pieces to keep(instance); whether anything changed.
+template <class Keep>
+bool PathFollowingNlp::set_group(const char* group, const Keep& keep) {
+  bool changed = false;
+  for (Assembled& a : pieces_) {
+    if (a.active.empty() || std::string_view(a.piece->row_group()) != group) continue;
+    for (int i = 0; i < a.instances; ++i) {
+      const char on = keep(i, a.active[i]);
+      changed |= on != a.active[i];
+      a.active[i] = on;
+    }
+  }
+  if (changed) update_active_rows();
+  return changed;
+}
+
+int PathFollowingNlp::active_road_nodes() const {
+  for (const Assembled& a : pieces_)
+    if (std::string_view(a.piece->row_group()) == kRoadGroup)
+      return static_cast<int>(std::count(a.active.begin(), a.active.end(), 1));
+  return 0;
 }
 
 double PathFollowingNlp::road_margin(const double* x, int node) const {
@@ -336,28 +341,27 @@ double PathFollowingNlp::road_margin(const double* x, int node) const {
   return -*std::max_element(g.begin(), g.end());
 }
 
+// The road rows of stage k constrain node k + 1.
 bool PathFollowingNlp::screen_road_rows(const double* x, double margin) {
-  bool changed = false;
-  for (int k = 1; k < layout_.num_nodes(); ++k) {
-    const char active = margin <= 0.0 || road_margin(x, k) < margin;
-    changed |= active != road_active_[k];
-    road_active_[k] = active;
-  }
-  if (changed) update_active_rows();
-  return changed;
+  return set_group(kRoadGroup, [&](int k, char) { return margin <= 0.0 || road_margin(x, k + 1) < margin; });
 }
 
 int PathFollowingNlp::activate_violated_road_rows(const double* x, double min_margin) {
+  const int nodes = layout_.num_nodes();
+  std::vector<char> on(nodes, 1);  // per node: road rows in the NLP
+  for (const Assembled& a : pieces_)
+    if (std::string_view(a.piece->row_group()) == kRoadGroup)
+      for (int k = 1; k < nodes; ++k) on[k] = a.active[k - 1];
   int added = 0;
-  for (int k = 1; k < layout_.num_nodes(); ++k) {
-    if (road_active_[k] || road_margin(x, k) >= min_margin) continue;
+  for (int k = 1; k < nodes; ++k) {
+    if (on[k] || road_margin(x, k) >= min_margin) continue;
     // The neighbours too: the solution moves smoothly along the horizon.
-    for (int j = std::max(1, k - 2); j <= std::min(layout_.num_nodes() - 1, k + 2); ++j) {
-      added += !road_active_[j];
-      road_active_[j] = 1;
+    for (int j = std::max(1, k - 2); j <= std::min(nodes - 1, k + 2); ++j) {
+      added += !on[j];
+      on[j] = 1;
     }
   }
-  if (added > 0) update_active_rows();
+  if (added > 0) set_group(kRoadGroup, [&](int k, char) { return on[k + 1]; });
   return added;
 }
 
@@ -401,62 +405,36 @@ bool PathFollowingNlp::get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Nu
 }
 
 bool PathFollowingNlp::eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number& obj_value) {
-  const OcpLayout& L = layout_;
-  const MpcWeights& w = weights_;
+  const PieceContext ctx = context();
   double f = 0.0;
-  double delta_prev = data_.u_prev.delta, a_prev = data_.u_prev.a;
-  for (int k = 0; k <= L.N; ++k) {
-    const double* z = x + L.var(k, 0);
-    f += tracking_cost(z[kD], z[kMu], w) + lateral_comfort_cost(z[kV], z[kDelta], w, car_.wheelbase) +
-         longitudinal_comfort_cost(z[kA], w) + input_rate_cost(z[kDelta], z[kA], delta_prev, a_prev, w);
-    delta_prev = z[kDelta];
-    a_prev = z[kA];
+  for (int k = 0; k <= layout_.N; ++k) {
+    double stage = 0.0;
+    for (const Assembled& a : pieces_)
+      if (a.piece->kind() == PieceKind::stage && a.piece->has_cost()) stage += a.piece->cost(ctx, k, x);
+    f += stage;
   }
-  const double* t = x + L.var(L.N + 1, 0);
-  f += terminal_cost(t[kS], t[kD], t[kMu], w);
+  double terminal = 0.0;
+  for (const Assembled& a : pieces_)
+    if (a.piece->kind() == PieceKind::terminal && a.piece->has_cost()) terminal += a.piece->cost(ctx, 0, x);
+  f += terminal;
   obj_value = f;
   return std::isfinite(f);
 }
 
 bool PathFollowingNlp::eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number* grad_f) {
-  const OcpLayout& L = layout_;
-  const MpcWeights& w = weights_;
-  const double wheelbase = car_.wheelbase;
+  const PieceContext ctx = context();
   std::fill(grad_f, grad_f + n, 0.0);
-  double delta_prev = data_.u_prev.delta, a_prev = data_.u_prev.a;
-  for (int k = 0; k <= L.N; ++k) {
-    const int b = L.var(k, 0);
-    const double* z = x + b;
-    Gradient<2> g2;
-    value_and_gradient<2>([&](const auto& y) { return tracking_cost(y[0], y[1], w); }, {z[kD], z[kMu]}, g2);
-    grad_f[b + kD] += g2(0);
-    grad_f[b + kMu] += g2(1);
-    value_and_gradient<2>([&](const auto& y) { return lateral_comfort_cost(y[0], y[1], w, wheelbase); },
-                          {z[kV], z[kDelta]}, g2);
-    grad_f[b + kV] += g2(0);
-    grad_f[b + kDelta] += g2(1);
-    Gradient<1> g1;
-    value_and_gradient<1>([&](const auto& y) { return longitudinal_comfort_cost(y[0], w); }, {z[kA]}, g1);
-    grad_f[b + kA] += g1(0);
-    Gradient<4> g4;
-    value_and_gradient<4>([&](const auto& y) { return input_rate_cost(y[0], y[1], y[2], y[3], w); },
-                          {z[kDelta], z[kA], delta_prev, a_prev}, g4);
-    grad_f[b + kDelta] += g4(0);
-    grad_f[b + kA] += g4(1);
-    if (k >= 1) {
-      grad_f[b - OcpLayout::kNodeVars + kDelta] += g4(2);
-      grad_f[b - OcpLayout::kNodeVars + kA] += g4(3);
+  double* g = scratch_piece_.data();
+  for (const Assembled& a : pieces_) {
+    if (!a.piece->has_cost()) continue;
+    for (int i = 0; i < a.instances; ++i) {
+      a.piece->cost_gradient(ctx, i, x, g);
+      for (int v = 0; v < a.vars; ++v) {
+        const int index = a.var_index[i * a.vars + v];
+        if (index >= 0) grad_f[index] += g[v];
+      }
     }
-    delta_prev = z[kDelta];
-    a_prev = z[kA];
   }
-  const int t = L.var(L.N + 1, 0);
-  Gradient<3> g3;
-  value_and_gradient<3>([&](const auto& y) { return terminal_cost(y[0], y[1], y[2], w); },
-                        {x[t + kS], x[t + kD], x[t + kMu]}, g3);
-  grad_f[t + kS] += g3(0);
-  grad_f[t + kD] += g3(1);
-  grad_f[t + kMu] += g3(2);
   return true;
 }
 
@@ -468,35 +446,10 @@ bool PathFollowingNlp::eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt:
 
 void PathFollowingNlp::full_constraints(const double* x, double* g) {
   update_curvature(x);
-  const OcpLayout& L = layout_;
-  for (int k = 0; k <= L.N; ++k) {
-    const double* za = x + L.var(k, 0);
-    const double* zb = x + L.var(k + 1, 0);
-    const PathState<double> xa{za[kS], za[kD], za[kMu], za[kV]};
-    const PathState<double> xb{zb[kS], zb[kD], zb[kMu], zb[kV]};
-    const Input<double> u{za[kDelta], za[kA]};
-    const PathState<double> r =
-        trapezoid_residual(xa, xb, u, curvature_[k].kappa, curvature_[k + 1].kappa, car_.wheelbase, ts_);
-    double* gs = g + L.stage_row(k);
-    gs[0] = r.s;
-    gs[1] = r.d;
-    gs[2] = r.mu;
-    gs[3] = r.v;
-    gs[OcpLayout::kInputSetRow] = combined_accel_sq(za[kV], za[kDelta], za[kA], car_.wheelbase);
-    const LaneWidths& lane = data_.lanes[k + 1];
-    const std::array<double, 4> road = road_constraints(zb[kD], zb[kMu], car_, lane.left, lane.right);
-    for (int q = 0; q < 4; ++q) gs[OcpLayout::kRoadRow + q] = road[q];
-  }
-  const double* zt = x + L.var(L.N + 1, 0);
-  int row = L.terminal_row();
-  if (L.terminal_dd_rows > 0) {
-    const std::array<double, 2> dd = dd_speed_rows(zt[kD], zt[kV], effective_dd_kmax(), accel_limit());
-    g[row++] = dd[0];
-    g[row++] = dd[1];
-  }
-  if (L.terminal_nn_rows > 0) {
-    g[row++] = data_.terminal_mode == TerminalMode::network ? network_value(zt, nullptr, nullptr) : 0.0;
-  }
+  const PieceContext ctx = context();
+  for (const Assembled& a : pieces_)
+    if (a.rows > 0)
+      for (int i = 0; i < a.instances; ++i) a.piece->residuals(ctx, i, x, g + a.first_row[i]);
 }
 
 bool PathFollowingNlp::eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Index,
@@ -515,146 +468,16 @@ bool PathFollowingNlp::eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool, Ip
 
 void PathFollowingNlp::full_jacobian(const double* x, double* values) {
   update_curvature(x);
-  const OcpLayout& L = layout_;
-  const double h = ts_ / 2.0;
-  const double wheelbase = car_.wheelbase;
-  double* v = values;
-  for (int k = 0; k <= L.N; ++k) {
-    std::array<double, 3> rates;
-    Eigen::Matrix<double, 3, 5> JL, JR;
-    const CurvatureSample& ca = curvature_[k];
-    const CurvatureSample& cb = curvature_[k + 1];
-    const double sa = node_s_[k], sb = node_s_[k + 1];
-    value_and_jacobian<5, 3>([&](const auto& y) { return nonlinear_rates(y, ca, sa, wheelbase); },
-                             half_point(x, k, k), rates, JL);
-    value_and_jacobian<5, 3>([&](const auto& y) { return nonlinear_rates(y, cb, sb, wheelbase); },
-                             half_point(x, k + 1, k), rates, JR);
-    // ds row: x_k (s d mu v), x_{k+1} (s d mu v)
-    *v++ = -1.0 - h * JL(0, 0);
-    *v++ = -h * JL(0, 1);
-    *v++ = -h * JL(0, 2);
-    *v++ = -h * JL(0, 3);
-    *v++ = 1.0 - h * JR(0, 0);
-    *v++ = -h * JR(0, 1);
-    *v++ = -h * JR(0, 2);
-    *v++ = -h * JR(0, 3);
-    // dd row: x_k (d mu v), x_{k+1} (d mu v)
-    *v++ = -1.0 - h * JL(1, 1);
-    *v++ = -h * JL(1, 2);
-    *v++ = -h * JL(1, 3);
-    *v++ = 1.0 - h * JR(1, 1);
-    *v++ = -h * JR(1, 2);
-    *v++ = -h * JR(1, 3);
-    // dmu row: x_k (s d mu v), delta_k, x_{k+1} (s d mu v)
-    *v++ = -h * JL(2, 0);
-    *v++ = -h * JL(2, 1);
-    *v++ = -1.0 - h * JL(2, 2);
-    *v++ = -h * JL(2, 3);
-    *v++ = -h * (JL(2, 4) + JR(2, 4));
-    *v++ = -h * JR(2, 0);
-    *v++ = -h * JR(2, 1);
-    *v++ = 1.0 - h * JR(2, 2);
-    *v++ = -h * JR(2, 3);
-    // dv row: v_k, a_k, v_{k+1}
-    *v++ = -1.0;
-    *v++ = -ts_;
-    *v++ = 1.0;
-    // U(v_k): (v, delta, a)
-    const double* za = x + L.var(k, 0);
-    Gradient<3> gu;
-    value_and_gradient<3>([&](const auto& y) { return combined_accel_sq(y[0], y[1], y[2], wheelbase); },
-                          {za[kV], za[kDelta], za[kA]}, gu);
-    *v++ = gu(0);
-    *v++ = gu(1);
-    *v++ = gu(2);
-    // Road rows of x_{k+1}: (d, mu)
-    const double* zb = x + L.var(k + 1, 0);
-    const LaneWidths& lane = data_.lanes[k + 1];
-    std::array<double, 4> road;
-    Eigen::Matrix<double, 4, 2> JRoad;
-    value_and_jacobian<2, 4>([&](const auto& y) { return road_constraints(y[0], y[1], car_, lane.left, lane.right); },
-                             {zb[kD], zb[kMu]}, road, JRoad);
-    for (int q = 0; q < 4; ++q) {
-      *v++ = JRoad(q, 0);
-      *v++ = JRoad(q, 1);
+  const PieceContext ctx = context();
+  double* local = scratch_piece_.data();
+  for (const Assembled& a : pieces_) {
+    if (a.rows == 0) continue;
+    for (int i = 0; i < a.instances; ++i) {
+      a.piece->jacobian(ctx, i, x, local);
+      const int* index = a.jac_index.data() + i * a.jac_entries;
+      for (int e = 0; e < a.jac_entries; ++e)
+        if (index[e] >= 0) values[index[e]] = local[e];
     }
-  }
-  const double* zt = x + L.var(L.N + 1, 0);
-  if (L.terminal_dd_rows > 0) {
-    const double kmax = effective_dd_kmax(), a_max = accel_limit();
-    std::array<double, 2> dd;
-    Eigen::Matrix<double, 2, 2> JDD;  // rows x (d, v)
-    value_and_jacobian<2, 2>([&](const auto& y) { return dd_speed_rows(y[0], y[1], kmax, a_max); },
-                             {zt[kD], zt[kV]}, dd, JDD);
-    for (int q = 0; q < 2; ++q) {
-      *v++ = JDD(q, 0);
-      *v++ = JDD(q, 1);
-    }
-  }
-  if (L.terminal_nn_rows > 0) {
-    Eigen::Vector3d grad = Eigen::Vector3d::Zero();
-    if (data_.terminal_mode == TerminalMode::network)
-      network_value(zt, &grad, nullptr);
-    for (int i = 0; i < 3; ++i) *v++ = grad(i);
-  }
-  assert(v - values == static_cast<std::ptrdiff_t>(jac_rows_.size()));
-}
-
-// Adds the second derivatives of the trapezoid rates evaluated at node j: -Ts/2 times
-// the multiplier-weighted rates of the halves that touch it (the right half of stage
-// j-1 and the left half of stage j, each with its own delta). Over the node's state
-// (s, d, mu, v) the rates' second derivatives do not depend on delta (it enters only
-// through v tan(delta) / L, linear in v), so one Hessian over the state with the two
-// halves' multipliers summed serves both; each half then adds its (v, delta) and
-// (delta, delta) terms from a Hessian over (v, delta) alone. Compared with one
-// 5-variable Hessian per half: the same values (up to round-off), eval_h 9.4 -> 3.1 %
-// of a city run's CPU time (perf).
-void PathFollowingNlp::add_node_rate_hessian(const double* x, int node, const double* lambda, double* values) const {
-  const OcpLayout& L = layout_;
-  const CurvatureSample& c = curvature_[node];
-  const double s_at = node_s_[node];
-  const double wheelbase = car_.wheelbase;
-  const double h = ts_ / 2.0;
-  const double* z = x + L.var(node, 0);
-  const int first_stage = std::max(node - 1, 0), last_stage = std::min(node, L.N);
-  // -Ts/2 lambda of each half's rate rows, and their sum over the halves.
-  std::array<std::array<double, 3>, 2> half_w{};
-  std::array<double, 3> w{0.0, 0.0, 0.0};
-  for (int stage = first_stage; stage <= last_stage; ++stage)
-    for (int i = 0; i < 3; ++i) {
-      half_w[stage - first_stage][i] = -h * lambda[L.stage_row(stage) + i];
-      w[i] += half_w[stage - first_stage][i];
-    }
-
-  // Any delta gives the same state block; the first half's is used.
-  const double delta_any = x[L.var(first_stage, kDelta)];
-  HessianMatrix<4> HS;
-  hessian<4>(
-      [&](const auto& y) -> ScalarOf<decltype(y)> {
-        using T = ScalarOf<decltype(y)>;
-        const auto r = nonlinear_rates<T>({y[0], y[1], y[2], y[3], T(delta_any)}, c, s_at, wheelbase);
-        return w[0] * r[0] + w[1] * r[1] + w[2] * r[2];
-      },
-      {z[kS], z[kD], z[kMu], z[kV]}, HS);
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j <= i; ++j) {
-      const int slot = intra_slot(node, i, j);
-      if (slot >= 0) values[slot] += HS(i, j);
-    }
-
-  for (int stage = first_stage; stage <= last_stage; ++stage) {
-    const std::array<double, 3>& wh = half_w[stage - first_stage];
-    HessianMatrix<2> HV;  // (v, delta)
-    hessian<2>(
-        [&](const auto& y) -> ScalarOf<decltype(y)> {
-          using T = ScalarOf<decltype(y)>;
-          const auto r = nonlinear_rates<T>({T(z[kS]), T(z[kD]), T(z[kMu]), y[0], y[1]}, c, s_at, wheelbase);
-          return wh[0] * r[0] + wh[1] * r[1] + wh[2] * r[2];
-        },
-        {z[kV], x[L.var(stage, kDelta)]}, HV);
-    const bool right = stage < node;  // the right half of stage node-1
-    values[right ? cross_v_delta_slot(node) : intra_slot(node, kDelta, kV)] += HV(1, 0);
-    values[intra_slot(stage, kDelta, kDelta)] += HV(1, 1);
   }
 }
 
@@ -669,74 +492,15 @@ bool PathFollowingNlp::eval_h(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt:
   update_curvature(x);
   std::fill(scratch_lambda_.begin(), scratch_lambda_.end(), 0.0);
   for (std::size_t r = 0; r < active_rows_.size(); ++r) scratch_lambda_[active_rows_[r]] = lambda_active[r];
-  const double* lambda = scratch_lambda_.data();
-  const OcpLayout& L = layout_;
   const int nnz = static_cast<int>(hess_rows_.size());
   for (int e = 0; e < nnz; ++e) values[e] = obj_factor * constant_hessian_[e];
-  const double wheelbase = car_.wheelbase;
-  const MpcWeights& w = weights_;
-
-  // Node 0 is fixed apart from delta_0: only its (delta_0, delta_0) term is kept.
-  for (int node = 0; node <= L.N + 1; ++node) add_node_rate_hessian(x, node, lambda, values);
-  for (int k = 0; k <= L.N; ++k) {
-    const double* lam = lambda + L.stage_row(k);
-
-    // sigma q_lat a_lat^2 + lambda_U (a_lat^2 + a^2) over (v, delta, a).
-    const double* z = x + L.var(k, 0);
-    const double lam_u = lam[OcpLayout::kInputSetRow];
-    HessianMatrix<3> HU;
-    hessian<3>(
-        [&](const auto& y) -> ScalarOf<decltype(y)> {
-          return obj_factor * lateral_comfort_cost(y[0], y[1], w, wheelbase) +
-                 lam_u * combined_accel_sq(y[0], y[1], y[2], wheelbase);
-        },
-        {z[kV], z[kDelta], z[kA]}, HU);
-    values[intra_slot(k, kV, kV)] += HU(0, 0);
-    values[intra_slot(k, kDelta, kV)] += HU(1, 0);
-    values[intra_slot(k, kDelta, kDelta)] += HU(1, 1);
-    values[intra_slot(k, kA, kA)] += HU(2, 2);
-
-    // Road rows of x_{k+1} over (d, mu), when Ipopt sees them.
-    if (!road_active_[k + 1]) continue;
-    const double* zb = x + L.var(k + 1, 0);
-    const double* lam_r = lam + OcpLayout::kRoadRow;
-    const LaneWidths& lane = data_.lanes[k + 1];
-    HessianMatrix<2> HR;
-    hessian<2>(
-        [&](const auto& y) -> ScalarOf<decltype(y)> {
-          const auto g = road_constraints(y[0], y[1], car_, lane.left, lane.right);
-          return lam_r[0] * g[0] + lam_r[1] * g[1] + lam_r[2] * g[2] + lam_r[3] * g[3];
-        },
-        {zb[kD], zb[kMu]}, HR);
-    values[intra_slot(k + 1, kD, kD)] += HR(0, 0);
-    values[intra_slot(k + 1, kMu, kD)] += HR(1, 0);
-    values[intra_slot(k + 1, kMu, kMu)] += HR(1, 1);
-  }
-
-  const int t = L.N + 1;
-  const double* zt = x + L.var(t, 0);
-  int row = L.terminal_row();
-  if (L.terminal_dd_rows > 0) {
-    const double kmax = effective_dd_kmax(), a_max = accel_limit();
-    const double l0 = lambda[row], l1 = lambda[row + 1];
-    row += 2;
-    HessianMatrix<2> HD;  // (d, v)
-    hessian<2>(
-        [&](const auto& y) -> ScalarOf<decltype(y)> {
-          const auto g = dd_speed_rows(y[0], y[1], kmax, a_max);
-          return l0 * g[0] + l1 * g[1];
-        },
-        {zt[kD], zt[kV]}, HD);
-    values[intra_slot(t, kD, kD)] += HD(0, 0);
-    values[intra_slot(t, kV, kD)] += HD(1, 0);
-    values[intra_slot(t, kV, kV)] += HD(1, 1);
-  }
-  if (L.terminal_nn_rows > 0 && data_.terminal_mode == TerminalMode::network) {
-    Eigen::Matrix3d HN;
-    network_value(zt, nullptr, &HN);
-    const int vars[3] = {kD, kMu, kV};
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j <= i; ++j) values[intra_slot(t, vars[i], vars[j])] += lambda[row] * HN(i, j);
+  const PieceContext ctx = context();
+  for (const Assembled& a : pieces_) {
+    if (a.piece->constant_hessian()) continue;
+    const HessianSink sink(a.hess_slot.data(), a.hess_entries, values);
+    // Screened-out instances have zero multipliers: nothing to add.
+    a.piece->add_hessian(ctx, x, obj_factor, RowMultipliers(scratch_lambda_.data(), a.first_row.data()),
+                         a.active.empty() ? nullptr : a.active.data(), sink);
   }
   return true;
 }

@@ -1,48 +1,27 @@
 #pragma once
-// Ipopt adapter of the path-following OCP (ocp.hpp): sparse structure computed once
-// (the rows Ipopt sees are that structure minus the screened-out road rows), exact
-// Jacobian and Lagrangian Hessian assembled per stage from AutoDiff.
+// Ipopt adapter of the path-following OCP: a generic assembler of its pieces
+// (ocp_piece.hpp; stage_pieces.hpp, terminal_pieces.hpp). The structure is derived once
+// from what the pieces declare: rows stage by stage in the pieces' order, then the
+// terminal pieces' rows; the Jacobian pattern in the same order; the Lagrangian
+// Hessian's lower triangle as the union of the pieces' entries, ordered node by node
+// (within a node first, then its coupling to the previous node), each piece's entries
+// mapped to their slots once. The rows Ipopt sees are that structure minus the
+// screened-out instances of optional row groups (the road rows).
 //
-// Sparsity (per stage, ignoring the fixed x_0): Jacobian 37 entries (trapezoid 26,
-// U(v) 3, road 8), Hessian lower triangle 16 entries per node (13 within the node,
-// 3 coupling to the previous node: (v_k, delta_{k-1}) from the trapezoid and the two
-// input-rate terms).
-//
-// Hessian strategy: the Lagrangian is a sum of small pieces; constant-Hessian pieces
-// (quadratic costs) are differentiated once at construction and only scaled by the
-// objective factor; the linear parts (x_{k+1} - x_k, -Ts a) contribute nothing; the
-// nonlinear pieces are differentiated with nested AutoDiff over their own few
-// variables: the trapezoid rates once per node over its state (s, d, mu, v) (4, both
-// halves that touch the node at once) and once per half over (v, delta) (2), combined
-// acceleration over (v, delta, a) (3), road over (d, mu) (2), Z_DD over (d, v) (2).
+// Hessian strategy: constant-Hessian pieces (quadratic costs) are differentiated once
+// at construction and only scaled by the objective factor; the others add their
+// contributions in the pieces' order (the trapezoid per node, see stage_pieces.cpp).
 #include <coin/IpTNLP.hpp>
 
 #include <memory>
 #include <vector>
 
 #include "mpc/ocp.hpp"
+#include "mpc/ocp_piece.hpp"
+#include "mpc/solve_data.hpp"
 #include "mpc/terminal_function.hpp"
 
 namespace advroad::mpc {
-
-// What changes from one solve to the next. Speed limits and lane widths are piecewise
-// constant in s (not differentiable), so they are evaluated at the warm start's
-// predicted s_k and held fixed during the solve.
-struct SolveData {
-  PathState<double> x0{0, 0, 0, 0};
-  Input<double> u_prev{0, 0};
-  std::vector<double> speed_limit;  // per node
-  std::vector<LaneWidths> lanes;    // per node
-  TerminalMode terminal_mode = TerminalMode::none;
-  double kmax = 0.0;    // Z_DD or network parameter
-  double v_bar = 35.0;  // Z_DD speed cap
-  double nn_cutoff = 0.25;
-  // Radius of U(v) and a_max of Z_DD's speed rows in this solve [m/s^2]; 0: the car's
-  // a_comb_max. The controller plans with a margin below the car's limit and uses the
-  // full limit only to recover (see MpcConfig::planning_accel_fraction).
-  double accel_limit = 0.0;
-  const RoadView* road = nullptr;
-};
 
 // A primal-dual point in the full variable and row order (all road rows; rows that
 // Ipopt did not see have zero multipliers).
@@ -53,7 +32,13 @@ struct PrimalDual {
 
 class PathFollowingNlp final : public Ipopt::TNLP {
  public:
-  // network may be null unless the variant is nndk-adaptive.
+  // The path-following stage pieces, the terminal cost and the given terminal
+  // constraint pieces. network may be null unless a piece evaluates it.
+  PathFollowingNlp(int N, double ts, const VehicleParams& car, const MpcWeights& weights,
+                   std::vector<std::unique_ptr<OcpPiece>> terminal_constraints,
+                   std::shared_ptr<const SmoothTerminalFunction> network);
+  // The terminal constraint pieces of a variant (Z_DD rows for dd-*, plus the network
+  // row for nndk-adaptive).
   PathFollowingNlp(int N, double ts, TerminalVariant variant, const VehicleParams& car, const MpcWeights& weights,
                    std::shared_ptr<const SmoothTerminalFunction> network);
 
@@ -86,16 +71,23 @@ class PathFollowingNlp final : public Ipopt::TNLP {
   // below `margin` (all nodes if margin <= 0); returns whether the set changed (then
   // Ipopt must rebuild its structure). activate_violated_road_rows adds the rows of
   // omitted nodes (and their neighbours) whose margin at x is below min_margin and
-  // returns how many nodes it added (the solve must then be repeated).
+  // returns how many nodes it added (the solve must then be repeated). Only the road
+  // group's rows are affected; every other row stays in the NLP.
   bool screen_road_rows(const double* x, double margin);
   int activate_violated_road_rows(const double* x, double min_margin);
-  int active_road_nodes() const {
-    int n = 0;
-    for (std::size_t k = 1; k < road_active_.size(); ++k) n += road_active_[k];
-    return n;
-  }
+  int active_road_nodes() const;
   // Smallest distance of a car corner to the lane edge at node (> 0: inside).
   double road_margin(const double* x, int node) const;
+
+  // The pieces, in assembly order, and the owner of a row of the full layout.
+  int num_pieces() const { return static_cast<int>(pieces_.size()); }
+  const OcpPiece& piece(int p) const { return *pieces_[p].piece; }
+  struct RowOwner {
+    int piece = -1, instance = -1, local_row = -1;
+  };
+  RowOwner row_owner(int row) const;
+  // Whether the row (full layout) is in what Ipopt sees.
+  bool row_active(int row) const { return full_to_active_[row] >= 0; }
 
   // Ipopt::TNLP
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g, Ipopt::Index& nnz_h_lag,
@@ -118,25 +110,30 @@ class PathFollowingNlp final : public Ipopt::TNLP {
                          const Ipopt::IpoptData* ip_data, Ipopt::IpoptCalculatedQuantities* ip_cq) override;
 
  private:
-  // Hessian slots (index into the values array) of the fixed lower-triangle pattern.
-  int node_offset(int node) const;
-  int intra_slot(int node, int i, int j) const;  // -1 where structurally zero
-  int cross_v_delta_slot(int node) const;        // (v_node, delta_{node-1})
-  int cross_rate_slot(int node, int input) const;  // (u_node, u_{node-1}), input kDelta/kA
+  // One piece and where its instances' rows, Jacobian entries, variables and Hessian
+  // entries go (flattened per instance).
+  struct Assembled {
+    std::unique_ptr<OcpPiece> piece;
+    int instances = 0, rows = 0, vars = 0, jac_entries = 0, hess_entries = 0;
+    std::vector<int> first_row;  // per instance, full layout
+    std::vector<int> var_index;  // global variable or -1 (data)
+    std::vector<int> jac_index;  // index into the full Jacobian pattern or -1
+    std::vector<int> hess_slot;  // Hessian slot or -1
+    std::vector<char> active;    // per instance, pieces of an optional row group only
+  };
 
+  void add_pieces(std::vector<std::unique_ptr<OcpPiece>> pieces);
   void build_structure();
   void update_active_rows();
+  PieceContext context() const;
   // All rows (full layout), whatever Ipopt sees.
   void full_constraints(const double* x, double* g);
   void full_jacobian(const double* x, double* values);
   void build_constant_hessian();
   void update_curvature(const double* x);
-  HalfPoint half_point(const double* x, int node, int stage) const;
-  double effective_dd_kmax() const;
   double accel_limit() const;  // data_.accel_limit or the car's a_comb_max
-  double network_value(const double* terminal_node, Eigen::Vector3d* gradient, Eigen::Matrix3d* hessian) const;
-
-  void add_node_rate_hessian(const double* x, int node, const double* lambda, double* values) const;
+  template <class Keep>
+  bool set_group(const char* group, const Keep& keep);
 
   OcpLayout layout_;
   double ts_;
@@ -151,15 +148,16 @@ class PathFollowingNlp final : public Ipopt::TNLP {
   double objective_ = 0.0;
   double max_violation_ = 0.0;
 
+  std::vector<Assembled> pieces_;
   std::vector<Ipopt::Index> jac_rows_, jac_cols_, hess_rows_, hess_cols_;
   std::vector<double> constant_hessian_;  // objective-factor-1 contribution of quadratic costs
   std::vector<CurvatureSample> curvature_;  // per node, at node_s_
   std::vector<double> node_s_;
   bool curvature_valid_ = false;
   std::vector<double> scratch_xl_, scratch_xu_, scratch_gl_, scratch_gu_, scratch_g_, scratch_lambda_, scratch_jac_;
-  // Road screening: nodes whose road rows Ipopt sees; the rows it sees (full-layout
-  // indices, in order) and the inverse map; the Jacobian entries it sees.
-  std::vector<char> road_active_;
+  std::vector<double> scratch_piece_;  // one instance's Jacobian values or cost gradient
+  // The rows Ipopt sees (full-layout indices, in order) and the inverse map; the
+  // Jacobian entries it sees.
   std::vector<int> active_rows_, full_to_active_, active_jac_;
 };
 

@@ -22,30 +22,31 @@ namespace advroad::mpc {
 // ---------------------------------------------------------------------------------
 // Variable and row layout. Variables are interleaved per node so that the KKT matrix
 // is banded: [s d mu v delta a]_0 ... [s d mu v delta a]_N [s d mu v]_{N+1}.
-// Rows are grouped per stage: 4 dynamics, 1 input set U(v_k), 4 road rows of x_{k+1};
-// then the terminal rows.
+// Rows are grouped per stage (the rows of every stage piece, in the pieces' order,
+// see nlp.hpp), then the terminal pieces' rows.
 // ---------------------------------------------------------------------------------
 // Local index of each variable within a node.
 constexpr int kS = 0, kD = 1, kMu = 2, kV = 3, kDelta = 4, kA = 5;
 
+// A piece of the OCP (ocp_piece.hpp) has one instance per stage k = 0..N, or one at
+// the terminal node N+1.
+enum class PieceKind { stage, terminal };
+
 struct OcpLayout {
   static constexpr int kNodeVars = 6;
-  static constexpr int kStageRows = 9;
-  static constexpr int kDynamicsRows = 4;
-  static constexpr int kInputSetRow = 4;  // row offset of U(v) within a stage
-  static constexpr int kRoadRow = 5;      // first of the four road rows within a stage
 
-  int N = 0;                   // last input index; N + 1 stages, N + 2 nodes
-  int terminal_dd_rows = 0;    // 2 for Z_DD speed constraints, else 0
-  int terminal_nn_rows = 0;    // 1 for h_nn >= c, else 0
+  int N = 0;              // last input index; N + 1 stages, N + 2 nodes
+  int stage_rows = 0;     // rows per stage (set by the assembler from its pieces)
+  int terminal_rows = 0;  // rows of the terminal pieces
 
   int num_nodes() const { return N + 2; }
   int num_stages() const { return N + 1; }
   int num_vars() const { return kNodeVars * (N + 1) + 4; }
   int var(int node, int local) const { return kNodeVars * node + local; }
-  int stage_row(int stage) const { return kStageRows * stage; }
-  int terminal_row() const { return kStageRows * (N + 1); }
-  int num_rows() const { return terminal_row() + terminal_dd_rows + terminal_nn_rows; }
+  int stage_row(int stage) const { return stage_rows * stage; }
+  int terminal_row() const { return stage_rows * (N + 1); }
+  int num_rows() const { return terminal_row() + terminal_rows; }
+  int instances(PieceKind kind) const { return kind == PieceKind::stage ? N + 1 : 1; }
 };
 
 // ---------------------------------------------------------------------------------

@@ -11,6 +11,7 @@
 #include "model/vehicle.hpp"
 #include "mpc/controller.hpp"
 #include "mpc/nlp.hpp"
+#include "mpc/stage_pieces.hpp"
 #include "mpc_test_support.hpp"
 
 namespace advroad {
@@ -219,10 +220,10 @@ TEST_P(NlpDerivatives, ScreenedProblemIsTheFullProblemWithoutTheOmittedRows) {
   nlp_->get_nlp_info(n, m, nj, nh, style_);
   // The kept full rows, in order: every row but the omitted nodes' road rows.
   std::vector<int> kept;
-  const auto& L = nlp_->layout();
   for (int row = 0; row < m_; ++row) {
-    const bool road = row < L.terminal_row() && row % mpc::OcpLayout::kStageRows >= mpc::OcpLayout::kRoadRow;
-    if (!road || nlp_->road_margin(x.data(), row / mpc::OcpLayout::kStageRows + 1) < 0.5) kept.push_back(row);
+    const auto owner = nlp_->row_owner(row);
+    const bool road = std::string(nlp_->piece(owner.piece).row_group()) == mpc::kRoadGroup;
+    if (!road || nlp_->road_margin(x.data(), owner.instance + 1) < 0.5) kept.push_back(row);
   }
   ASSERT_EQ(static_cast<int>(kept.size()), m);
   std::vector<double> g(m), lam(m), jv(nj);
