@@ -116,10 +116,10 @@ mpc:
 
   nndk:
     network_file: ""      # e.g. models/nndk_elu_3x16.json; empty: nndk-adaptive is
-                          # refused ("no network file given")
-    cutoff: 0.25          # h_nn >= cutoff
-    kmax_min: 0.001       # the network's kmax range (SPEC 5): a smaller kmax is raised
-    kmax_max: 0.1         # to kmax_min, above kmax_max the terminal set is Z_DD
+                          # refused ("no network file given"). The network's cut-off
+                          # (h_nn >= cutoff) and kmax range (SPEC 5: a smaller kmax is
+                          # raised to kmax_min, above kmax_max the terminal set is Z_DD)
+                          # are read from the model file.
 
   # Ipopt 3.11.9 options, applied in this order (any Ipopt option may be added here).
   ipopt:

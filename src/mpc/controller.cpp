@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <malloc.h>
 
 #include "model/error.hpp"
@@ -16,7 +17,8 @@
 #include "mpc/admissible.hpp"
 #include "mpc/nlp.hpp"
 #include "mpc/nndk_terminal.hpp"
-#include "safeset/discriminating_domain.hpp"
+#include "mpc/terminal_set.hpp"
+#include "safeset/discriminating_domain.hpp"  // steady_state_policy
 
 // Ipopt's clock. Ipopt 3.11 times each of its tasks (about 110 per iteration here)
 // with CpuTime() and SysTime(), each a getrusage system call, and has no option to
@@ -44,7 +46,7 @@ using mpc::kMu;
 using mpc::kS;
 using mpc::kV;
 using mpc::OcpLayout;
-using mpc::TerminalMode;
+using mpc::TerminalChoice;
 
 std::string fallback_name(Fallback fallback) {
   switch (fallback) {
@@ -129,7 +131,7 @@ PathState<double> rk4_path_step(const PathState<double>& x, const Input<double>&
 // The last accepted solution, kept as a warm start and as the shifted-plan fallback.
 struct Plan {
   mpc::PrimalDual point;
-  TerminalMode mode = TerminalMode::none;
+  std::string_view form = "none";  // the terminal set's constraint form
   int age = 0;  // steps since it was computed
   bool valid = false;
   bool full_accel = false;  // solved with the full a_max (the planning margin's retry)
@@ -150,13 +152,6 @@ constexpr double kScreenedRowMargin = 0.01;
 constexpr int kMaxScreeningRepeats = 3;
 
 struct MpcController::Impl {
-  // The terminal set of one solve.
-  struct TerminalChoice {
-    TerminalMode mode = TerminalMode::none;
-    double kmax = 0.0, kmax_ahead = 0.0, kmax_used = 0.0, v_bar = 0.0;
-    bool capped = false;  // kmax or v_bar relaxed to what the horizon can reach
-  };
-
   MpcConfig config;
   VehicleParams car;
   // The car with a_comb_max at planning_accel_fraction: what the NLP plans with.
@@ -164,7 +159,7 @@ struct MpcController::Impl {
   OcpLayout layout;
   Ipopt::SmartPtr<mpc::PathFollowingNlp> nlp;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
-  KmaxFilter kmax_filter;
+  std::unique_ptr<mpc::TerminalSet> terminal_set;
   Plan plan;
   mpc::PrimalDual retry_start;  // the warm start, kept for the retries of a failed solve
   MpcCounters counters;
@@ -172,20 +167,23 @@ struct MpcController::Impl {
   int configured_max_iter = 3000;
   int iteration_cap = 0;       // > 0: max_iter of the next solves (a margin try)
   bool optimized_once = false;
-  TerminalMode last_mode = TerminalMode::none;
+  std::string_view last_form = "none";
 
   Impl(const MpcConfig& c, const VehicleParams& v, std::shared_ptr<const SmoothTerminalFunction> network)
-      : config(c), car(v), plan_car(v), kmax_filter(c.adaptive_kmax) {
+      : config(c), car(v), plan_car(v) {
     validate(config, "mpc configuration");
     validate(car, "vehicle");
     plan_car.a_comb_max = car.a_comb_max * config.planning_accel_fraction;
-    if (config.terminal == TerminalVariant::nndk_adaptive && !network) {
+    const std::string terminal = terminal_name(config.terminal);
+    if (mpc::terminal_set_needs_network(terminal) && !network) {
       if (config.nndk.network_file.empty())
-        throw InputError("terminal nndk-adaptive: no network file given (set mpc.nndk.network_file)");
+        throw InputError("terminal " + terminal + ": no network file given (set mpc.nndk.network_file)");
       network = load_nndk_terminal(config.nndk.network_file);  // InputError naming the file
     }
+    terminal_set = mpc::make_terminal_set(terminal, mpc::TerminalSetup{&config, car, plan_car, network});
     const int N = config.horizon_steps();
-    nlp = new mpc::PathFollowingNlp(N, config.ts, config.terminal, car, config.weights, std::move(network));
+    nlp = new mpc::PathFollowingNlp(N, config.ts, car, config.weights, terminal_set->constraint_pieces(),
+                                    std::move(network));
     layout = nlp->layout();
     if (config.malloc_top_pad_mb > 0) tune_malloc(config.malloc_top_pad_mb);
     make_application();
@@ -245,7 +243,7 @@ struct MpcController::Impl {
       const int prev = layout.var(k - 1, 0);
       const PathState<double> x{start.x[prev + kS], start.x[prev + kD], start.x[prev + kMu], start.x[prev + kV]};
       double v_high = road.speed_limit(x.s);
-      if (k == N() + 1) v_high = std::min(v_high, terminal_speed_bound(terminal, x.d, road.widths(x.s)));
+      if (k == N() + 1) v_high = std::min(v_high, terminal_set->speed_bound(terminal, x.d, road.widths(x.s)));
       const double a = std::clamp(start.x[prev + kA], -x.v / config.ts, (v_high - x.v) / config.ts);
       const Input<double> u = project_to_admissible(
           {steady_state_policy(x.d, road.curvature(x.s).kappa, car).delta, a}, x.v, car);
@@ -302,7 +300,7 @@ struct MpcController::Impl {
     const PathState<double> xm{old.x[om + kS], old.x[om + kD], old.x[om + kMu], old.x[om + kV]};
     double a_ins = 0.0;
     if (m == last) {  // appended at the end: continue the last acceleration within the bounds
-      double v_high = std::min(road.speed_limit(xm.s), terminal_speed_bound(terminal, xm.d, road.widths(xm.s)));
+      double v_high = std::min(road.speed_limit(xm.s), terminal_set->speed_bound(terminal, xm.d, road.widths(xm.s)));
       a_ins = std::clamp(old.x[layout.var(N(), kA)], -xm.v / config.ts, (v_high - xm.v) / config.ts);
     }
     const Input<double> u_ins =
@@ -388,79 +386,22 @@ struct MpcController::Impl {
 
   // --- terminal set -----------------------------------------------------------
 
+  // The kmax policy of the terminal set reads the previous plan's terminal state.
   TerminalChoice choose_terminal(const PathState<double>& measured, const RoadView& road) {
-    TerminalChoice c;
-    c.v_bar = car.v_cap;
-    const TerminalVariant variant = config.terminal;
-    if (variant == TerminalVariant::none) return c;
-    if (variant == TerminalVariant::zero_velocity) {
-      c.mode = TerminalMode::zero_velocity;
-      return c;
-    }
-    // Algorithm 1's window, from the previous solution's terminal state.
-    LookaheadWindow window;
+    mpc::TerminalContext ctx;
+    ctx.measured = measured;
+    ctx.road = &road;
+    ctx.has_plan = plan.valid;
     if (plan.valid) {
       const int t = layout.var(N() + 1, 0);
-      window = kmax_lookahead(plan.point.x[t + kS], plan.point.x[t + kV], plan_car.a_comb_max,
-                              config.adaptive_kmax.stop_distance_factor);
-    } else {
-      window = kmax_lookahead_cold(measured.s, measured.v, config.horizon_s, plan_car.a_comb_max, car.v_cap,
-                                   config.adaptive_kmax.stop_distance_factor);
+      ctx.plan_s = plan.point.x[t + kS];
+      ctx.plan_v = plan.point.x[t + kV];
+      ctx.plan_age = plan.age;
     }
-    if (variant == TerminalVariant::dd_fixed) {
-      c.kmax_ahead = c.kmax_used = road.max_abs_curvature(0.0, road.length());
-    } else {
-      c.kmax_ahead = road.max_abs_curvature(window.begin, window.end);
-      c.kmax_used = kmax_filter.update(c.kmax_ahead);
-    }
-    if (config.terminal_speed_from_limits)
-      c.v_bar = std::min(car.v_cap, min_speed_limit(road, window, config.speed_limit_sample_step));
-    relax_terminal_speed(c, measured.v);
-    c.mode = TerminalMode::discriminating_domain;
-    c.kmax = c.kmax_used;
-    if (variant == TerminalVariant::nndk_adaptive && c.kmax_used <= config.nndk.kmax_max && !c.capped) {
-      // Raising kmax to the network's range is conservative; above it, Z_DD. A relaxed
-      // terminal set (see relax_terminal_speed) is always Z_DD: the relaxation is a
-      // Z_DD speed bound.
-      c.mode = TerminalMode::network;
-      c.kmax = std::max(c.kmax_used, config.nndk.kmax_min);
-    }
-    return c;
+    return terminal_set->choose(ctx);
   }
 
   double brake_decel() const { return config.feasibility_brake_fraction * plan_car.a_comb_max; }
-
-  // Reachability. The terminal speed bound V_T = min(v_bar, sqrt(a_max / kmax)) may
-  // drop faster than the car can follow: a bend or a lower limit enters the look-ahead
-  // window at speed (one-sided kmax rises at once). Below what the previous plan, shifted
-  // and braked at b in its new last stage, reaches, the NLP may be infeasible and
-  // control would pass to the fallback, which keeps driving the old plan. So the
-  // terminal bound falls by at most b ts per step (b = feasibility_brake_fraction *
-  // a_max): max(V_T, v_T,prev - b ts). The plan cannot postpone the braking: its
-  // terminal speed must fall every step. Without a plan: v_0 - b T. kmax_used / v_bar
-  // report the relaxed set.
-  void relax_terminal_speed(TerminalChoice& c, double v0) const {
-    const double reachable =
-        plan.valid ? plan.point.x[layout.var(N() + 1, kV)] - brake_decel() * config.ts * (plan.age + 1)
-                   : v0 - brake_decel() * config.horizon_s;
-    const double true_bound =
-        c.kmax_used > 0.0 ? std::min(c.v_bar, std::sqrt(plan_car.a_comb_max / c.kmax_used)) : c.v_bar;
-    if (reachable <= 0.0 || true_bound >= reachable) return;
-    c.capped = true;
-    c.v_bar = std::max(c.v_bar, reachable);
-    if (c.kmax_used * reachable * reachable > plan_car.a_comb_max)
-      c.kmax_used = plan_car.a_comb_max / (reachable * reachable);
-  }
-
-  // Upper speed bound the terminal set puts on x_{N+1} (infinite if none).
-  double terminal_speed_bound(const TerminalChoice& terminal, double d, const LaneWidths& lane) const {
-    switch (terminal.mode) {
-      case TerminalMode::zero_velocity: return 0.0;
-      case TerminalMode::discriminating_domain:
-        return DiscriminatingDomain{plan_car, lane, terminal.kmax, terminal.v_bar}.speed_bound(d);
-      default: return std::numeric_limits<double>::infinity();
-    }
-  }
 
   // --- solve ------------------------------------------------------------------
 
@@ -471,10 +412,6 @@ struct MpcController::Impl {
     data.x0 = measured;
     data.u_prev = project_to_admissible(last_applied, measured.v, car);
     data.road = &road;
-    data.terminal_mode = terminal.mode;
-    data.kmax = terminal.kmax;
-    data.v_bar = terminal.v_bar;
-    data.nn_cutoff = config.nndk.cutoff;
     const std::vector<double>& x = nlp->start().x;
     for (int k = 0; k <= N() + 1; ++k) {
       const double s = k == 0 ? measured.s : x[layout.var(k, kS)];
@@ -484,6 +421,8 @@ struct MpcController::Impl {
       if (full_accel) data.speed_limit[k] = std::min(data.speed_limit[k], recovery_speed(measured.v, road, s, k));
       data.lanes[k] = road.widths(s);
     }
+    data.clear_terminal();
+    terminal_set->apply(terminal, data);
   }
 
   // Speed the car could hold at the margin in the road's curvature at s: beyond it,
@@ -528,10 +467,10 @@ struct MpcController::Impl {
 
   // One solve with the current data, then, while screened-out road rows are hit at the
   // solution, those rows join the NLP and the solve is repeated from its solution.
-  Ipopt::ApplicationReturnStatus solve_screened(TerminalMode mode, bool injected, bool warm_duals,
+  Ipopt::ApplicationReturnStatus solve_screened(std::string_view form, bool injected, bool warm_duals,
                                                 bool same_structure, MpcStepResult& result) {
     Ipopt::ApplicationReturnStatus status = solve(injected, warm_duals, same_structure);
-    last_mode = mode;
+    last_form = form;
     result.iterations += iteration_count();
     for (int repeat = 0; repeat < kMaxScreeningRepeats && converged(status); ++repeat) {
       if (nlp->activate_violated_road_rows(nlp->solution().x.data(), kScreenedRowMargin) == 0) break;
@@ -600,40 +539,35 @@ struct MpcController::Impl {
     // Z_DD), a change of the screened road rows the rows: then Ipopt must rebuild its
     // structure. Duals do not carry over a mode change.
     const bool rows_changed = nlp->screen_road_rows(start.x.data(), config.road_screening_margin);
-    const bool same_structure = terminal.mode == last_mode && !rows_changed;
-    const bool warm_duals = start.has_duals && plan.valid && plan.mode == terminal.mode && !(after_full && try_margin);
+    const bool same_structure = terminal.form == last_form && !rows_changed;
+    const bool warm_duals = start.has_duals && plan.valid && plan.form == terminal.form && !(after_full && try_margin);
     const bool injected = step_index >= fault.first_step && step_index <= fault.last_step;
     const auto t0 = std::chrono::steady_clock::now();
     retry_start = start;
-    TerminalMode solved_mode = terminal.mode;
+    TerminalChoice solved = terminal;
     iteration_cap = after_full && try_margin ? kMarginTryIterations : 0;
-    Ipopt::ApplicationReturnStatus status = solve_screened(terminal.mode, injected, warm_duals, same_structure, result);
+    Ipopt::ApplicationReturnStatus status = solve_screened(terminal.form, injected, warm_duals, same_structure, result);
     iteration_cap = 0;
     result.full_accel = !try_margin;
-    if (!converged(status) && terminal.mode == TerminalMode::network && !injected) {
-      // The network's set may be out of reach where Z_DD is not (it is no discriminating
-      // domain for this lane, or the kmax rose): the same step again with Z_DD.
-      TerminalChoice zdd = terminal;
-      zdd.mode = TerminalMode::discriminating_domain;
-      zdd.kmax = zdd.kmax_used;
+    const std::optional<TerminalChoice> retry = terminal_set->retry(terminal);
+    if (!converged(status) && retry && !injected) {
+      // The terminal set's retry rule (nndk-adaptive: the same step again with Z_DD).
+      solved = *retry;
       start = retry_start;
-      fill_solve_data(measured, last_applied, road, zdd);
+      fill_solve_data(measured, last_applied, road, solved);
       nlp->screen_road_rows(start.x.data(), config.road_screening_margin);
-      status = solve_screened(zdd.mode, false, false, false, result);
-      solved_mode = zdd.mode;
+      status = solve_screened(solved.form, false, false, false, result);
       ++counters.terminal_retries;
     }
     if (!converged(status) && !injected && try_margin) {
       // The plan rode the margin's boundary and the plant's state left it: once more
-      // from the same warm start (primal only) with the full a_max, still inside U(v).
-      TerminalChoice full = terminal;
-      full.mode = solved_mode;
-      if (full.mode == TerminalMode::discriminating_domain) full.kmax = full.kmax_used;
+      // from the same warm start (primal only) with the full a_max, still inside U(v),
+      // and the terminal set last tried.
       start = retry_start;
       start.has_duals = false;
-      fill_solve_data(measured, last_applied, road, full, true);
+      fill_solve_data(measured, last_applied, road, solved, true);
       nlp->screen_road_rows(start.x.data(), config.road_screening_margin);
-      status = solve_screened(full.mode, false, false, false, result);
+      status = solve_screened(solved.form, false, false, false, result);
       ++counters.full_accel_retries;
       result.full_accel = true;
     }
@@ -644,12 +578,12 @@ struct MpcController::Impl {
     const mpc::PrimalDual& solution = nlp->solution();
     if (converged(status) && nlp->max_violation() <= config.feasibility_tol) {
       plan.point = solution;
-      plan.mode = solved_mode;
+      plan.form = solved.form;
       plan.full_accel = result.full_accel;
       plan.age = 0;
       plan.valid = true;
       result.solved = true;
-      result.terminal_network = solved_mode == TerminalMode::network;
+      result.terminal_network = solved.network;
       result.status = result.ipopt_status;
       ++counters.solved;
       const int b = layout.var(0, 0);
@@ -690,7 +624,7 @@ struct MpcController::Impl {
 
   void reset() {
     plan = Plan{};
-    kmax_filter.reset();
+    terminal_set->reset();
     counters = MpcCounters{};
   }
 };

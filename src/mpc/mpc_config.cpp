@@ -7,6 +7,7 @@
 
 #include "model/config.hpp"
 #include "model/error.hpp"
+#include "mpc/terminal_set.hpp"
 
 #ifndef ADVROAD_CONFIG_DIR
 #define ADVROAD_CONFIG_DIR "config"
@@ -16,16 +17,6 @@ namespace advroad {
 
 namespace {
 
-const std::vector<std::pair<TerminalVariant, std::string>>& terminal_table() {
-  static const std::vector<std::pair<TerminalVariant, std::string>> table = {
-      {TerminalVariant::none, "none"},
-      {TerminalVariant::zero_velocity, "zero-velocity"},
-      {TerminalVariant::dd_fixed, "dd-fixed"},
-      {TerminalVariant::dd_adaptive, "dd-adaptive"},
-      {TerminalVariant::nndk_adaptive, "nndk-adaptive"}};
-  return table;
-}
-
 std::string join(const std::vector<std::string>& names) {
   std::string out;
   for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
@@ -34,23 +25,14 @@ std::string join(const std::vector<std::string>& names) {
 
 }  // namespace
 
-std::vector<std::string> terminal_names() {
-  std::vector<std::string> names;
-  for (const auto& [variant, name] : terminal_table()) names.push_back(name);
-  return names;
-}
+std::vector<std::string> terminal_names() { return mpc::registered_terminal_sets(); }
 
 TerminalVariant parse_terminal(const std::string& name) {
-  for (const auto& [variant, text] : terminal_table())
-    if (text == name) return variant;
+  if (const std::string* registered = mpc::find_terminal_set(name)) return TerminalVariant{*registered};
   throw InputError("unknown terminal constraint '" + name + "' (valid: " + join(terminal_names()) + ")");
 }
 
-std::string terminal_name(TerminalVariant variant) {
-  for (const auto& [v, text] : terminal_table())
-    if (v == variant) return text;
-  return "?";
-}
+std::string terminal_name(TerminalVariant variant) { return std::string(variant.name); }
 
 int MpcConfig::horizon_steps() const { return static_cast<int>(std::lround(horizon_s / ts)); }
 
@@ -104,9 +86,6 @@ void validate(const MpcConfig& c, const std::string& origin) {
   if (!(c.adaptive_kmax.stop_distance_factor >= 1))
     fail("adaptive_kmax.stop_distance_factor", c.adaptive_kmax.stop_distance_factor, "must be >= 1");
   if (!(c.speed_limit_sample_step > 0)) fail("speed_limit_sample_step", c.speed_limit_sample_step, "must be > 0");
-  if (!(c.nndk.cutoff > 0 && c.nndk.cutoff < 1)) fail("nndk.cutoff", c.nndk.cutoff, "must be in (0, 1)");
-  if (!(c.nndk.kmax_min > 0 && c.nndk.kmax_min < c.nndk.kmax_max))
-    fail("nndk.kmax_min", c.nndk.kmax_min, "must be in (0, nndk.kmax_max)");
   if (!(c.feasibility_tol > 0)) fail("feasibility_tol", c.feasibility_tol, "must be > 0");
   if (!(c.road_screening_margin >= 0))
     fail("road_screening_margin", c.road_screening_margin, "must be >= 0 (0: keep all road rows)");
@@ -217,9 +196,6 @@ MpcConfig load_mpc_config(const std::string& path) {
     throw InputError(path + ": mpc.adaptive_kmax.smoothing '" + smoothing + "' (valid: one-sided, paper)");
   FieldReader(mpc["nndk"], path + ": mpc.nndk")
       .text("network_file", c.nndk.network_file)
-      .number("cutoff", c.nndk.cutoff)
-      .number("kmax_min", c.nndk.kmax_min)
-      .number("kmax_max", c.nndk.kmax_max)
       .reject_unknown();
   const YAML::Node ipopt = mpc["ipopt"];
   if (ipopt.IsDefined() && !ipopt.IsNull()) {

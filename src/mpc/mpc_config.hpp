@@ -3,19 +3,32 @@
 // documented default here and in config/mpc.yaml; load_mpc_config is strict (unknown
 // keys and unknown Ipopt options are errors).
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 namespace advroad {
 
-// Terminal constraint on x_{N+1} (SPEC section 3 table).
-enum class TerminalVariant { none, zero_velocity, dd_fixed, dd_adaptive, nndk_adaptive };
+// Terminal constraint on x_{N+1} (SPEC section 3 table): the name of a registered
+// terminal set (mpc/terminal_set.hpp). The five of the table are named here; a set
+// registered elsewhere is reached through parse_terminal.
+struct TerminalVariant {
+  std::string_view name;  // a literal or the registry's copy: never dangling
 
-// "none", "zero-velocity", "dd-fixed", "dd-adaptive", "nndk-adaptive"; InputError
-// listing the valid names otherwise.
+  static const TerminalVariant none, zero_velocity, dd_fixed, dd_adaptive, nndk_adaptive;
+  friend bool operator==(const TerminalVariant& a, const TerminalVariant& b) { return a.name == b.name; }
+};
+inline constexpr TerminalVariant TerminalVariant::none{"none"};
+inline constexpr TerminalVariant TerminalVariant::zero_velocity{"zero-velocity"};
+inline constexpr TerminalVariant TerminalVariant::dd_fixed{"dd-fixed"};
+inline constexpr TerminalVariant TerminalVariant::dd_adaptive{"dd-adaptive"};
+inline constexpr TerminalVariant TerminalVariant::nndk_adaptive{"nndk-adaptive"};
+
+// A registered name ("none", "zero-velocity", "dd-fixed", "dd-adaptive",
+// "nndk-adaptive", ...); InputError listing the valid names otherwise.
 TerminalVariant parse_terminal(const std::string& name);
 std::string terminal_name(TerminalVariant variant);
-std::vector<std::string> terminal_names();
+std::vector<std::string> terminal_names();  // the registered names
 
 // Stage cost q_d d^2 + q_mu mu^2 + q_lat a_lat^2 + q_long a^2 + q_ddelta ddelta^2
 // + q_da da^2, terminal cost q_d_terminal d^2 + q_mu_terminal mu^2 - q_progress s_{N+1}.
@@ -47,12 +60,10 @@ struct AdaptiveKmaxConfig {
   double decay_quantum = 0.05;
 };
 
+// The network's kmax range and cut-off are read from its model file (NndkTerminal).
 struct NndkConfig {
   std::string network_file;  // model file (safeset/nn_kernel format); empty: nndk-adaptive
                              // is refused with InputError
-  double cutoff = 0.25;      // h_nn >= cutoff
-  double kmax_min = 0.001;   // network's kmax range; smaller kmax is raised (conservative),
-  double kmax_max = 0.1;     // larger falls back to Z_DD (SPEC section 5)
 };
 
 struct MpcConfig {

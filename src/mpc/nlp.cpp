@@ -14,20 +14,7 @@ namespace {
 
 constexpr double kInf = kInfBound;
 
-std::vector<std::unique_ptr<OcpPiece>> variant_terminal_pieces(TerminalVariant variant) {
-  std::vector<std::unique_ptr<OcpPiece>> pieces;
-  const bool dd_rows = variant == TerminalVariant::dd_fixed || variant == TerminalVariant::dd_adaptive ||
-                       variant == TerminalVariant::nndk_adaptive;
-  if (dd_rows) pieces.push_back(make_zdd_speed_rows_piece());
-  if (variant == TerminalVariant::nndk_adaptive) pieces.push_back(make_network_row_piece());
-  return pieces;
-}
-
 }  // namespace
-
-PathFollowingNlp::PathFollowingNlp(int N, double ts, TerminalVariant variant, const VehicleParams& car,
-                                   const MpcWeights& weights, std::shared_ptr<const SmoothTerminalFunction> network)
-    : PathFollowingNlp(N, ts, car, weights, variant_terminal_pieces(variant), std::move(network)) {}
 
 PathFollowingNlp::PathFollowingNlp(int N, double ts, const VehicleParams& car, const MpcWeights& weights,
                                    std::vector<std::unique_ptr<OcpPiece>> terminal_constraints,
@@ -244,24 +231,11 @@ void PathFollowingNlp::bounds(double* x_l, double* x_u, double* g_l, double* g_u
       x_u[b + kA] = accel_upper;
     }
   }
+  // The terminal set's bounds on x_{N+1} (TerminalSet::apply).
   const int t = L.var(L.N + 1, 0);
-  switch (data_.terminal_mode) {
-    case TerminalMode::none:
-      break;
-    case TerminalMode::network:  // the kernel's speed cap, as in Z_DD
-      x_u[t + kV] = std::max(0.0, std::min(x_u[t + kV], data_.v_bar));
-      break;
-    case TerminalMode::zero_velocity:
-      x_l[t + kV] = x_u[t + kV] = 0.0;
-      break;
-    case TerminalMode::discriminating_domain: {
-      const LaneWidths& lane = data_.lanes[L.N + 1];
-      x_l[t + kMu] = x_u[t + kMu] = 0.0;
-      x_l[t + kD] = -(lane.right - car_.half_width());
-      x_u[t + kD] = lane.left - car_.half_width();
-      x_u[t + kV] = std::max(0.0, std::min(x_u[t + kV], data_.v_bar));
-      break;
-    }
+  for (int i = 0; i < 4; ++i) {
+    x_l[t + i] = std::max(x_l[t + i], data_.terminal_lower[i]);
+    x_u[t + i] = std::min(x_u[t + i], data_.terminal_upper[i]);
   }
   const PieceContext ctx = context();
   for (const Assembled& a : pieces_)

@@ -37,10 +37,6 @@ class PathFollowingNlp final : public Ipopt::TNLP {
   PathFollowingNlp(int N, double ts, const VehicleParams& car, const MpcWeights& weights,
                    std::vector<std::unique_ptr<OcpPiece>> terminal_constraints,
                    std::shared_ptr<const SmoothTerminalFunction> network);
-  // The terminal constraint pieces of a variant (Z_DD rows for dd-*, plus the network
-  // row for nndk-adaptive).
-  PathFollowingNlp(int N, double ts, TerminalVariant variant, const VehicleParams& car, const MpcWeights& weights,
-                   std::shared_ptr<const SmoothTerminalFunction> network);
 
   const OcpLayout& layout() const { return layout_; }
   // Mutable access invalidates the curvature cache (the road may have changed).

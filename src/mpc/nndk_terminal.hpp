@@ -32,9 +32,9 @@ class NndkTerminal final : public SmoothTerminalFunction {
   double evaluate(const TerminalPoint& z, double kmax, Eigen::Vector3d* gradient, Eigen::Matrix3d* hessian) const override;
 
   const NnKernel& network() const { return network_; }
-  double cutoff() const { return network_.cutoff(); }
-  double kmax_min() const { return network_.kmax_min(); }
-  double kmax_max() const { return network_.kmax_max(); }
+  double cutoff() const override { return network_.cutoff(); }
+  double kmax_min() const override { return network_.kmax_min(); }
+  double kmax_max() const override { return network_.kmax_max(); }
 
  private:
   NnKernel network_;

@@ -137,8 +137,4 @@ std::array<T, 2> dd_speed_rows(const T& d, const T& v, double kmax, double a_max
   return {kv2 - a_max * (1.0 - d * kmax), kv2 - a_max * (1.0 + d * kmax)};
 }
 
-// How x_{N+1} is constrained in one solve (nndk-adaptive switches between network and
-// Z_DD depending on kmax, SPEC section 5).
-enum class TerminalMode { none, zero_velocity, discriminating_domain, network };
-
 }  // namespace advroad::mpc

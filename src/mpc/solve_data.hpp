@@ -1,5 +1,6 @@
 #pragma once
 // What changes from one solve of the path-following NLP to the next.
+#include <array>
 #include <vector>
 
 #include "mpc/ocp.hpp"
@@ -13,15 +14,30 @@ struct SolveData {
   Input<double> u_prev{0, 0};
   std::vector<double> speed_limit;  // per node
   std::vector<LaneWidths> lanes;    // per node
-  TerminalMode terminal_mode = TerminalMode::none;
-  double kmax = 0.0;    // Z_DD or network parameter
-  double v_bar = 35.0;  // Z_DD speed cap
+  // The terminal set of this solve (written by TerminalSet::apply): the curvature of
+  // Z_DD's speed rows (0: the rows are the trivial -a_max <= 0), whether the network's
+  // row h_nn(x_{N+1}; network_kmax) >= nn_cutoff is on (off: the row is 0 in [-1, 1]),
+  // and bounds on (s, d, mu, v)_{N+1}, intersected with the node's own.
+  double zdd_kmax = 0.0;
+  bool network_on = false;
+  double network_kmax = 0.0;
   double nn_cutoff = 0.25;
+  std::array<double, 4> terminal_lower{-2e19, -2e19, -2e19, -2e19};
+  std::array<double, 4> terminal_upper{2e19, 2e19, 2e19, 2e19};
   // Radius of U(v) and a_max of Z_DD's speed rows in this solve [m/s^2]; 0: the car's
   // a_comb_max. The controller plans with a margin below the car's limit and uses the
   // full limit only to recover (see MpcConfig::planning_accel_fraction).
   double accel_limit = 0.0;
   const RoadView* road = nullptr;
+
+  // No terminal constraint (before TerminalSet::apply).
+  void clear_terminal() {
+    zdd_kmax = 0.0;
+    network_on = false;
+    network_kmax = 0.0;
+    terminal_lower.fill(-2e19);
+    terminal_upper.fill(2e19);
+  }
 };
 
 }  // namespace advroad::mpc

@@ -20,6 +20,12 @@ class SmoothTerminalFunction {
   // pointers are not null. Must be twice continuously differentiable in z.
   virtual double evaluate(const TerminalPoint& z, double kmax, Eigen::Vector3d* gradient,
                           Eigen::Matrix3d* hessian) const = 0;
+  // The kmax range the function is valid for and the cut-off c of its set h >= c; by
+  // default those of the paper's network (SPEC section 5). A model file states its own
+  // (NndkTerminal).
+  virtual double kmax_min() const { return 0.001; }
+  virtual double kmax_max() const { return 0.1; }
+  virtual double cutoff() const { return 0.25; }
 };
 
 // Wraps a generic callable f(std::array<T,3> z, double kmax) -> T (T double or AutoDiff)

@@ -33,8 +33,7 @@ class ZddSpeedRows final : public SmoothPiece<ZddSpeedRows, 2, 2> {
   }
   template <class T>
   std::array<T, 2> residuals_of(const PieceContext& ctx, int, const std::array<T, 2>& y) const {
-    const double kmax = ctx.data->terminal_mode == TerminalMode::discriminating_domain ? ctx.data->kmax : 0.0;
-    return dd_speed_rows(y[0], y[1], kmax, ctx.accel_limit);
+    return dd_speed_rows(y[0], y[1], ctx.data->zdd_kmax, ctx.accel_limit);
   }
 };
 
@@ -74,7 +73,7 @@ class NetworkRow final : public OcpPiece {
   }
 
  private:
-  static bool active(const PieceContext& ctx) { return ctx.data->terminal_mode == TerminalMode::network; }
+  static bool active(const PieceContext& ctx) { return ctx.data->network_on; }
 
   // The network learnt the kernel of U(v) with the car's a_max. For a_max' = f a_max
   // the kernel is, up to the discrete-time input grid of the kernel game, the same set
@@ -85,7 +84,7 @@ class NetworkRow final : public OcpPiece {
                       Eigen::Matrix3d* hessian) {
     const double* zt = x + ctx.layout->var(ctx.layout->N + 1, 0);
     const double scale = std::sqrt(ctx.car->a_comb_max / ctx.accel_limit);
-    const double h = ctx.network->evaluate({zt[kD], zt[kMu], zt[kV] * scale}, ctx.data->kmax, gradient, hessian);
+    const double h = ctx.network->evaluate({zt[kD], zt[kMu], zt[kV] * scale}, ctx.data->network_kmax, gradient, hessian);
     if (gradient) (*gradient)(2) *= scale;
     if (hessian) {
       hessian->row(2) *= scale;

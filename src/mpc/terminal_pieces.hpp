@@ -10,11 +10,11 @@ namespace advroad::mpc {
 
 // q_d_terminal d^2 + q_mu_terminal mu^2 - q_progress s_{N+1}.
 std::unique_ptr<OcpPiece> make_terminal_cost_piece();
-// kmax v^2 - a_max (1 -+ d kmax) <= 0 with kmax = data.kmax in Z_DD mode, else 0 (the
-// rows are then the trivial -a_max <= 0).
+// kmax v^2 - a_max (1 -+ d kmax) <= 0 with kmax = data.zdd_kmax (0: the trivial rows
+// -a_max <= 0).
 std::unique_ptr<OcpPiece> make_zdd_speed_rows_piece();
-// h_nn(d, mu, v / sqrt(f); kmax) >= cutoff in network mode, else the inactive row 0 in
-// [-1, 1]; f = accel_limit / a_comb_max.
+// h_nn(d, mu, v / sqrt(f); data.network_kmax) >= data.nn_cutoff when data.network_on,
+// else the inactive row 0 in [-1, 1]; f = accel_limit / a_comb_max.
 std::unique_ptr<OcpPiece> make_network_row_piece();
 
 }  // namespace advroad::mpc

@@ -43,7 +43,6 @@ TEST(MpcConfig, BundledFileMatchesTheDocumentedDefaults) {
   EXPECT_EQ(file.adaptive_kmax.stop_distance_factor, defaults.adaptive_kmax.stop_distance_factor);
   EXPECT_EQ(file.adaptive_kmax.smoothing, defaults.adaptive_kmax.smoothing);
   EXPECT_EQ(file.terminal_speed_from_limits, defaults.terminal_speed_from_limits);
-  EXPECT_EQ(file.nndk.cutoff, defaults.nndk.cutoff);
   EXPECT_EQ(file.feasibility_tol, defaults.feasibility_tol);
   EXPECT_EQ(file.feasibility_brake_fraction, defaults.feasibility_brake_fraction);
   EXPECT_EQ(file.planning_accel_fraction, defaults.planning_accel_fraction);
@@ -54,8 +53,6 @@ TEST(MpcConfig, BundledFileMatchesTheDocumentedDefaults) {
   EXPECT_EQ(file.speed_limit_sample_step, defaults.speed_limit_sample_step);
   EXPECT_EQ(file.adaptive_kmax.decay_quantum, defaults.adaptive_kmax.decay_quantum);
   EXPECT_EQ(file.nndk.network_file, defaults.nndk.network_file);
-  EXPECT_EQ(file.nndk.kmax_min, defaults.nndk.kmax_min);
-  EXPECT_EQ(file.nndk.kmax_max, defaults.nndk.kmax_max);
   EXPECT_EQ(file.ipopt_options, defaults.ipopt_options);
   EXPECT_EQ(file.horizon_steps(), 40);
 }

@@ -12,13 +12,13 @@
 #include "mpc/controller.hpp"
 #include "mpc/nlp.hpp"
 #include "mpc/stage_pieces.hpp"
+#include "mpc/terminal_set.hpp"
 #include "mpc_test_support.hpp"
 
 namespace advroad {
 namespace {
 
 using mpc::PathFollowingNlp;
-using mpc::TerminalMode;
 using Matrix = std::vector<std::vector<double>>;
 
 // A smooth stand-in for the network: positive inside a rounded Z_DD-like region.
@@ -31,9 +31,11 @@ auto toy_network() {
   });
 }
 
+// A terminal set and the form of its choice (nndk-adaptive: the network's set or its
+// Z_DD fallback); every piece of the NLP is exercised through the assembler.
 struct Case {
   TerminalVariant variant;
-  TerminalMode mode;
+  bool network = false;
   double accel_limit = 0.0;  // 0: the car's a_max; else the planning margin's
 };
 
@@ -44,15 +46,25 @@ class NlpDerivatives : public ::testing::TestWithParam<Case> {
     std::shared_ptr<const SmoothTerminalFunction> network;
     if (c.variant == TerminalVariant::nndk_adaptive) network = toy_network();
     MpcWeights w;
-    nlp_ = new PathFollowingNlp(N_, 0.05, c.variant, car_, w, network);
+    config_.terminal = c.variant;
+    VehicleParams plan_car = car_;
+    plan_car.a_comb_max *= config_.planning_accel_fraction;
+    const auto terminal = mpc::make_terminal_set(terminal_name(c.variant), {&config_, car_, plan_car, network});
+    nlp_ = new PathFollowingNlp(N_, 0.05, car_, w, terminal->constraint_pieces(), network);
     auto& data = nlp_->data();
     data.road = &road_;
-    data.terminal_mode = c.mode;
-    data.kmax = 0.03;
-    data.v_bar = 15;
     data.accel_limit = c.accel_limit;
     data.u_prev = {0.05, -0.3};
     for (int k = 0; k < N_ + 2; ++k) data.lanes[k] = {1.5 + 0.05 * k, 1.8 - 0.03 * k};
+    mpc::TerminalContext ctx;
+    ctx.measured = {10.0, 0.1, 0.0, 8.0};
+    ctx.road = &road_;
+    mpc::TerminalChoice choice = terminal->choose(ctx);
+    if (!c.network && choice.network) choice = *terminal->retry(choice);  // nndk's Z_DD fallback
+    if (c.network && !choice.network) choice.form = "network", choice.network = true;
+    choice.kmax = 0.03;
+    choice.v_bar = 15;
+    terminal->apply(choice, data);
     nlp_->get_nlp_info(n_, m_, nnz_j_, nnz_h_, style_);
     jr_.resize(nnz_j_), jc_.resize(nnz_j_), hr_.resize(nnz_h_), hc_.resize(nnz_h_);
     nlp_->eval_jac_g(n_, nullptr, false, m_, nnz_j_, jr_.data(), jc_.data(), nullptr);
@@ -123,6 +135,7 @@ class NlpDerivatives : public ::testing::TestWithParam<Case> {
   }
 
   static constexpr int N_ = 4;
+  MpcConfig config_;
   VehicleParams car_;
   mpc_test::SineRoad road_;
   Ipopt::SmartPtr<PathFollowingNlp> nlp_;
@@ -248,15 +261,17 @@ TEST_P(NlpDerivatives, ScreenedProblemIsTheFullProblemWithoutTheOmittedRows) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Variants, NlpDerivatives,
-                         ::testing::Values(Case{TerminalVariant::none, TerminalMode::none},
-                                           Case{TerminalVariant::dd_adaptive, TerminalMode::discriminating_domain},
-                                           Case{TerminalVariant::nndk_adaptive, TerminalMode::network},
-                                           Case{TerminalVariant::nndk_adaptive, TerminalMode::discriminating_domain},
-                                           Case{TerminalVariant::dd_adaptive, TerminalMode::discriminating_domain, 1.3},
-                                           Case{TerminalVariant::nndk_adaptive, TerminalMode::network, 1.3}),
+                         ::testing::Values(Case{TerminalVariant::none},
+                                           Case{TerminalVariant::zero_velocity},
+                                           Case{TerminalVariant::dd_fixed},
+                                           Case{TerminalVariant::dd_adaptive},
+                                           Case{TerminalVariant::nndk_adaptive, true},
+                                           Case{TerminalVariant::nndk_adaptive, false},
+                                           Case{TerminalVariant::dd_adaptive, false, 1.3},
+                                           Case{TerminalVariant::nndk_adaptive, true, 1.3}),
                          [](const ::testing::TestParamInfo<Case>& info) {
-                           std::string name = terminal_name(info.param.variant) +
-                                              (info.param.mode == TerminalMode::discriminating_domain ? "_zdd" : "") +
+                           const bool zdd_of_nndk = info.param.variant == TerminalVariant::nndk_adaptive && !info.param.network;
+                           std::string name = terminal_name(info.param.variant) + (zdd_of_nndk ? "_zdd" : "") +
                                               (info.param.accel_limit > 0 ? "_margin" : "");
                            for (char& c : name)
                              if (c == '-') c = '_';
