@@ -1,0 +1,44 @@
+#pragma once
+// One Ipopt application solving one TNLP again and again (the MPC's solves): options
+// from the configuration, OptimizeTNLP the first time and ReOptimizeTNLP after, the
+// per-solve options (iteration cap, warm start, same structure), exceptions turned into
+// a failed status, the iteration count and the status names.
+#include <coin/IpIpoptApplication.hpp>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace advroad::mpc {
+
+// "Solve_Succeeded", ... (the enumerator's name).
+std::string status_name(Ipopt::ApplicationReturnStatus status);
+// Solve_Succeeded or Solved_To_Acceptable_Level.
+bool converged(Ipopt::ApplicationReturnStatus status);
+
+class IpoptSession {
+ public:
+  // Options as (name, value) text, typed by Ipopt's registry; InputError naming a
+  // rejected option.
+  explicit IpoptSession(std::vector<std::pair<std::string, std::string>> options);
+
+  // One solve of `nlp` with at most max_iter iterations (the configured max_iter when
+  // < 0); warm_duals: start from the TNLP's multipliers; same_structure: the variables
+  // fixed and the rows are those of the previous solve. Never throws: an exception
+  // from Ipopt is Unrecoverable_Exception, and the application starts afresh.
+  Ipopt::ApplicationReturnStatus solve(const Ipopt::SmartPtr<Ipopt::TNLP>& nlp, int max_iter, bool warm_duals,
+                                       bool same_structure);
+  // Iterations of the last solve.
+  int iteration_count() const;
+  int configured_max_iter() const { return configured_max_iter_; }
+
+ private:
+  void make_application();
+
+  std::vector<std::pair<std::string, std::string>> options_;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
+  int configured_max_iter_ = 3000;
+  bool optimized_once_ = false;
+};
+
+}  // namespace advroad::mpc

@@ -1,0 +1,56 @@
+#pragma once
+// The warm start of each solve (SPEC section 3): the previous plan moved on by one step
+// (three schemes, see WarmStart::build), and the RK4 rollout of the curvilinear model
+// it shares with the fail-safe extension of a plan.
+#include <string_view>
+
+#include "mpc/nlp.hpp"
+#include "mpc/terminal_set.hpp"
+
+namespace advroad::mpc {
+
+// The last accepted solution, kept as a warm start and as the shifted-plan fallback.
+struct Plan {
+  PrimalDual point;
+  std::string_view form = "none";  // the terminal set's constraint form
+  int age = 0;                     // steps since it was computed
+  bool valid = false;
+  bool full_accel = false;  // solved with the full a_max (the planning margin's retry)
+};
+
+// One RK4 step of the full curvilinear model, curvature looked up at each stage; v does
+// not go below 0 (braking ends at a standstill).
+PathState<double> rk4_path_step(const PathState<double>& x, const Input<double>& u, const RoadView& road,
+                                double wheelbase, double ts);
+
+class WarmStart {
+ public:
+  WarmStart(const OcpLayout& layout, const MpcConfig& config, const VehicleParams& car)
+      : layout_(layout), config_(config), car_(car) {}
+
+  // The start of the next solve, x_0 = measured: the plan of the previous step with one
+  // stage inserted (inserting), an older plan (after fallbacks) shifted by its age + 1
+  // (from_plan), or without a plan the model rolled out (cold).
+  void build(PrimalDual& start, const Plan& plan, const PathState<double>& measured, const RoadView& road,
+             const TerminalSet& terminal_set, const TerminalChoice& terminal) const;
+
+  void from_plan(PrimalDual& start, const Plan& plan, bool with_duals, const RoadView& road,
+                 const TerminalSet& terminal_set, const TerminalChoice& terminal) const;
+  void inserting(PrimalDual& start, const Plan& plan, const RoadView& road, const TerminalSet& terminal_set,
+                 const TerminalChoice& terminal) const;
+  void cold(PrimalDual& start, const PathState<double>& measured, const RoadView& road) const;
+  // Where inserting() puts its new stage.
+  int insertion_node(const Plan& plan) const;
+  void set_initial_state(PrimalDual& point, const PathState<double>& measured) const;
+
+ private:
+  int N() const { return layout_.N; }
+  void shift_nodes(const std::vector<double>& src, std::vector<double>& dst, int shift, bool multipliers) const;
+  void shift_rows(const std::vector<double>& src, std::vector<double>& dst, int shift) const;
+
+  OcpLayout layout_;
+  const MpcConfig& config_;
+  VehicleParams car_;
+};
+
+}  // namespace advroad::mpc
