@@ -14,6 +14,17 @@ mpc:
   ts: 0.05                # sampling time [s] (SPEC: 0.05)
   terminal: dd-adaptive   # none | zero-velocity | dd-fixed | dd-adaptive | nndk-adaptive
 
+  # The linear solver of Ipopt's KKT systems: ldlt | mumps.
+  # ldlt:  advroad's sparse LDL^T (src/mpc/sparse_ldlt.hpp), put in place of Ipopt's
+  #        Pardiso interface's library (src/mpc/ipopt_interposition.hpp). MUMPS, the
+  #        only sparse solver Debian's Ipopt has, spends most of its time in per-call
+  #        overhead on systems this small: with ldlt an Ipopt iteration takes about a
+  #        third of the time, and the iterations are the same. Checked at start-up by
+  #        solving a small problem; if the binding is not in effect (see the header for
+  #        when), a warning and mumps.
+  # mumps: Ipopt's MUMPS, with the mumps_* options below.
+  linear_solver: ldlt
+
   # Z_DD's v_bar = min(v_cap, lowest speed limit in Algorithm 1's look-ahead window),
   # so that the terminal state also respects limits beyond the horizon; false: v_cap.
   terminal_speed_from_limits: true
@@ -73,7 +84,7 @@ mpc:
   # plan's d at that step, the fail-safe policy takes over. 0: drive the plan to its end.
   shifted_plan_max_deviation: 0.15
 
-  # glibc M_TOP_PAD [MB], process-wide, for linear_solver mumps: MUMPS frees its
+  # glibc M_TOP_PAD [MB], process-wide, for mpc.linear_solver mumps: MUMPS frees its
   # workspace after every factorisation and glibc trims the heap, so each
   # factorisation page-faults it back in. N = 280: 54,600 -> 1,900 page faults per
   # 100 solves, about 20 % less CPU. 0 leaves malloc alone.
@@ -125,16 +136,10 @@ mpc:
   ipopt:
     print_level: 0
     sb: "yes"
-    # pardiso: advroad's sparse LDL^T (src/mpc/sparse_ldlt.hpp), bound into Ipopt in
-    # place of its Pardiso interface's library (src/mpc/ipopt_ldlt_binding.hpp); no
-    # Pardiso library is loaded. MUMPS spends most of its time in per-call overhead on
-    # systems this small. ms per Ipopt iteration, 2 s horizon, dd-adaptive, the two run
-    # in turns (2026-12-15, idle machine): city 0.89 / 0.94 -> 0.36 / 0.36, country
-    # 1.00 / 1.00 -> 0.33 / 0.32 (README). `mumps` still works (options below).
-    linear_solver: pardiso
-    # MUMPS: no permuting / scaling (the KKT matrix is well scaled; the colleague's
-    # measurement: 13 -> 8 ms at N = 40), AMF ordering. ms per Ipopt iteration, city
-    # road, orderings run in turns (this machine's noise is +-10 %): N = 40 AMD 1.00 /
+    # (linear_solver is mpc.linear_solver above.)
+    # MUMPS (mpc.linear_solver mumps, and ldlt's fallback): no permuting / scaling
+    # (the KKT matrix is well scaled; 13 -> 8 ms at N = 40), AMF ordering. ms per
+    # Ipopt iteration, city road, orderings run in turns (this machine's noise is +-10 %): N = 40 AMD 1.00 /
     # 1.04, AMF 0.94 / 0.98, METIS 0.97 / 0.97, QAMD 1.04 / 1.06 (country road: AMD
     # 1.04 / 1.07, AMF 0.99 / 0.99); N = 180 AMD 3.33 / 3.16 / 3.24, AMF 2.86 / 3.38 /
     # 2.90, METIS 2.91; N = 280 AMD 5.23, AMF 4.22. (SCOTCH and PORD: 2x slower.)

@@ -12,28 +12,11 @@
 
 #include "model/error.hpp"
 #include "mpc/adaptive_kmax.hpp"
-#include "mpc/ipopt_ldlt_binding.hpp"
+#include "mpc/ipopt_interposition.hpp"
 #include "mpc/admissible.hpp"
 #include "mpc/nlp.hpp"
 #include "mpc/nndk_terminal.hpp"
 #include "safeset/discriminating_domain.hpp"
-
-// Ipopt's clock. Ipopt 3.11 times each of its tasks (about 110 per iteration here)
-// with CpuTime() and SysTime(), each a getrusage system call, and has no option to
-// turn that off (3.13 added timing_statistics). These definitions take the place of
-// libipopt's own: its calls go through the PLT and the dynamic linker binds them to the
-// executable's definition first. CPU time becomes the monotonic wall clock (read
-// through the vDSO, no system call) and system time 0. Nothing here reads Ipopt's
-// timings: solve times come from std::chrono, and Ipopt's max_cpu_time, if set, counts
-// wall time. Measured on the country road (2 s, dd-adaptive, the two run in turns):
-// 1.5 million getrusage calls per run removed, 6.7 -> 5.3 and 5.9 -> 4.8 ms mean solve,
-// the same Ipopt iterations.
-namespace Ipopt {
-Number CpuTime() {
-  return std::chrono::duration<Number>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-Number SysTime() { return 0.0; }
-}  // namespace Ipopt
 
 namespace advroad {
 
@@ -196,10 +179,8 @@ struct MpcController::Impl {
     for (const auto& [name, value] : config.ipopt_options) {
       apply_option(*app, name, value);
       if (name == "max_iter") configured_max_iter = std::stoi(value);
-      if (name == "linear_solver" && value == "pardiso" && !mpc::ldlt_bound_into_ipopt())
-        throw InputError("Ipopt option linear_solver = pardiso selects advroad's sparse LDL^T, but Ipopt's "
-                         "Pardiso entry points are not bound to it (see src/mpc/ipopt_ldlt_binding.hpp)");
     }
+    mpc::apply_linear_solver(*app, config.linear_solver);  // mumps, with a warning, if ldlt is not bound
     if (app->Initialize() != Ipopt::Solve_Succeeded) throw InputError("Ipopt could not be initialised");
     optimized_once = false;
   }

@@ -52,13 +52,20 @@ std::string terminal_name(TerminalVariant variant) {
   return "?";
 }
 
+LinearSolver parse_linear_solver(const std::string& name) {
+  if (name == "ldlt") return LinearSolver::ldlt;
+  if (name == "mumps") return LinearSolver::mumps;
+  throw InputError("unknown linear solver '" + name + "' (valid: ldlt, mumps)");
+}
+
+std::string linear_solver_name(LinearSolver solver) { return solver == LinearSolver::ldlt ? "ldlt" : "mumps"; }
+
 int MpcConfig::horizon_steps() const { return static_cast<int>(std::lround(horizon_s / ts)); }
 
 // Receding-horizon defaults; config/mpc.yaml documents each with measurements.
 std::vector<std::pair<std::string, std::string>> MpcConfig::default_ipopt_options() {
   return {{"print_level", "0"},
           {"sb", "yes"},
-          {"linear_solver", "pardiso"},  // advroad's sparse LDL^T (mpc/ipopt_ldlt_binding.hpp)
           {"mumps_permuting_scaling", "0"},
           {"mumps_scaling", "0"},
           {"mumps_pivot_order", "2"},
@@ -122,6 +129,10 @@ void validate(const MpcConfig& c, const std::string& origin) {
     fail("recovery_brake_fraction", c.recovery_brake_fraction, "must be in [0, 1]");
   if (!(c.shifted_plan_max_deviation >= 0) || !std::isfinite(c.shifted_plan_max_deviation))
     fail("shifted_plan_max_deviation", c.shifted_plan_max_deviation, "must be >= 0");
+  for (const auto& [name, value] : c.ipopt_options)
+    if (name == "linear_solver")
+      throw InputError(origin + ": mpc.ipopt.linear_solver = '" + value +
+                       "': choose the solver with mpc.linear_solver (valid: ldlt, mumps)");
   check_ipopt_options(c.ipopt_options, origin);
 }
 
@@ -166,10 +177,12 @@ MpcConfig load_mpc_config(const std::string& path) {
   const YAML::Node mpc = root["mpc"];
   MpcConfig c;
   std::string terminal = terminal_name(c.terminal);
+  std::string linear_solver = linear_solver_name(c.linear_solver);
   FieldReader(mpc, path + ": mpc")
       .number("horizon_s", c.horizon_s)
       .number("ts", c.ts)
       .text("terminal", terminal)
+      .text("linear_solver", linear_solver)
       .boolean("terminal_speed_from_limits", c.terminal_speed_from_limits)
       .number("speed_limit_sample_step", c.speed_limit_sample_step)
       .number("feasibility_tol", c.feasibility_tol)
@@ -189,6 +202,11 @@ MpcConfig load_mpc_config(const std::string& path) {
     c.terminal = parse_terminal(terminal);
   } catch (const InputError& e) {
     throw InputError(path + ": mpc.terminal: " + e.what());
+  }
+  try {
+    c.linear_solver = parse_linear_solver(linear_solver);
+  } catch (const InputError& e) {
+    throw InputError(path + ": mpc.linear_solver: " + e.what());
   }
   MpcWeights& w = c.weights;
   FieldReader(mpc["weights"], path + ": mpc.weights")

@@ -17,6 +17,15 @@ TerminalVariant parse_terminal(const std::string& name);
 std::string terminal_name(TerminalVariant variant);
 std::vector<std::string> terminal_names();
 
+// The linear solver of Ipopt's KKT systems. ldlt: advroad's sparse LDL^T
+// (mpc/sparse_ldlt.hpp, bound into Ipopt as mpc/ipopt_interposition.hpp describes;
+// MUMPS when that binding is not in effect). mumps: Ipopt's MUMPS.
+enum class LinearSolver { ldlt, mumps };
+
+// "ldlt", "mumps"; InputError naming the valid names otherwise.
+LinearSolver parse_linear_solver(const std::string& name);
+std::string linear_solver_name(LinearSolver solver);
+
 // Stage cost q_d d^2 + q_mu mu^2 + q_lat a_lat^2 + q_long a^2 + q_ddelta ddelta^2
 // + q_da da^2, terminal cost q_d_terminal d^2 + q_mu_terminal mu^2 - q_progress s_{N+1}.
 struct MpcWeights {
@@ -104,7 +113,9 @@ struct MpcConfig {
   // the first controller) so that MUMPS's per-factorisation workspace is not returned
   // to the system and faulted in again every time; 0 leaves malloc alone.
   int malloc_top_pad_mb = 16;
+  LinearSolver linear_solver = LinearSolver::ldlt;
   // Ipopt options (name, value as text), applied in order; typed by Ipopt's registry.
+  // linear_solver is not among them: it is set from `linear_solver` above.
   std::vector<std::pair<std::string, std::string>> ipopt_options = default_ipopt_options();
 
   int horizon_steps() const;

@@ -45,13 +45,19 @@ void BM_MpcWarmSolve(benchmark::State& state) {
   MpcConfig config = load_mpc_config(default_mpc_file());
   config.terminal = TerminalVariant::dd_adaptive;
   config.horizon_s = N * config.ts;
-  // Extra Ipopt options for experiments: ADVROAD_BENCH_IPOPT="name=value,name=value".
+  // Extra Ipopt options for experiments: ADVROAD_BENCH_IPOPT="name=value,name=value";
+  // linear_solver=ldlt|mumps sets mpc.linear_solver.
   if (const char* extra = std::getenv("ADVROAD_BENCH_IPOPT")) {
     std::stringstream list(extra);
     std::string item;
     while (std::getline(list, item, ','))
-      if (const auto eq = item.find('='); eq != std::string::npos)
-        config.ipopt_options.emplace_back(item.substr(0, eq), item.substr(eq + 1));
+      if (const auto eq = item.find('='); eq != std::string::npos) {
+        const std::string name = item.substr(0, eq), value = item.substr(eq + 1);
+        if (name == "linear_solver")
+          config.linear_solver = parse_linear_solver(value);
+        else
+          config.ipopt_options.emplace_back(name, value);
+      }
   }
   const VehicleParams car;
   const auto road = bench_road();

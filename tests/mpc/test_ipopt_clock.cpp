@@ -1,6 +1,6 @@
-// The controller replaces Ipopt 3.11's getrusage-based CpuTime() and SysTime() by a
-// monotonic clock (src/mpc/controller.cpp). These tests check that libipopt itself
-// uses the replacement, not only code compiled against its header.
+// advroad replaces Ipopt 3.11's getrusage-based CpuTime() and SysTime() by a
+// monotonic clock (src/mpc/ipopt_interposition.cpp). These tests check that libipopt
+// itself uses the replacement, not only code compiled against its header.
 #include <gtest/gtest.h>
 
 #include <coin/IpIpoptApplication.hpp>

@@ -1,16 +1,17 @@
-// Ipopt's linear solver `pardiso` is advroad's sparse LDL^T (src/mpc/ipopt_ldlt_binding.hpp):
-// libipopt's calls reach our entry points, and Ipopt solves with it what it solves with
-// MUMPS, nonconvex problems (inertia correction) included.
+// mpc.linear_solver ldlt: Ipopt's Pardiso interface reaches advroad's sparse LDL^T
+// (src/mpc/ipopt_interposition.hpp), the start-up check sees that it does, and Ipopt
+// solves with it what it solves with MUMPS, nonconvex problems (inertia correction)
+// included. The check's other answer (not in effect) is exercised for real in
+// test_ipopt_unbound.cpp.
 #include <gtest/gtest.h>
 
 #include <coin/IpIpoptApplication.hpp>
 #include <coin/IpTNLP.hpp>
-#include <dlfcn.h>
 
 #include <array>
 #include <string>
 
-#include "mpc/ipopt_ldlt_binding.hpp"
+#include "mpc/ipopt_interposition.hpp"
 
 namespace advroad {
 namespace {
@@ -115,39 +116,48 @@ class Hs071 final : public Ipopt::TNLP {
 };
 
 struct Outcome {
+  LinearSolver in_effect;
   Ipopt::ApplicationReturnStatus status;
   std::array<double, 4> x;
   double f;
+  long ldlt_factorisations;  // during the solve
 };
 
-Outcome solve_hs071(const std::string& linear_solver) {
+Outcome solve_hs071(LinearSolver choice) {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetStringValue("sb", "yes");
-  app->Options()->SetStringValue("linear_solver", linear_solver);
   app->Options()->SetNumericValue("tol", 1e-10);
-  EXPECT_EQ(app->Initialize(), Ipopt::Solve_Succeeded);
+  const LinearSolver in_effect = mpc::apply_linear_solver(*app, choice);
+  EXPECT_EQ(app->Initialize(""), Ipopt::Solve_Succeeded);
   Ipopt::SmartPtr<Hs071> nlp = new Hs071;
+  const long before = mpc::ldlt_factorisations();
   const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
-  return {status, nlp->x_opt, nlp->f_opt};
+  return {in_effect, status, nlp->x_opt, nlp->f_opt, mpc::ldlt_factorisations() - before};
 }
 
-TEST(IpoptLdlt, IpoptsPardisoCallsReachAdvroadsSolver) {
-  EXPECT_TRUE(mpc::ldlt_bound_into_ipopt());
-  void* libipopt = dlopen("libipopt.so.1", RTLD_LAZY | RTLD_NOLOAD);
-  ASSERT_NE(libipopt, nullptr) << "libipopt is not loaded";
-  void* own = dlsym(libipopt, "pardiso_");
-  dlclose(libipopt);
-  ASSERT_NE(own, nullptr);
-  EXPECT_NE(dlsym(RTLD_DEFAULT, "pardiso_"), own) << "Ipopt's calls would reach its Pardiso loader";
+TEST(IpoptLdlt, TheStartUpCheckFindsIpoptsFactorisationsReachingAdvroadsSolver) {
+  EXPECT_TRUE(mpc::ldlt_binding_in_effect());
+  EXPECT_GT(mpc::detail::probe_factorisations("pardiso"), 0);
 }
 
-TEST(IpoptLdlt, SolvesANonconvexProblemAsMumpsDoes) {
-  const Outcome ldlt = solve_hs071("pardiso");  // no Pardiso library exists on this machine
-  const Outcome mumps = solve_hs071("mumps");
+// The check's criterion: a probe Ipopt solves without us counts nothing (here MUMPS;
+// Ipopt's own Pardiso path, unbound, is test_ipopt_unbound.cpp's).
+TEST(IpoptLdlt, TheProbeCountsNoFactorisationWhenIpoptSolvesWithoutUs) {
+  EXPECT_EQ(mpc::detail::probe_factorisations("mumps"), 0);
+}
+
+TEST(IpoptLdlt, LdltAndMumpsBothSolveANonconvexProblemToItsOptimum) {
+  const Outcome ldlt = solve_hs071(LinearSolver::ldlt);  // no Pardiso library exists on this machine
+  const Outcome mumps = solve_hs071(LinearSolver::mumps);
+  EXPECT_EQ(ldlt.in_effect, LinearSolver::ldlt);
+  EXPECT_EQ(mumps.in_effect, LinearSolver::mumps);
   ASSERT_EQ(ldlt.status, Ipopt::Solve_Succeeded);
   ASSERT_EQ(mumps.status, Ipopt::Solve_Succeeded);
+  EXPECT_GT(ldlt.ldlt_factorisations, 0);
+  EXPECT_EQ(mumps.ldlt_factorisations, 0);
   EXPECT_NEAR(ldlt.f, 17.0140173, 1e-6);  // the published optimum
+  EXPECT_NEAR(mumps.f, 17.0140173, 1e-6);
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(ldlt.x[i], mumps.x[i], 1e-7) << "x" << i;
 }
 

@@ -30,6 +30,8 @@ TEST(MpcConfig, BundledFileMatchesTheDocumentedDefaults) {
   EXPECT_EQ(file.horizon_s, defaults.horizon_s);
   EXPECT_EQ(file.ts, defaults.ts);
   EXPECT_EQ(file.terminal, defaults.terminal);
+  EXPECT_EQ(file.linear_solver, defaults.linear_solver);
+  EXPECT_EQ(defaults.linear_solver, LinearSolver::ldlt);
   EXPECT_EQ(file.weights.q_d, defaults.weights.q_d);
   EXPECT_EQ(file.weights.q_mu, defaults.weights.q_mu);
   EXPECT_EQ(file.weights.q_lat, defaults.weights.q_lat);
@@ -84,6 +86,30 @@ TEST(MpcConfig, OverridesAndHorizon) {
   for (const auto& [name, value] : c.ipopt_options)
     if (name == "tol") found = value == "1e-7";
   EXPECT_TRUE(found);
+}
+
+TEST(MpcConfig, LinearSolverIsLdltOrMumps) {
+  EXPECT_EQ(load_mpc_config(write_temp("mpc_ls1.yaml", "mpc:\n  linear_solver: mumps\n")).linear_solver,
+            LinearSolver::mumps);
+  EXPECT_EQ(load_mpc_config(write_temp("mpc_ls2.yaml", "mpc:\n  linear_solver: ldlt\n")).linear_solver,
+            LinearSolver::ldlt);
+  for (const char* name : {"ldlt", "mumps"}) EXPECT_EQ(linear_solver_name(parse_linear_solver(name)), name);
+  // Ipopt's name for what ldlt does is not accepted, nor anything else.
+  for (const std::string bad : {"pardiso", "ma27", "LDLT"}) {
+    const std::string error = error_of(write_temp("mpc_ls_bad.yaml", "mpc:\n  linear_solver: " + bad + "\n"));
+    EXPECT_NE(error.find("mpc.linear_solver"), std::string::npos) << error;
+    EXPECT_NE(error.find("'" + bad + "'"), std::string::npos) << error;
+    EXPECT_NE(error.find("(valid: ldlt, mumps)"), std::string::npos) << error;
+    EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+  }
+  // Ipopt's own option would bypass the choice (and the check): refused, pointing to the key.
+  const std::string error =
+      error_of(write_temp("mpc_ls_ipopt.yaml", "mpc:\n  ipopt:\n    linear_solver: pardiso\n"));
+  EXPECT_NE(error.find("mpc.ipopt.linear_solver"), std::string::npos) << error;
+  EXPECT_NE(error.find("mpc.linear_solver (valid: ldlt, mumps)"), std::string::npos) << error;
+  MpcConfig programmatic;
+  programmatic.ipopt_options.emplace_back("linear_solver", "mumps");
+  EXPECT_THROW(validate(programmatic, "test"), InputError);
 }
 
 TEST(MpcConfig, TerminalNames) {
