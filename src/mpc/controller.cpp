@@ -20,23 +20,6 @@
 #include "mpc/terminal_set.hpp"
 #include "mpc/warm_start.hpp"
 
-// Ipopt's clock. Ipopt 3.11 times each of its tasks (about 110 per iteration here)
-// with CpuTime() and SysTime(), each a getrusage system call, and has no option to
-// turn that off (3.13 added timing_statistics). These definitions take the place of
-// libipopt's own: its calls go through the PLT and the dynamic linker binds them to the
-// executable's definition first. CPU time becomes the monotonic wall clock (read
-// through the vDSO, no system call) and system time 0. Nothing here reads Ipopt's
-// timings: solve times come from std::chrono, and Ipopt's max_cpu_time, if set, counts
-// wall time. Measured on the country road (2 s, dd-adaptive, the two run in turns):
-// 1.5 million getrusage calls per run removed, 6.7 -> 5.3 and 5.9 -> 4.8 ms mean solve,
-// the same Ipopt iterations.
-namespace Ipopt {
-Number CpuTime() {
-  return std::chrono::duration<Number>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-Number SysTime() { return 0.0; }
-}  // namespace Ipopt
-
 namespace advroad {
 
 using mpc::kS;
@@ -111,7 +94,7 @@ struct MpcController::Impl {
     warm_start.emplace(layout, config, car);
     fallback.emplace(layout, config, car);
     if (config.malloc_top_pad_mb > 0) tune_malloc(config.malloc_top_pad_mb);
-    ipopt.emplace(config.ipopt_options);
+    ipopt.emplace(config.ipopt_options, config.linear_solver);
   }
 
   int N() const { return layout.N; }

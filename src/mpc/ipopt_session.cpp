@@ -3,7 +3,7 @@
 #include <coin/IpSolveStatistics.hpp>
 
 #include "model/error.hpp"
-#include "mpc/ipopt_ldlt_binding.hpp"
+#include "mpc/ipopt_interposition.hpp"
 
 namespace advroad::mpc {
 namespace {
@@ -52,7 +52,8 @@ bool converged(Ipopt::ApplicationReturnStatus status) {
   return status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
 }
 
-IpoptSession::IpoptSession(std::vector<std::pair<std::string, std::string>> options) : options_(std::move(options)) {
+IpoptSession::IpoptSession(std::vector<std::pair<std::string, std::string>> options, LinearSolver linear_solver)
+    : options_(std::move(options)), linear_solver_(linear_solver) {
   make_application();
 }
 
@@ -61,10 +62,8 @@ void IpoptSession::make_application() {
   for (const auto& [name, value] : options_) {
     apply_option(*app_, name, value);
     if (name == "max_iter") configured_max_iter_ = std::stoi(value);
-    if (name == "linear_solver" && value == "pardiso" && !mpc::ldlt_bound_into_ipopt())
-      throw InputError("Ipopt option linear_solver = pardiso selects advroad's sparse LDL^T, but Ipopt's "
-                       "Pardiso entry points are not bound to it (see src/mpc/ipopt_ldlt_binding.hpp)");
   }
+  apply_linear_solver(*app_, linear_solver_);  // mumps, with a warning, if ldlt is not bound
   if (app_->Initialize() != Ipopt::Solve_Succeeded) throw InputError("Ipopt could not be initialised");
   optimized_once_ = false;
 }

@@ -5,6 +5,8 @@
 // a failed status, the iteration count and the status names.
 #include <coin/IpIpoptApplication.hpp>
 
+#include "mpc/mpc_config.hpp"
+
 #include <string>
 #include <utility>
 #include <vector>
@@ -20,7 +22,8 @@ class IpoptSession {
  public:
   // Options as (name, value) text, typed by Ipopt's registry; InputError naming a
   // rejected option.
-  explicit IpoptSession(std::vector<std::pair<std::string, std::string>> options);
+  // linear_solver: ldlt falls back to mumps, with a warning, where the binding is not in effect.
+  IpoptSession(std::vector<std::pair<std::string, std::string>> options, LinearSolver linear_solver);
 
   // One solve of `nlp` with at most max_iter iterations (the configured max_iter when
   // < 0); warm_duals: start from the TNLP's multipliers; same_structure: the variables
@@ -36,6 +39,7 @@ class IpoptSession {
   void make_application();
 
   std::vector<std::pair<std::string, std::string>> options_;
+  LinearSolver linear_solver_;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
   int configured_max_iter_ = 3000;
   bool optimized_once_ = false;

@@ -136,7 +136,7 @@ class SmallQp final : public Ipopt::TNLP {
 };
 
 TEST(IpoptSession, SolvesAgainAndHonoursTheIterationLimit) {
-  mpc::IpoptSession session({{"print_level", "0"}, {"sb", "yes"}, {"max_iter", "50"}});
+  mpc::IpoptSession session({{"print_level", "0"}, {"sb", "yes"}, {"max_iter", "50"}}, LinearSolver::ldlt);
   EXPECT_EQ(session.configured_max_iter(), 50);
   Ipopt::SmartPtr<SmallQp> qp = new SmallQp;
   const Ipopt::SmartPtr<Ipopt::TNLP> tnlp(GetRawPtr(qp));
@@ -151,7 +151,7 @@ TEST(IpoptSession, SolvesAgainAndHonoursTheIterationLimit) {
 
 TEST(IpoptSession, ARejectedOptionIsAnInputError) {
   const std::vector<std::pair<std::string, std::string>> bad = {{"no_such_option", "1"}};
-  EXPECT_THROW(mpc::IpoptSession{bad}, InputError);
+  EXPECT_THROW((mpc::IpoptSession{bad, LinearSolver::ldlt}), InputError);
   EXPECT_EQ(mpc::status_name(Ipopt::Solved_To_Acceptable_Level), "Solved_To_Acceptable_Level");
 }
 
