@@ -1,6 +1,7 @@
 add_library(advroad_sim
   plant.cpp
   closed_loop.cpp
+  run_outcome.cpp
   metrics.cpp
   step_record.cpp
   random_road.cpp

@@ -4,17 +4,6 @@
 
 namespace advroad {
 
-std::string run_end_name(RunEnd end) {
-  switch (end) {
-    case RunEnd::reached_end: return "reached_end";
-    case RunEnd::time_limit: return "time_limit";
-    case RunEnd::left_road: return "left_road";
-    case RunEnd::plant_failed: return "plant_failed";
-    case RunEnd::departed: return "road_departure";
-  }
-  return "unknown";
-}
-
 ClosedLoop::ClosedLoop(MpcController& mpc, Plant& plant, const VehicleParams& car, double ts)
     : mpc_(mpc), plant_(plant), car_(car), ts_(ts) {}
 
@@ -81,32 +70,32 @@ RunResult run_closed_loop(const Road& road, MpcController& mpc, Plant& plant, co
   const double end_s = options.end_s >= 0 ? options.end_s : road.length() - options.end_margin_m;
   ClosedLoop loop(mpc, plant, car, ts);
   RunResult out;
-  out.end = RunEnd::time_limit;
+  out.end = RunOutcome::time_limit;
   while (loop.time() < options.time_limit_s - 1e-9) {
     const FrenetPose now = loop.measure(road);
     if (now.s >= end_s) {
-      out.end = RunEnd::reached_end;
+      out.end = RunOutcome::completed;
       break;
     }
     // Far outside the lane the projection and the controller mean nothing.
     const LaneWidths lane = road.widths(now.s);
     if (now.d > lane.left + car.width || -now.d > lane.right + car.width) {
-      out.end = RunEnd::left_road;
+      out.end = RunOutcome::left_road;
       break;
     }
     try {
       out.records.push_back(loop.step(road));
     } catch (const PlantDiverged&) {
-      out.end = RunEnd::plant_failed;
+      out.end = RunOutcome::plant_failed;
       break;
     }
     if (observer) observer(out.records.back());
     if (options.stop_at_departure && out.records.back().edge_margin < 0) {
-      out.end = RunEnd::departed;
+      out.end = RunOutcome::road_departure;
       break;
     }
   }
-  out.metrics = compute_metrics(out.records, out.end == RunEnd::reached_end);
+  out.metrics = compute_metrics(out.records, out.end == RunOutcome::completed);
   return out;
 }
 

@@ -10,19 +10,10 @@
 #include "road/road.hpp"
 #include "sim/metrics.hpp"
 #include "sim/plant.hpp"
+#include "sim/run_outcome.hpp"
 #include "sim/step_record.hpp"
 
 namespace advroad {
-
-// Why a run ended.
-enum class RunEnd {
-  reached_end,   // s reached the end (completed)
-  time_limit,    // ran out of time
-  left_road,     // |d| beyond the lane by more than a car width: no point going on
-  plant_failed,  // the plant diverged (NaN guard)
-  departed,      // a car corner left the lane, with stop_at_departure
-};
-std::string run_end_name(RunEnd end);
 
 struct ClosedLoopOptions {
   double time_limit_s = 600.0;
@@ -64,7 +55,8 @@ class ClosedLoop {
 struct RunResult {
   std::vector<StepRecord> records;
   RunMetrics metrics;
-  RunEnd end = RunEnd::time_limit;
+  // completed, time_limit, left_road, plant_failed or (stop_at_departure) road_departure
+  RunOutcome end = RunOutcome::time_limit;
 };
 
 // Called after every step (progress lines).

@@ -24,7 +24,7 @@ StressOutcome run_stress_case(const StressSetup& setup, const StressCase& c) {
   o.road = c.road;
   o.variant = c.variant;
   o.completed = run.metrics.completed;
-  o.end = run_end_name(run.end);
+  o.end = outcome_name(run.end);
   o.road_departures = run.metrics.road_departures;
   o.infeasible_solves = run.metrics.infeasible_solves;
   o.fallback_steps = run.metrics.fallback_steps;

@@ -26,7 +26,7 @@ struct StressOutcome {
   int road = 0;
   std::string variant;
   bool completed = false;
-  std::string end;              // run_end_name
+  std::string end;              // outcome_name
   int road_departures = 0;      // steps with a corner outside the lane (0 or 1: the run ends there)
   int infeasible_solves = 0;
   int fallback_steps = 0;

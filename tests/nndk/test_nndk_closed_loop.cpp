@@ -63,7 +63,7 @@ TEST(NndkClosedLoop, CompletesOnTheRoadWithTheSpeedProfileOfTheAnalyticalDomain)
   const RunResult nn = drive(road, TerminalVariant::nndk_adaptive);
 
   for (const RunResult* run : {&dd, &nn}) {
-    EXPECT_TRUE(run->metrics.completed) << run_end_name(run->end);
+    EXPECT_TRUE(run->metrics.completed) << outcome_name(run->end);
     EXPECT_EQ(run->metrics.road_departures, 0);
     EXPECT_EQ(run->metrics.failsafe_steps, 0);
     EXPECT_GT(run->metrics.min_edge_margin_m, 0.0);

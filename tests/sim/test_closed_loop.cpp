@@ -47,7 +47,7 @@ RunResult drive(const Road& road, const std::string& terminal, double horizon_s,
   RunResult run = run_on(road, config, options);
   const RunMetrics& m = run.metrics;
   std::printf("%-14s %.0f s: %s, v max %.2f m/s, departures %d, min margin %.3f m, fallbacks %d (fail-safe %d), solve %.2f ms\n",
-              terminal.c_str(), horizon_s, run_end_name(run.end).c_str(), m.v_max_mps, m.road_departures, m.min_edge_margin_m,
+              terminal.c_str(), horizon_s, outcome_name(run.end).c_str(), m.v_max_mps, m.road_departures, m.min_edge_margin_m,
               m.fallback_steps, m.failsafe_steps, 1e3 * m.solve_time_mean_s);
   return run;
 }
@@ -212,13 +212,13 @@ TEST(ClosedLoop, StopAtDepartureEndsAtTheFirstDeparture) {
     ASSERT_FALSE(run.records.empty());
     EXPECT_LT(run.records.front().edge_margin, 0.0);
     if (stop) {
-      EXPECT_EQ(run.end, RunEnd::departed) << run_end_name(run.end);
-      EXPECT_EQ(run_end_name(run.end), "road_departure");
+      EXPECT_EQ(run.end, RunOutcome::road_departure) << outcome_name(run.end);
+      EXPECT_EQ(outcome_name(run.end), "road_departure");
       EXPECT_EQ(run.records.size(), 1u);
       EXPECT_EQ(run.metrics.road_departures, 1);
       EXPECT_FALSE(run.metrics.completed);
     } else {
-      EXPECT_NE(run.end, RunEnd::departed);
+      EXPECT_NE(run.end, RunOutcome::road_departure);
       EXPECT_GT(run.records.size(), 1u);
     }
   }
