@@ -1,0 +1,28 @@
+#pragma once
+// How much road ahead of the car must be known when the road arrives piecewise (the
+// SUMO plugin reads the ego's route lane by lane): the part the controller looks at.
+namespace advroad {
+
+// The controller looks at the road up to its horizon's end and, for adaptive kmax,
+// `stop_distance_factor` stopping distances beyond it (Algorithm 1, see
+// mpc/adaptive_kmax.hpp, whose stopping distance 0.5 a t^2 + v t with t = v / a is
+// 1.5 v^2 / a). At the top speed v the car can drive, over the horizon T:
+//
+//   reach = v T + stop_distance_factor * 1.5 v^2 / a_max + kLookaheadMarginM,
+//   v = max(top_speed, kLookaheadMinSpeed)
+//
+// - v T bounds the horizon's end as long as the car keeps below top_speed (the
+//   fastest speed limit read so far, or the car's speed when that is higher).
+// - The minimum speed lets a car that starts from rest read more than its own length.
+// - The margin covers the road's fit, which is not final near the last points read,
+//   and part of the longer window of a controller that plans with less than a_max
+//   (planning_accel_fraction f makes its window 1/f times longer): with a_max =
+//   a_comb_max and f = 0.9 the margin covers it up to stopping distances of 300 m
+//   (about 18 m/s with a_comb_max = 1.6 m/s^2); beyond, Algorithm 1's window may end
+//   past the known road, by at most the feed's read-ahead (plugin/road_feed.hpp).
+constexpr double kLookaheadMinSpeed = 5.0;   // [m/s]
+constexpr double kLookaheadMarginM = 50.0;   // [m]
+
+double road_lookahead_m(double top_speed, double horizon_s, double a_max, double stop_distance_factor);
+
+}  // namespace advroad
