@@ -2,6 +2,7 @@
 # embedded in the process, the default) and against libtraci (an external sumo or
 # sumo-gui over TraCI). Their C++ APIs are the same, in different namespaces.
 find_package(SUMO REQUIRED)
+find_package(fmt REQUIRED)
 
 add_library(advroad_sumo_libsumo OBJECT sumo_backend.cpp)
 target_link_libraries(advroad_sumo_libsumo PRIVATE SUMO::libsumocpp)
@@ -9,7 +10,8 @@ add_library(advroad_sumo_traci OBJECT sumo_backend.cpp)
 target_compile_definitions(advroad_sumo_traci PRIVATE ADVROAD_SUMO_TRACI)
 target_link_libraries(advroad_sumo_traci PRIVATE SUMO::libtracicpp)
 
-add_library(advroad_plugin route_lanes.cpp scenario.cpp cosim.cpp
+add_library(advroad_plugin route_lanes.cpp scenario.cpp run_config.cpp sumo_session.cpp ego_bridge.cpp road_feed.cpp
+            run_outputs.cpp cosim.cpp
             $<TARGET_OBJECTS:advroad_sumo_libsumo> $<TARGET_OBJECTS:advroad_sumo_traci>)
 target_include_directories(advroad_plugin PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(advroad_plugin PUBLIC advroad_sim PRIVATE SUMO::libsumocpp SUMO::libtracicpp)
+target_link_libraries(advroad_plugin PUBLIC advroad_sim PRIVATE fmt::fmt SUMO::libsumocpp SUMO::libtracicpp)

@@ -1,7 +1,12 @@
 #pragma once
-// An in-memory stand-in for SUMO's network queries, for testing the lane walk and
-// the lane-geometry conversion without a simulation.
+// An in-memory stand-in for SUMO: the network queries (for the lane walk and the
+// lane-geometry conversion), and a simple simulation (time, the ego's insertion,
+// moveToXY taken as given, removal, scripted background vehicles, collisions and
+// teleports) that run_scenario can be driven with.
+#include <cmath>
+#include <fstream>
 #include <map>
+#include <numbers>
 #include <stdexcept>
 
 #include "route_lanes.hpp"
@@ -16,8 +21,24 @@ class FakeSumo final : public sumo::SumoApi {
     double width = 3.0, speed = 13.89;
     std::vector<sumo::LaneLink> links;
   };
+  struct Vehicle {
+    sumo::Point front;
+    double angle_deg = 0.0, speed = 0.0;
+    std::string lane;
+  };
   std::map<std::string, Lane> lanes;
   std::map<std::string, int> edges;  // edge id -> lane count
+
+  // The simulation.
+  double step_length = 0.05;
+  int steps = 0;
+  std::vector<std::string> start_args;  // of the last start()
+  bool is_running = false;
+  int closes = 0;
+  std::map<std::string, Vehicle> vehicles;            // in the simulation
+  std::map<std::string, std::vector<std::string>> routes;
+  std::map<int, std::vector<std::string>> colliding_at, teleporting_at;  // after step k (1-based)
+  int moves = 0;                                      // move_to_xy calls
 
   void add_lane(const std::string& edge, int index, std::vector<sumo::Point> shape, double speed = 13.89) {
     lanes[edge + "_" + std::to_string(index)] = {std::move(shape), 3.0, speed, {}};
@@ -26,11 +47,25 @@ class FakeSumo final : public sumo::SumoApi {
   void link(const std::string& from, const std::string& to, const std::string& via = "") { lanes.at(from).links.push_back({to, via}); }
 
   sumo::Backend backend() const override { return sumo::Backend::libsumo; }
-  void start(const std::vector<std::string>&) override {}
-  void step() override {}
-  void close() override {}
-  bool running() const override { return true; }
-  double time() override { return 0.0; }
+  void start(const std::vector<std::string>& args) override {
+    start_args = args;
+    is_running = true;
+  }
+  void step() override {
+    ++steps;
+    for (auto& [id, v] : pending_) vehicles[id] = v;
+    pending_.clear();
+  }
+  // Writes the FCD file SUMO was asked for, as SUMO does when it closes.
+  void close() override {
+    if (!is_running) return;
+    is_running = false;
+    ++closes;
+    for (std::size_t i = 0; i + 1 < start_args.size(); ++i)
+      if (start_args[i] == "--fcd-output") std::ofstream(start_args[i + 1]) << "<fcd-export steps=\"" << steps << "\"/>\n";
+  }
+  bool running() const override { return is_running; }
+  double time() override { return steps * step_length; }
   std::vector<std::string> edge_ids() override {
     std::vector<std::string> out;
     for (const auto& [id, n] : edges) out.push_back(id);
@@ -42,22 +77,50 @@ class FakeSumo final : public sumo::SumoApi {
   double lane_max_speed(const std::string& lane) override { return get(lane).speed; }
   double lane_length(const std::string& lane) override { return sumo::polyline_length(get(lane).shape); }
   std::vector<sumo::LaneLink> lane_links(const std::string& lane) override { return get(lane).links; }
-  void add_route(const std::string&, const std::vector<std::string>&) override {}
+  void add_route(const std::string& id, const std::vector<std::string>& edges) override { routes[id] = edges; }
   void copy_type(const std::string&, const std::string&) override {}
   void set_type_size(const std::string&, double, double) override {}
-  void add_vehicle(const std::string&, const std::string&, const std::string&, double, double, int) override {}
-  std::vector<std::string> vehicle_ids() override { return {}; }
-  sumo::Point vehicle_front(const std::string&) override { return {}; }
-  double vehicle_angle_deg(const std::string&) override { return 0.0; }
-  double vehicle_speed(const std::string&) override { return 0.0; }
-  std::string vehicle_lane(const std::string&) override { return ""; }
-  void set_speed_mode(const std::string&, int) override {}
-  void set_lane_change_mode(const std::string&, int) override {}
-  void move_to_xy(const std::string&, const std::string&, int, double, double, double, int) override {}
-  void set_previous_speed(const std::string&, double, double) override {}
-  void remove_vehicle(const std::string&) override {}
-  std::vector<std::string> colliding_ids() override { return {}; }
-  std::vector<std::string> teleporting_ids() override { return {}; }
+  // Inserted in the next step with its front bumper depart_pos along the lane.
+  void add_vehicle(const std::string& id, const std::string& route, const std::string&, double depart_pos,
+                   double depart_speed, int depart_lane) override {
+    const std::string lane = sumo::lane_id(routes.at(route).front(), depart_lane);
+    const std::vector<sumo::Point>& shape = get(lane).shape;
+    Vehicle v{shape.front(), 0.0, depart_speed, lane};
+    double left = depart_pos;
+    for (std::size_t i = 1; i < shape.size(); ++i) {
+      const double dx = shape[i].x - shape[i - 1].x, dy = shape[i].y - shape[i - 1].y, l = std::hypot(dx, dy);
+      v.angle_deg = 90.0 - std::atan2(dy, dx) * 180.0 / std::numbers::pi;
+      const double f = std::min(1.0, left / l);
+      v.front = {shape[i - 1].x + f * dx, shape[i - 1].y + f * dy};
+      if (left <= l) break;
+      left -= l;
+    }
+    pending_[id] = v;
+  }
+  std::vector<std::string> vehicle_ids() override {
+    std::vector<std::string> out;
+    for (const auto& [id, v] : vehicles) out.push_back(id);
+    return out;
+  }
+  sumo::Point vehicle_front(const std::string& id) override { return vehicle(id).front; }
+  double vehicle_angle_deg(const std::string& id) override { return vehicle(id).angle_deg; }
+  double vehicle_speed(const std::string& id) override { return vehicle(id).speed; }
+  std::string vehicle_lane(const std::string& id) override { return vehicle(id).lane; }
+  void set_speed_mode(const std::string& id, int) override { vehicle(id); }
+  void set_lane_change_mode(const std::string& id, int) override { vehicle(id); }
+  void move_to_xy(const std::string& id, const std::string&, int, double x, double y, double angle_deg, int) override {
+    Vehicle& v = vehicle(id);
+    v.front = {x, y};
+    v.angle_deg = angle_deg;
+    ++moves;
+  }
+  void set_previous_speed(const std::string& id, double speed, double) override { vehicle(id).speed = speed; }
+  void remove_vehicle(const std::string& id) override {
+    vehicle(id);
+    vehicles.erase(id);
+  }
+  std::vector<std::string> colliding_ids() override { return scripted(colliding_at); }
+  std::vector<std::string> teleporting_ids() override { return scripted(teleporting_at); }
   std::vector<std::string> arrived_ids() override { return {}; }
 
  private:
@@ -66,6 +129,16 @@ class FakeSumo final : public sumo::SumoApi {
     if (it == lanes.end()) throw sumo::SumoError("no lane " + lane);
     return it->second;
   }
+  Vehicle& vehicle(const std::string& id) {
+    auto it = vehicles.find(id);
+    if (it == vehicles.end()) throw sumo::SumoError("no vehicle " + id);
+    return it->second;
+  }
+  std::vector<std::string> scripted(const std::map<int, std::vector<std::string>>& at) const {
+    auto it = at.find(steps);
+    return it == at.end() ? std::vector<std::string>{} : it->second;
+  }
+  std::map<std::string, Vehicle> pending_;
 };
 
 }  // namespace advroad::testing

@@ -93,7 +93,7 @@ bad_input(unwritable_output_stress  2 "out/stress: output folder cannot be creat
           TOUCH out COMMAND ${ADVROAD} stress --roads 1 --out out/stress)
 bad_input(option_wrong_type         2 "Could not convert: --roads = many"
           COMMAND ${ADVROAD} stress --roads many --out out)
-bad_input(malformed_test_hook       2 "test hook ADVROAD_TEST_FAULT='soon' must be FIRST,LAST"
-          COMMAND env ADVROAD_TEST_FAULT=soon ${ADVROAD} run ${CITY} --out out)
+bad_input(malformed_test_fault      2 "--test-fault 'soon' must be FIRST,LAST"
+          COMMAND ${ADVROAD} run ${CITY} --test-fault soon --out out)
 set_tests_properties(bad_input.truncated_kernel bad_input.kernel_sidecar_mismatch bad_input.kernel_without_sidecar
                      bad_input.nn_wrong_layer_shapes_plot PROPERTIES FIXTURES_REQUIRED bad_kernels)

@@ -1,5 +1,6 @@
-# Fault injection through `advroad run` (test hooks of plugin/cosim.hpp, set in the
-# environment). The closed loop without SUMO: tests/sim/test_closed_loop.cpp.
+# Fault injection through `advroad run` (the FaultPolicy of plugin/cosim.hpp, from the
+# hidden options --test-fault and --test-remove-ego-at). With the fake SUMO:
+# tests/plugin/test_cosim.cpp; the closed loop without SUMO: tests/sim/test_closed_loop.cpp.
 set(EXPECT_EXIT ${PROJECT_SOURCE_DIR}/tests/cli/expect_exit.sh)
 set(CHECK_RUN ${CMAKE_CURRENT_SOURCE_DIR}/check_run_outputs.py)
 set(FAULT_RUNS ${REL}/fault_runs)
@@ -9,7 +10,7 @@ set(FAULT_RUNS ${REL}/fault_runs)
 # fail-safe policy; then the solver takes over again. The car stays on the road, the
 # run completes, and metrics.json counts every fallback step.
 add_test(NAME fault.ipopt_failures.run
-         COMMAND env ADVROAD_TEST_FAULT=300,359,0 ${ADVROAD} run ${CITY} --out ${FAULT_RUNS}/ipopt-failures)
+         COMMAND ${ADVROAD} run ${CITY} --test-fault 300,359,0 --out ${FAULT_RUNS}/ipopt-failures)
 add_test(NAME fault.ipopt_failures.check
          COMMAND ${Python3_EXECUTABLE} ${CHECK_RUN} ${FAULT_RUNS}/ipopt-failures --fcd outcome == completed
                  road_departures == 0 fallback_steps == 60 failsafe_steps == 20 infeasible_solves == 60 collisions == 0)
@@ -22,7 +23,7 @@ set_tests_properties(fault.ipopt_failures.check PROPERTIES LABELS "reliability;f
 # (fcd.xml complete and well-formed).
 add_test(NAME fault.ego_removed.run
          COMMAND ${EXPECT_EXIT} 1 "ego_removed: SUMO removed the ego at t = 20" --
-                 env ADVROAD_TEST_REMOVE_EGO_AT=20 ${ADVROAD} run ${CITY} --out ${FAULT_RUNS}/ego-removed)
+                 ${ADVROAD} run ${CITY} --test-remove-ego-at 20 --out ${FAULT_RUNS}/ego-removed)
 add_test(NAME fault.ego_removed.check
          COMMAND ${Python3_EXECUTABLE} ${CHECK_RUN} ${FAULT_RUNS}/ego-removed --fcd outcome == ego_removed
                  completed == false road_departures == 0 sim_time_s > 19 sim_time_s < 21)
@@ -33,7 +34,7 @@ set_tests_properties(fault.ego_removed.check PROPERTIES LABELS "reliability;faul
 # The same through TraCI: an external sumo process must be closed as well.
 add_test(NAME fault.ego_removed.traci.run
          COMMAND ${EXPECT_EXIT} 1 "ego_removed: SUMO removed the ego at t = 10" --
-                 env ADVROAD_TEST_REMOVE_EGO_AT=10 ${ADVROAD} run ${CITY} --sumo-mode traci --out ${FAULT_RUNS}/ego-removed-traci)
+                 ${ADVROAD} run ${CITY} --test-remove-ego-at 10 --sumo-mode traci --out ${FAULT_RUNS}/ego-removed-traci)
 add_test(NAME fault.ego_removed.traci.check
          COMMAND ${Python3_EXECUTABLE} ${CHECK_RUN} ${FAULT_RUNS}/ego-removed-traci --fcd outcome == ego_removed
                  completed == false sim_time_s > 9 sim_time_s < 11)

@@ -1,6 +1,8 @@
 // advroad run: drive the ego through a scenario's SUMO traffic, headless.
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "cli_common.hpp"
 #include "cosim.hpp"
@@ -18,7 +20,45 @@ struct RunOptions {
   std::string sumo_mode = "embedded";
   bool gui = false;
   int seed = -1;
+  // Hidden, for tests only (tests/reliability): faults injected into the run.
+  std::string test_fault;                      // FIRST,LAST[,MAX_ITER]
+  double test_remove_ego_at_s = std::nan("");  // NaN: none
 };
+
+// --test-fault FIRST,LAST[,MAX_ITER]: the controller's steps FIRST..LAST (0-based) run
+// Ipopt with that iteration limit (default 0).
+FaultInjection parse_test_fault(const std::string& text) {
+  std::vector<long> fields;
+  const char* p = text.c_str();
+  for (;;) {
+    char* end = nullptr;
+    errno = 0;
+    const long value = std::strtol(p, &end, 10);
+    if (end == p || errno != 0 || value < 0 || value > 100000000) break;
+    fields.push_back(value);
+    p = end;
+    if (*p != ',') break;
+    ++p;
+  }
+  if (*p != '\0' || fields.size() < 2 || fields.size() > 3 || fields[1] < fields[0])
+    throw InputError("--test-fault '" + text + "' must be FIRST,LAST[,MAX_ITER] with 0 <= FIRST <= LAST");
+  FaultInjection fault;
+  fault.first_step = static_cast<int>(fields[0]);
+  fault.last_step = static_cast<int>(fields[1]);
+  fault.max_iter = fields.size() == 3 ? static_cast<int>(fields[2]) : 0;
+  return fault;
+}
+
+FaultPolicy test_faults(const RunOptions& o) {
+  FaultPolicy faults;
+  if (!o.test_fault.empty()) faults.solver_fault = parse_test_fault(o.test_fault);
+  if (!std::isnan(o.test_remove_ego_at_s)) {
+    if (!std::isfinite(o.test_remove_ego_at_s) || o.test_remove_ego_at_s < 0)
+      throw InputError("--test-remove-ego-at " + std::to_string(o.test_remove_ego_at_s) + " must be a time >= 0 [s]");
+    faults.remove_ego_at_s = o.test_remove_ego_at_s;
+  }
+  return faults;
+}
 
 CoSimObserver progress_printer() {
   const bool live = stderr_is_terminal();
@@ -49,16 +89,16 @@ int run(const RunOptions& o) {
   if (!std::isnan(o.horizon_s)) settings.horizon_s = o.horizon_s;
   if (o.seed >= 0) settings.seed = o.seed;
   settings.out_dir = o.out;
-  settings.test_hooks = test_hooks_from_environment();
-  if (settings.test_hooks.any()) std::fprintf(stderr, "advroad run: test hooks from the environment are active (ADVROAD_TEST_*)\n");
+  settings.faults = test_faults(o);
+  if (settings.faults.any()) std::fprintf(stderr, "advroad run: injected faults are active (--test-*)\n");
   const CoSimResult result = run_scenario(scenario, settings, progress_printer());
   if (stderr_is_terminal()) std::fprintf(stderr, "\n");
   const std::string title = scenario.name + ": " + result.terminal + " @ " + std::to_string(result.horizon_s).substr(0, 4) + " s";
   const std::vector<std::string> plots =
       write_run_plots(result.run.records, load_vehicle(scenario.ego.vehicle_file), result.out_dir, title);
   const RunMetrics& m = result.run.metrics;
-  std::printf("%s %s @ %.1f s: %s%s%s\n", scenario.name.c_str(), result.terminal.c_str(), result.horizon_s, result.outcome.c_str(),
-              result.message.empty() ? "" : ": ", result.message.c_str());
+  std::printf("%s %s @ %.1f s: %s%s%s\n", scenario.name.c_str(), result.terminal.c_str(), result.horizon_s,
+              outcome_name(result.outcome).c_str(), result.message.empty() ? "" : ": ", result.message.c_str());
   std::printf("  %.0f m in %.1f s, v max %.2f m/s, max |d| %.3f m, min edge margin %.3f m, departures %d\n", m.distance_m,
               m.sim_time_s, m.v_max_mps, m.max_abs_d_m, m.min_edge_margin_m, m.road_departures);
   std::printf("  comb. acc mean %.3f m/s^2, solve mean %.2f ms (p95 %.2f), fallbacks %d, collisions %d, teleports %d, "
@@ -67,7 +107,7 @@ int run(const RunOptions& o) {
               result.teleports, result.background_vehicles, result.real_time_factor);
   std::printf("  outputs in %s: log.csv, metrics.json%s, %zu plots\n", result.out_dir.c_str(), scenario.outputs.fcd ? ", fcd.xml" : "",
               plots.size());
-  return result.outcome == "completed" ? kOk : kFailed;
+  return result.outcome == RunOutcome::completed ? kOk : kFailed;
 }
 
 }  // namespace
@@ -82,6 +122,9 @@ void add_run_command(CLI::App& app, Action& action) {
   cmd->add_option("--sumo-mode", o->sumo_mode, "embedded (libsumo) or traci (external sumo)")->capture_default_str();
   cmd->add_flag("--gui", o->gui, "Show sumo-gui (with --sumo-mode traci)");
   cmd->add_option("--seed", o->seed, "SUMO's random seed (default: the scenario's)");
+  // Not in --help (group ""): tests/reliability drives the fallback and ego-removal paths with them.
+  cmd->add_option("--test-fault", o->test_fault, "Controller steps FIRST,LAST[,MAX_ITER] whose solves are made to fail")->group("");
+  cmd->add_option("--test-remove-ego-at", o->test_remove_ego_at_s, "SUMO time [s] at which the ego is removed")->group("");
   cmd->callback([o, &action] { action = [o] { return run(*o); }; });
 }
 

@@ -1,0 +1,60 @@
+#include "ego_bridge.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "model/error.hpp"
+
+namespace advroad {
+namespace {
+
+constexpr const char* kEgoType = "advroad_ego";
+constexpr const char* kEgoRoute = "advroad_ego_route";
+// Insertion happens in the next step, later if the spot is occupied: 10 s at 0.05 s.
+constexpr int kInsertionSteps = 200;
+
+}  // namespace
+
+Pose2 centre_from_sumo(const SumoPlacement& p, double length) {
+  const double yaw = (90.0 - p.angle_deg) * std::numbers::pi / 180.0;
+  return {p.front.x - 0.5 * length * std::cos(yaw), p.front.y - 0.5 * length * std::sin(yaw), yaw};
+}
+
+SumoPlacement sumo_from_centre(const Pose2& c, double length) {
+  const double x = c.x + 0.5 * length * std::cos(c.heading), y = c.y + 0.5 * length * std::sin(c.heading);
+  const double angle = 90.0 - c.heading * 180.0 / std::numbers::pi;
+  return {{x, y}, std::fmod(std::fmod(angle, 360.0) + 360.0, 360.0)};
+}
+
+int EgoBridge::insert(const std::string& scenario_file) {
+  api_.copy_type("DEFAULT_VEHTYPE", kEgoType);
+  api_.set_type_size(kEgoType, car_.length, car_.width);
+  api_.add_route(kEgoRoute, ego_.route);
+  api_.add_vehicle(ego_.id, kEgoRoute, kEgoType, ego_.depart_pos, ego_.depart_speed, ego_.lane);
+  for (int step = 1; step <= kInsertionSteps; ++step) {
+    api_.step();
+    const std::vector<std::string> ids = api_.vehicle_ids();
+    if (std::find(ids.begin(), ids.end(), ego_.id) != ids.end()) {
+      api_.set_speed_mode(ego_.id, 0);  // the controller decides, not SUMO's driver
+      api_.set_lane_change_mode(ego_.id, 0);
+      return step;
+    }
+  }
+  throw InputError(scenario_file + ": SUMO did not insert the ego within 10 s (is the start of edge '" + ego_.route.front() +
+                   "' blocked?)");
+}
+
+Pose2 EgoBridge::centre_pose() {
+  return centre_from_sumo({api_.vehicle_front(ego_.id), api_.vehicle_angle_deg(ego_.id)}, car_.length);
+}
+
+void EgoBridge::push(const Plant& plant) {
+  const SumoPlacement p = sumo_from_centre(plant.centre_pose(), car_.length);
+  if (!std::isfinite(p.front.x) || !std::isfinite(p.front.y) || !std::isfinite(p.angle_deg))
+    throw PlantDiverged("non-finite ego pose, not sent to SUMO");
+  api_.move_to_xy(ego_.id, "", 0, p.front.x, p.front.y, p.angle_deg, 1);
+  api_.set_previous_speed(ego_.id, plant.speed(), plant.longitudinal_acceleration());
+}
+
+}  // namespace advroad

@@ -1,0 +1,49 @@
+#pragma once
+// The ego between the plant and SUMO: inserting it, and the pose and speed
+// conversions both ways. SUMO places a vehicle by its front bumper with an angle in
+// degrees from north, clockwise; the plant by its centre with a heading in radians
+// from x, counter-clockwise.
+#include <string>
+
+#include "model/vehicle.hpp"
+#include "road/pose.hpp"
+#include "scenario.hpp"
+#include "sim/plant.hpp"
+#include "sumo_api.hpp"
+
+namespace advroad {
+
+// SUMO's placement of a vehicle: front bumper centre and angle [deg from north, clockwise, in [0, 360)].
+struct SumoPlacement {
+  sumo::Point front;
+  double angle_deg = 0.0;
+};
+
+Pose2 centre_from_sumo(const SumoPlacement& placement, double length);
+SumoPlacement sumo_from_centre(const Pose2& centre, double length);
+
+class EgoBridge {
+ public:
+  EgoBridge(sumo::SumoApi& api, const Scenario::Ego& ego, const VehicleParams& car) : api_(api), ego_(ego), car_(car) {}
+
+  // Adds the ego (with the car's size) on its route and steps SUMO until it is in;
+  // returns the steps taken. SUMO's driver is switched off: the controller decides.
+  // InputError naming `scenario_file` when SUMO has not inserted it within 200 steps.
+  int insert(const std::string& scenario_file);
+
+  // The ego's centre pose as SUMO has it.
+  Pose2 centre_pose();
+  // Moves the ego to the plant's pose (moveToXY, keepRoute = 1) with the plant's
+  // speed and acceleration; PlantDiverged for a non-finite pose (never sent).
+  void push(const Plant& plant);
+  std::string lane() { return api_.vehicle_lane(ego_.id); }
+  void remove() { api_.remove_vehicle(ego_.id); }
+  const std::string& id() const { return ego_.id; }
+
+ private:
+  sumo::SumoApi& api_;
+  const Scenario::Ego& ego_;
+  VehicleParams car_;
+};
+
+}  // namespace advroad

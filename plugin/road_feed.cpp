@@ -1,0 +1,70 @@
+#include "road_feed.hpp"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+
+#include "model/error.hpp"
+#include "mpc/lookahead.hpp"
+
+namespace advroad {
+namespace {
+
+constexpr double kReadAheadM = 200.0;   // read this much more than needed, so reads are rare
+constexpr double kKeepBehindM = 200.0;  // road kept behind the ego
+constexpr double kFirstReadStepM = 50.0;
+
+sumo::RouteLanes checked_lanes(sumo::SumoApi& api, const Scenario& sc, const VehicleParams& car) {
+  try {
+    sumo::RouteLanes lanes(api, sc.ego.route, sc.ego.lane);
+    for (const sumo::LaneSpan& span : lanes.lanes()) {
+      const double width = api.lane_width(span.lane);
+      if (!(width > car.width))
+        throw InputError(fmt::format("lane '{}' is {:.2f} m wide, narrower than the car ({:.2f} m, {})", span.lane, width,
+                                     car.width, sc.ego.vehicle_file));
+    }
+    return lanes;
+  } catch (const InputError& e) {
+    throw InputError(sc.file + ": ego.route in " + sc.sumo.net + ": " + e.what());
+  }
+}
+
+double route_end_s(const sumo::RouteLanes& lanes, const Scenario& sc, const VehicleParams& car) {
+  const double route_end = lanes.total_length() - car.length - 2.0;
+  if (sc.end.edge.empty()) return route_end;
+  const double edge_start = lanes.distance_to_edge(sc.end.edge);
+  if (edge_start < 0) throw InputError(sc.file + ": end.edge '" + sc.end.edge + "' is not on the ego's route");
+  return std::min(route_end, edge_start + std::max(0.0, sc.end.pos));
+}
+
+}  // namespace
+
+RoadFeed::RoadFeed(sumo::SumoApi& api, const Scenario& sc, const VehicleParams& car, const MpcConfig& config)
+    : lanes_(checked_lanes(api, sc, car)),
+      end_s_(route_end_s(lanes_, sc, car)),
+      horizon_s_(config.horizon_s),
+      a_max_(car.a_comb_max),
+      stop_distance_factor_(config.adaptive_kmax.stop_distance_factor) {}
+
+double RoadFeed::lookahead(double top_speed) const {
+  return road_lookahead_m(top_speed, horizon_s_, a_max_, stop_distance_factor_);
+}
+
+Road RoadFeed::first_road() {
+  std::vector<PathPoint> points = lanes_.read_until(lookahead(0.0));
+  while (!lanes_.finished() && points.size() < 2) {
+    const std::vector<PathPoint> more = lanes_.read_until(lanes_.length_read() + kFirstReadStepM);
+    points.insert(points.end(), more.begin(), more.end());
+  }
+  return Road::from_polyline(points);
+}
+
+void RoadFeed::grow(Road& road, double progress, double speed) {
+  const double ahead = lookahead(std::max(lanes_.max_speed(), speed));
+  if (!lanes_.finished() && road.length() - progress < ahead) {
+    road.extend(lanes_.read_until(progress + ahead + kReadAheadM));
+    road.trim_before(progress - kKeepBehindM);
+  }
+}
+
+}  // namespace advroad

@@ -1,0 +1,80 @@
+#include "run_outputs.hpp"
+
+#include <stdlib.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include "model/error.hpp"
+#include "sim/metrics.hpp"
+#include "sim/step_record.hpp"
+
+namespace advroad {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The nearest existing folder at or above `dir`; InputError when that is not a folder.
+fs::path existing_ancestor(const fs::path& dir) {
+  fs::path p = fs::absolute(dir).lexically_normal();
+  while (!p.empty() && !fs::exists(p) && p.has_relative_path()) p = p.parent_path();
+  if (!fs::is_directory(p))
+    throw InputError(dir.string() + ": output folder cannot be created: " + p.string() + " is not a folder");
+  return p;
+}
+
+}  // namespace
+
+nlohmann::json cosim_metrics_json(const Scenario& sc, const CoSimResult& r) {
+  nlohmann::json j = to_json(r.run.metrics);
+  j["collisions"] = r.collisions;
+  j["teleports"] = r.teleports;
+  j["background_vehicles"] = r.background_vehicles;
+  j["background_max_speed_mps"] = r.background_max_speed;
+  j["sumo_steps"] = r.sumo_steps;
+  j["real_time_factor"] = r.real_time_factor;
+  j["wall_time_s"] = r.wall_time_s;
+  j["scenario"] = sc.name;
+  j["terminal"] = r.terminal;
+  j["horizon_s"] = r.horizon_s;
+  j["outcome"] = outcome_name(r.outcome);
+  if (!r.message.empty()) j["message"] = r.message;
+  return j;
+}
+
+void write_run_outputs(const Scenario& sc, CoSimResult& result, const fs::path& out_dir) {
+  result.run.metrics = compute_metrics(result.run.records, result.outcome == RunOutcome::completed);
+  const double sim_time = result.run.metrics.sim_time_s;
+  result.real_time_factor = result.wall_time_s > 0 ? sim_time / result.wall_time_s : 0.0;
+  write_log_csv((out_dir / "log.csv").string(), result.run.records);
+  write_json((out_dir / "metrics.json").string(), cosim_metrics_json(sc, result));
+}
+
+StagingFolder::StagingFolder(const fs::path& out_dir) {
+  const fs::path base = existing_ancestor(out_dir);
+  std::string name = (base / ".advroad-run-XXXXXX").string();
+  if (!::mkdtemp(name.data()))
+    throw InputError(out_dir.string() + ": output folder is not writable (" + base.string() + ": " + std::strerror(errno) + ")");
+  path_ = name;
+}
+
+StagingFolder::~StagingFolder() {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
+
+void StagingFolder::move_into(const fs::path& dir) const {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) throw InputError(dir.string() + ": output folder cannot be created: " + ec.message());
+  for (const fs::directory_entry& entry : fs::directory_iterator(path_)) {
+    const fs::path target = dir / entry.path().filename();
+    fs::rename(entry.path(), target, ec);
+    if (ec) {  // another file system after all: copy
+      fs::copy_file(entry.path(), target, fs::copy_options::overwrite_existing);
+      fs::remove(entry.path());
+    }
+  }
+}
+
+}  // namespace advroad

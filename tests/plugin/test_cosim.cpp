@@ -1,0 +1,158 @@
+// run_scenario driven with the fake SUMO on a scripted straight road: the outcome,
+// the records, what reached SUMO, and the files of the output folder, for a
+// completed run, SUMO removing the ego, a collision and solver faults that force
+// the fallback chain.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "cosim.hpp"
+#include "fake_sumo.hpp"
+#include "model/error.hpp"
+#include "model/vehicle.hpp"
+#include "sim/step_record.hpp"
+#include "sumo_session.hpp"
+
+using namespace advroad;
+using advroad::testing::FakeSumo;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kLimit = 10.0;  // [m/s]
+
+// Two straight edges along x, 60 m and 80 m, one lane each, at 10 m/s; a parked
+// background car.
+FakeSumo straight_network() {
+  FakeSumo sumo;
+  sumo.add_lane("a", 0, {{0, 0}, {30, 0}, {60, 0}}, kLimit);
+  sumo.add_lane("b", 0, {{60, 0}, {100, 0}, {140, 0}}, kLimit);
+  sumo.link("a_0", "b_0");
+  sumo.vehicles["parked"] = {{50, 10}, 90.0, 3.0, "a_0"};
+  return sumo;
+}
+
+Scenario straight_scenario(const fs::path& out) {
+  Scenario sc;
+  sc.file = "straight.yaml";
+  sc.name = "straight";
+  sc.sumo.net = "straight.net.xml";
+  sc.ego.route = {"a", "b"};
+  sc.ego.vehicle_file = default_vehicle_file();
+  sc.controller.terminal = "none";
+  sc.controller.horizon_s = 1.5;
+  sc.end.time_limit_s = 60.0;
+  sc.outputs.dir = out.string();
+  return sc;
+}
+
+class CoSimTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // A folder of its own, so that the staging folders beside the output folder are this run's.
+    base_ = fs::temp_directory_path() / ("advroad-cosim-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(base_);
+    fs::create_directories(base_);
+    out_ = base_ / "run";
+  }
+  void TearDown() override { fs::remove_all(base_); }
+  nlohmann::json metrics() const { return nlohmann::json::parse(std::ifstream(out_ / "metrics.json")); }
+  // Outputs in out_ and nothing staged left beside it.
+  void expect_outputs(const CoSimResult& result) const {
+    EXPECT_EQ(read_log_csv((out_ / "log.csv").string()).size(), result.run.records.size());
+    EXPECT_EQ(metrics().at("outcome"), outcome_name(result.outcome));
+    EXPECT_TRUE(fs::exists(out_ / "fcd.xml"));  // written by the fake when closed, moved in
+    for (const auto& entry : fs::directory_iterator(out_.parent_path()))
+      EXPECT_NE(entry.path().filename().string().rfind(".advroad-run-", 0), 0u) << entry.path();
+  }
+  fs::path base_, out_;
+};
+
+TEST_F(CoSimTest, CompletesTheRouteAndWritesItsOutputs) {
+  FakeSumo sumo = straight_network();
+  const Scenario sc = straight_scenario(out_);
+  const CoSimResult result = run_scenario(sc, RunSettings{}, sumo);
+  EXPECT_EQ(result.outcome, RunOutcome::completed) << result.message;
+  EXPECT_TRUE(result.message.empty());
+  const VehicleParams car = load_vehicle(default_vehicle_file());
+  ASSERT_FALSE(result.run.records.empty());
+  EXPECT_GT(result.run.records.back().s, 140.0 - car.length - 2.0 - 1.0);
+  EXPECT_EQ(result.run.metrics.road_departures, 0);
+  EXPECT_EQ(result.run.metrics.fallback_steps, 0);
+  EXPECT_LE(result.run.metrics.v_max_mps, kLimit + 0.1);
+  EXPECT_EQ(result.run.records.front().lane_id, "a_0");
+  // Every step's pose went to SUMO; SUMO was closed once; the sublane model was on.
+  EXPECT_EQ(sumo.moves, static_cast<int>(result.run.records.size()));
+  EXPECT_EQ(sumo.closes, 1);
+  EXPECT_NE(std::find(sumo.start_args.begin(), sumo.start_args.end(), "--lateral-resolution"), sumo.start_args.end());
+  // The ego followed the plant: SUMO's ego is where the last record's pose put it.
+  EXPECT_NEAR(sumo.vehicles.at("ego").front.y, 0.0, 0.5);
+  EXPECT_EQ(result.background_vehicles, 1);
+  EXPECT_DOUBLE_EQ(result.background_max_speed, 3.0);
+  EXPECT_EQ(result.sumo_steps, sumo.steps);
+  expect_outputs(result);
+  EXPECT_EQ(metrics().at("completed"), true);
+  EXPECT_EQ(metrics().at("terminal"), "none");
+  EXPECT_FALSE(metrics().contains("message"));
+}
+
+TEST_F(CoSimTest, EndsWhenSumoRemovesTheEgo) {
+  FakeSumo sumo = straight_network();
+  RunSettings settings;
+  settings.faults.remove_ego_at_s = 3.0;
+  const CoSimResult result = run_scenario(straight_scenario(out_), settings, sumo);
+  EXPECT_EQ(result.outcome, RunOutcome::ego_removed);
+  EXPECT_EQ(result.message.rfind("SUMO removed the ego at t = 3.", 0), 0u) << result.message;
+  // Steps from t = 0 up to the one at which the ego went (inserted at t = 0.05 s).
+  EXPECT_NEAR(result.run.records.back().t, 2.95, 0.06);
+  EXPECT_EQ(sumo.closes, 1);
+  expect_outputs(result);
+  EXPECT_EQ(metrics().at("completed"), false);
+  EXPECT_EQ(metrics().at("outcome"), "ego_removed");
+}
+
+TEST_F(CoSimTest, EndsAtACollisionOfTheEgo) {
+  FakeSumo sumo = straight_network();
+  sumo.colliding_at[41] = {"ego", "parked"};
+  const CoSimResult result = run_scenario(straight_scenario(out_), RunSettings{}, sumo);
+  EXPECT_EQ(result.outcome, RunOutcome::collision);
+  EXPECT_EQ(result.collisions, 1);
+  EXPECT_EQ(result.run.records.size(), 40u);
+  expect_outputs(result);
+  EXPECT_EQ(metrics().at("collisions"), 1);
+}
+
+TEST_F(CoSimTest, SolverFaultsAreDrivenThroughTheFallbackChain) {
+  FakeSumo sumo = straight_network();
+  RunSettings settings;
+  settings.faults.solver_fault = FaultInjection{100, 139, 0};  // 40 failing solves; N = 30
+  const CoSimResult result = run_scenario(straight_scenario(out_), settings, sumo);
+  EXPECT_EQ(result.outcome, RunOutcome::completed) << result.message;
+  const RunMetrics& m = result.run.metrics;
+  EXPECT_EQ(m.infeasible_solves, 40);
+  EXPECT_EQ(m.fallback_steps, 40);
+  EXPECT_EQ(m.failsafe_steps, 10);  // the shifted plan lasts N steps
+  EXPECT_EQ(m.road_departures, 0);
+  expect_outputs(result);
+  EXPECT_EQ(metrics().at("fallback_steps"), 40);
+}
+
+TEST_F(CoSimTest, BadInputWritesNothing) {
+  FakeSumo sumo = straight_network();
+  Scenario sc = straight_scenario(out_);
+  sc.end.edge = "nowhere";
+  EXPECT_THROW(run_scenario(sc, RunSettings{}, sumo), InputError);
+  EXPECT_FALSE(fs::exists(out_));
+  EXPECT_EQ(sumo.closes, 1);  // started, then closed on the way out
+}
+
+}  // namespace
+
+TEST(SumoErrorLine, KeepsTheFirstErrorWithItsIndentedLines) {
+  EXPECT_EQ(advroad::sumo_error_line("Loading net-file from 'x' ... \nError: bad edge\n In file 'f'\n At line 4\nQuitting (on error).\n"),
+            "bad edge In file 'f' At line 4");
+  EXPECT_EQ(advroad::sumo_error_line("could not connect\n  retrying\n"), "could not connect retrying");
+}
