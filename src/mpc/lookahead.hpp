@@ -15,11 +15,12 @@ namespace advroad {
 //   fastest speed limit read so far, or the car's speed when that is higher).
 // - The minimum speed lets a car that starts from rest read more than its own length.
 // - The margin covers the road's fit, which is not final near the last points read,
-//   and part of the longer window of a controller that plans with less than a_max
-//   (planning_accel_fraction f makes its window 1/f times longer): with a_max =
-//   a_comb_max and f = 0.9 the margin covers it up to stopping distances of 300 m
-//   (about 18 m/s with a_comb_max = 1.6 m/s^2); beyond, Algorithm 1's window may end
-//   past the known road, by at most the feed's read-ahead (plugin/road_feed.hpp).
+//   and the longer window of a controller that plans with less than a_max
+//   (planning_accel_fraction f makes its stopping distance 1/f times longer): with
+//   a_max = a_comb_max and f = 0.9, up to stopping distances of 300 m (about 18 m/s
+//   with a_comb_max = 1.6 m/s^2). Faster, Algorithm 1's window can end past the
+//   known road, by up to stop_distance_factor * stop * (1/f - 1) - margin right
+//   before the feed reads more (plugin/road_feed.hpp reads 200 m beyond the reach).
 constexpr double kLookaheadMinSpeed = 5.0;   // [m/s]
 constexpr double kLookaheadMarginM = 50.0;   // [m]
 
