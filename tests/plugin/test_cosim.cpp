@@ -1,15 +1,17 @@
 // run_scenario driven with the fake SUMO on a scripted straight road: the outcome,
 // the records, what reached SUMO, and the files of the output folder, for a
 // completed run, SUMO removing the ego, a collision and solver faults that force
-// the fallback chain.
+// the fallback chain; SUMO's error line and the pose conversions.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
 
 #include "cosim.hpp"
+#include "ego_bridge.hpp"
 #include "fake_sumo.hpp"
 #include "model/error.hpp"
 #include "model/vehicle.hpp"
@@ -155,4 +157,23 @@ TEST(SumoErrorLine, KeepsTheFirstErrorWithItsIndentedLines) {
   EXPECT_EQ(advroad::sumo_error_line("Loading net-file from 'x' ... \nError: bad edge\n In file 'f'\n At line 4\nQuitting (on error).\n"),
             "bad edge In file 'f' At line 4");
   EXPECT_EQ(advroad::sumo_error_line("could not connect\n  retrying\n"), "could not connect retrying");
+}
+
+TEST(EgoPose, SumoPlacementAndCentrePoseAreInverse) {
+  const double length = 4.52;
+  // SUMO: front bumper, degrees from north clockwise. Heading east (90 deg) -> yaw 0.
+  const Pose2 east = centre_from_sumo({{10.0, 2.0}, 90.0}, length);
+  EXPECT_NEAR(east.x, 10.0 - 0.5 * length, 1e-12);
+  EXPECT_NEAR(east.y, 2.0, 1e-12);
+  EXPECT_NEAR(east.heading, 0.0, 1e-12);
+  for (const double heading : {-3.0, -1.0, 0.0, 0.5, 2.0, 3.1}) {
+    const Pose2 centre{3.0, -4.0, heading};
+    const SumoPlacement p = sumo_from_centre(centre, length);
+    EXPECT_GE(p.angle_deg, 0.0);
+    EXPECT_LT(p.angle_deg, 360.0);
+    const Pose2 back = centre_from_sumo(p, length);
+    EXPECT_NEAR(back.x, centre.x, 1e-9);
+    EXPECT_NEAR(back.y, centre.y, 1e-9);
+    EXPECT_NEAR(std::remainder(back.heading - centre.heading, 2 * M_PI), 0.0, 1e-12);
+  }
 }
