@@ -38,32 +38,58 @@ PathState<T> path_rate(const PathState<T>& x, const Input<T>& u, const T& kappa,
   return {along, x.v * sin(x.mu), x.v * tan(u.delta) / wheelbase - kappa * along, u.a};
 }
 
-// dz/dt of the reduced model. The expression order is part of the kernel contract:
-// dmu = v tan(delta) / L - kappa * (v cos(mu) / (1 - d kappa)).
+// The floating-point forms below reproduce the reference implementation's kernels
+// bit for bit (SPEC section 4); algebraically equal rewrites change some cells.
+// The fast kernel algorithm evaluates RK4 stage by stage through these same pieces.
+
+// Heading rate the steering gives: v tan(delta) / L.
+template <typename T>
+T steered_turn_rate(const T& v, const T& tan_delta, double wheelbase) {
+  return v * tan_delta / wheelbase;
+}
+
+// Heading rate the path's curvature takes away: v cos(mu) / (1 - d kappa) * kappa.
+template <typename T>
+T path_turn_rate(const T& v, const T& cos_mu, const T& d, const T& kappa) {
+  return v * cos_mu / (1.0 - d * kappa) * kappa;
+}
+
+// An RK4 stage's argument, per component: x + h y.
+template <typename T>
+T rk4_stage(const T& x, const T& y, double h) {
+  return x + h * y;
+}
+
+// The RK4 update, per component: x + ts (k1/6 + k2/3 + k3/3 + k4/6).
+template <typename T>
+T rk4_combine(const T& x, const T& k1, const T& k2, const T& k3, const T& k4, double ts) {
+  return x + ts * (k1 / 6.0 + k2 / 3.0 + k3 / 3.0 + k4 / 6.0);
+}
+
+// dz/dt of the reduced model:
+// (v sin(mu), v tan(delta) / L - v cos(mu) / (1 - d kappa) * kappa, a).
 template <typename T>
 ReducedState<T> reduced_rate(const ReducedState<T>& z, const Input<T>& u, const T& kappa, double wheelbase) {
   using std::cos;
   using std::sin;
   using std::tan;
-  const T along = z.v * cos(z.mu) / (1.0 - z.d * kappa);
-  return {z.v * sin(z.mu), z.v * tan(u.delta) / wheelbase - kappa * along, u.a};
+  return {z.v * sin(z.mu), steered_turn_rate(z.v, T(tan(u.delta)), wheelbase) - path_turn_rate(z.v, T(cos(z.mu)), z.d, kappa), u.a};
+}
+
+template <typename T>
+ReducedState<T> rk4_stage(const ReducedState<T>& z, const ReducedState<T>& k, double h) {
+  return {rk4_stage(z.d, k.d, h), rk4_stage(z.mu, k.mu, h), rk4_stage(z.v, k.v, h)};
 }
 
 // One classical Runge-Kutta step of the reduced model, curvature held constant.
 template <typename T>
 ReducedState<T> rk4_step(const ReducedState<T>& z, const Input<T>& u, const T& kappa, double wheelbase, double ts) {
-  const double half = ts / 2.0;
   const ReducedState<T> k1 = reduced_rate(z, u, kappa, wheelbase);
-  const ReducedState<T> z2{z.d + half * k1.d, z.mu + half * k1.mu, z.v + half * k1.v};
-  const ReducedState<T> k2 = reduced_rate(z2, u, kappa, wheelbase);
-  const ReducedState<T> z3{z.d + half * k2.d, z.mu + half * k2.mu, z.v + half * k2.v};
-  const ReducedState<T> k3 = reduced_rate(z3, u, kappa, wheelbase);
-  const ReducedState<T> z4{z.d + ts * k3.d, z.mu + ts * k3.mu, z.v + ts * k3.v};
-  const ReducedState<T> k4 = reduced_rate(z4, u, kappa, wheelbase);
-  const double sixth = ts / 6.0;
-  return {z.d + sixth * (k1.d + 2.0 * k2.d + 2.0 * k3.d + k4.d),
-          z.mu + sixth * (k1.mu + 2.0 * k2.mu + 2.0 * k3.mu + k4.mu),
-          z.v + sixth * (k1.v + 2.0 * k2.v + 2.0 * k3.v + k4.v)};
+  const ReducedState<T> k2 = reduced_rate(rk4_stage(z, k1, ts / 2), u, kappa, wheelbase);
+  const ReducedState<T> k3 = reduced_rate(rk4_stage(z, k2, ts / 2), u, kappa, wheelbase);
+  const ReducedState<T> k4 = reduced_rate(rk4_stage(z, k3, ts), u, kappa, wheelbase);
+  return {rk4_combine(z.d, k1.d, k2.d, k3.d, k4.d, ts), rk4_combine(z.mu, k1.mu, k2.mu, k3.mu, k4.mu, ts),
+          rk4_combine(z.v, k1.v, k2.v, k3.v, k4.v, ts)};
 }
 
 // Residual of the implicit trapezoidal step x+ = x + ts/2 (f(x,u) + f(x+,u)); zero

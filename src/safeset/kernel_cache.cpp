@@ -21,6 +21,11 @@ std::uint64_t fnv1a(const std::string& text) {
   return hash;
 }
 
+// Part of every cache key: changed whenever the solver's arithmetic changes the
+// bytes of a kernel for the same spec, so entries computed before are not reused.
+// "spec4-fp": the floating-point forms of SPEC section 4 (the published kernels).
+constexpr const char* kKernelArithmetic = "spec4-fp";
+
 }  // namespace
 
 std::string default_kernel_cache_dir() {
@@ -34,7 +39,7 @@ KernelCache::KernelCache(std::string dir) : dir_(std::move(dir)) {}
 
 std::string KernelCache::path_for(const KernelSpec& spec) const {
   char name[64];
-  std::snprintf(name, sizeof name, "kernel-%016llx.bin", static_cast<unsigned long long>(fnv1a(spec_fingerprint(spec))));
+  std::snprintf(name, sizeof name, "kernel-%016llx.bin", static_cast<unsigned long long>(fnv1a(std::string(kKernelArithmetic) + spec_fingerprint(spec))));
   return dir_ + "/" + name;
 }
 

@@ -20,7 +20,7 @@ KernelSpec paper_spec(const VehicleParams& car, const LaneWidths& lane, double k
   spec.car = car;
   spec.lane = lane;
   spec.kappa_max = kappa_max;
-  spec.d = {-(lane.right - car.half_width()), lane.left - car.half_width(), nd};
+  spec.d = {-lane.right + car.half_width(), lane.left - car.half_width(), nd};
   spec.mu = {-car.mu_max, car.mu_max, nmu};
   const double v_top = kappa_max > 0 ? std::min(std::sqrt(car.a_comb_max / kappa_max), car.v_cap) : car.v_cap;
   spec.v = {0.0, v_top, nv};

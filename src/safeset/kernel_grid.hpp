@@ -12,16 +12,18 @@
 
 namespace advroad {
 
-// n equally spaced values; value i is start + i * (end - start) / (n - 1), evaluated
-// in exactly that order (it is part of the reference data's contract).
+// n equally spaced values start + i * step, step = (end - start) / (n - 1), evaluated
+// in exactly that order (SPEC section 4: part of the reference data's contract; with
+// start = -end or start = 0 the step is the reference's 2*end/(n - 1) or end/(n - 1)).
 struct Axis {
   double start = 0.0;
   double end = 1.0;
   int n = 2;
 
-  double value(int i) const { return start + i * (end - start) / (n - 1); }
+  double value(int i) const { return start + i * step(); }
   double step() const { return (end - start) / (n - 1); }
-  // Nearest grid index of x, or -1 when x rounds outside [0, n-1] (or is NaN).
+  // Nearest grid index of x, round((x - start) / step), or -1 when that falls
+  // outside [0, n-1] (or x is NaN).
   int nearest(double x) const {
     const double t = (x - start) / step();
     if (!(t > -0.5 && t < n - 0.5)) return -1;
@@ -53,8 +55,8 @@ struct KernelSpec {
   std::int64_t index(int id, int imu, int iv) const { return id + std::int64_t(d.n) * (imu + std::int64_t(mu.n) * iv); }
   Axis kappa_axis() const { return {-kappa_max, kappa_max, n_kappa}; }
   Axis accel_axis() const { return {car.accel_min, car.accel_max, n_accel}; }
-  // Steering range at speed v: min(atan(a_max L / v^2), delta_max).
-  double steer_limit(double v) const { return std::min(std::atan(car.a_comb_max * car.wheelbase / (v * v)), car.delta_max); }
+  // Steering range at speed v: min(delta_max, atan(a_max L / v^2)) (atan(+inf) at v = 0).
+  double steer_limit(double v) const { return std::min(car.delta_max, std::atan(car.a_comb_max * car.wheelbase / (v * v))); }
   Axis delta_axis(double v) const {
     const double limit = steer_limit(v);
     return {-limit, limit, n_delta};
@@ -78,11 +80,13 @@ struct KernelSpec {
     const int iv = static_cast<int>(cell / (std::int64_t(d.n) * mu.n));
     return {d.value(id), mu.value(imu), v.value(iv)};
   }
-  // K^0: the whole car inside the lane (independent of v).
+  // K^0: the whole car inside the lane (independent of v), in the reference's form
+  // c <= W - tight && c >= -W + tight (l_r = L/2 = 1.34, L_c/2 = 2.26, W_c/2 = 0.9085
+  // are exact halves in binary, so the vehicle's parameters give the same doubles).
   bool in_constraint_set(double d_value, double mu_value) const {
+    const double tight = car.half_length() * std::sin(std::fabs(mu_value)) + car.half_width() * std::cos(mu_value);
     const double centre = d_value + car.rear_to_centre * std::sin(mu_value);
-    const double cw = car.half_length() * std::sin(std::abs(mu_value)) + car.half_width() * std::cos(mu_value);
-    return centre <= lane.left - cw && -centre <= lane.right - cw;
+    return centre <= lane.left - tight && centre >= -lane.right + tight;
   }
 };
 

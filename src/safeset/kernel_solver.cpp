@@ -15,12 +15,12 @@ namespace {
 struct SpeedLayer {
   double v = 0.0;
   std::vector<double> delta;       // per steering index m
-  std::vector<double> rate1;       // (v tan(delta_m)) / L
+  std::vector<double> rate1;       // steered_turn_rate(v, tan(delta_m))
   std::vector<double> v_half;      // per accel index n: v + ts/2 a_n (stages 2 and 3)
   std::vector<double> v_full;      // v + ts a_n (stage 4)
   std::vector<int> v_next;         // grid index of the successor speed, -1 if outside
-  std::vector<double> rate2;       // [n * n_delta + m] = (v_half tan(delta_m)) / L
-  std::vector<double> rate4;       // [n * n_delta + m] = (v_full tan(delta_m)) / L
+  std::vector<double> rate2;       // [n * n_delta + m] = steered_turn_rate(v_half, tan(delta_m))
+  std::vector<double> rate4;       // [n * n_delta + m] = steered_turn_rate(v_full, tan(delta_m))
   // Candidate inputs, packed m * n_accel + n, in search order: one list per kappa
   // for the disc game, a single list for the robust game.
   std::vector<std::vector<std::uint16_t>> order;
@@ -65,19 +65,18 @@ std::vector<SpeedLayer> build_layers(const KernelSpec& spec) {
     for (int m = 0; m < spec.n_delta; ++m) {
       layer.delta.push_back(steer.value(m));
       tan_delta[m] = std::tan(layer.delta[m]);
-      layer.rate1.push_back(v * tan_delta[m] / L);
+      layer.rate1.push_back(steered_turn_rate(v, tan_delta[m], L));
     }
     layer.rate2.resize(spec.n_accel * spec.n_delta);
     layer.rate4.resize(spec.n_accel * spec.n_delta);
-    const double sixth = spec.ts / 6.0;
     for (int n = 0; n < spec.n_accel; ++n) {
       const double a = accel.value(n);
-      layer.v_half.push_back(v + half * a);
-      layer.v_full.push_back(v + spec.ts * a);
-      layer.v_next.push_back(spec.v.nearest(v + sixth * (a + 2.0 * a + 2.0 * a + a)));
+      layer.v_half.push_back(rk4_stage(v, a, half));
+      layer.v_full.push_back(rk4_stage(v, a, spec.ts));
+      layer.v_next.push_back(spec.v.nearest(rk4_combine(v, a, a, a, a, spec.ts)));
       for (int m = 0; m < spec.n_delta; ++m) {
-        layer.rate2[n * spec.n_delta + m] = layer.v_half[n] * tan_delta[m] / L;
-        layer.rate4[n * spec.n_delta + m] = layer.v_full[n] * tan_delta[m] / L;
+        layer.rate2[n * spec.n_delta + m] = steered_turn_rate(layer.v_half[n], tan_delta[m], L);
+        layer.rate4[n * spec.n_delta + m] = steered_turn_rate(layer.v_full[n], tan_delta[m], L);
       }
     }
     if (spec.game == Game::disc) {
@@ -92,12 +91,13 @@ std::vector<SpeedLayer> build_layers(const KernelSpec& spec) {
 // One cell with one curvature: the RK4 stage values that depend on neither input.
 struct CellKappa {
   double d, mu, v, kappa;
-  double k1d, along1, d2, denom2;
+  double k1d, turn1, d2;
 };
 
 // Computes projected successors of one (cell, kappa) for inputs in search order,
 // sharing the stage-2 trigonometry across accelerations of the same steering.
-// Mirrors rk4_step() operation for operation.
+// Mirrors rk4_step() operation for operation, through the same pieces
+// (rk4_stage, rk4_combine, steered_turn_rate, path_turn_rate).
 class SuccessorStepper {
  public:
   SuccessorStepper(const KernelSpec& spec, const SpeedLayer& layer, const CellKappa& c)
@@ -111,27 +111,26 @@ class SuccessorStepper {
     const double ts = spec_.ts;
     if (m != steering_) {
       steering_ = m;
-      k1mu_ = layer_.rate1[m] - c_.kappa * c_.along1;
-      const double mu2 = c_.mu + half * k1mu_;
+      k1mu_ = layer_.rate1[m] - c_.turn1;
+      const double mu2 = rk4_stage(c_.mu, k1mu_, half);
       sin2_ = std::sin(mu2);
       cos2_ = std::cos(mu2);
     }
     const int mn = n * spec_.n_delta + m;
     const double v2 = layer_.v_half[n];
     const double k2d = v2 * sin2_;
-    const double k2mu = layer_.rate2[mn] - c_.kappa * (v2 * cos2_ / c_.denom2);
-    const double d3 = c_.d + half * k2d;
-    const double mu3 = c_.mu + half * k2mu;
+    const double k2mu = layer_.rate2[mn] - path_turn_rate(v2, cos2_, c_.d2, c_.kappa);
+    const double d3 = rk4_stage(c_.d, k2d, half);
+    const double mu3 = rk4_stage(c_.mu, k2mu, half);
     const double k3d = v2 * std::sin(mu3);
-    const double k3mu = layer_.rate2[mn] - c_.kappa * (v2 * std::cos(mu3) / (1.0 - d3 * c_.kappa));
-    const double d4 = c_.d + ts * k3d;
-    const double mu4 = c_.mu + ts * k3mu;
+    const double k3mu = layer_.rate2[mn] - path_turn_rate(v2, std::cos(mu3), d3, c_.kappa);
+    const double d4 = rk4_stage(c_.d, k3d, ts);
+    const double mu4 = rk4_stage(c_.mu, k3mu, ts);
     const double v4 = layer_.v_full[n];
     const double k4d = v4 * std::sin(mu4);
-    const double k4mu = layer_.rate4[mn] - c_.kappa * (v4 * std::cos(mu4) / (1.0 - d4 * c_.kappa));
-    const double sixth = ts / 6.0;
-    const double d_next = c_.d + sixth * (c_.k1d + 2.0 * k2d + 2.0 * k3d + k4d);
-    const double mu_next = c_.mu + sixth * (k1mu_ + 2.0 * k2mu + 2.0 * k3mu + k4mu);
+    const double k4mu = layer_.rate4[mn] - path_turn_rate(v4, std::cos(mu4), d4, c_.kappa);
+    const double d_next = rk4_combine(c_.d, c_.k1d, k2d, k3d, k4d, ts);
+    const double mu_next = rk4_combine(c_.mu, k1mu_, k2mu, k3mu, k4mu, ts);
     const int id = spec_.d.nearest(d_next);
     const int imu = spec_.mu.nearest(mu_next);
     if (id < 0 || imu < 0) return -1;
@@ -202,9 +201,8 @@ class KernelSolver {
     c.v = layers_[iv].v;
     c.kappa = kappa;
     c.k1d = c.v * sin_mu_[imu];
-    c.along1 = c.v * cos_mu_[imu] / (1.0 - c.d * kappa);
-    c.d2 = c.d + spec_.ts / 2.0 * c.k1d;
-    c.denom2 = 1.0 - c.d2 * kappa;
+    c.turn1 = path_turn_rate(c.v, cos_mu_[imu], c.d, kappa);
+    c.d2 = rk4_stage(c.d, c.k1d, spec_.ts / 2.0);
     return c;
   }
   int layer_of(std::int64_t cell) const { return static_cast<int>(cell / (std::int64_t(spec_.d.n) * spec_.mu.n)); }

@@ -14,7 +14,9 @@
 //  - cells are processed in parallel (OpenMP); removing a cell early is always
 //    sound, so threads may see each other's removals at any time.
 // The successor is computed with the same IEEE operations as rk4_step() in
-// model/curvilinear.hpp; build without -ffast-math and FMA contraction.
+// model/curvilinear.hpp, through the same helper functions, in the floating-point
+// forms of SPEC section 4 that reproduce the published reference kernels byte for
+// byte; build without -ffast-math and FMA contraction.
 #include <cstdint>
 #include <functional>
 #include <vector>
