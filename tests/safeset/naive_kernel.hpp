@@ -2,7 +2,11 @@
 // The plain discriminating-kernel sweep, written as the reference implementation
 // does it: repeat full Gauss-Seidel sweeps over all cells, recomputing every
 // successor with rk4_step(), until no cell changes. It defines "the same bytes"
-// that the fast algorithm must reproduce.
+// that the fast algorithm must reproduce. Grid values, K^0, admissibility and the
+// RK4 step come from the same helpers the fast algorithm uses (kernel_grid.hpp,
+// model/curvilinear.hpp), in SPEC section 4's floating-point forms. On the paper
+// grid the two give the same bytes (test_kernel_full, bench_kernel), and the fast
+// one the published Disc-10/100/1000.bin (the kernel.published.* tests).
 #include <cstdint>
 #include <vector>
 
