@@ -81,6 +81,9 @@ void PathFollowingNlp::build_structure() {
   for (Assembled& a : pieces_) {
     const OcpPiece& p = *a.piece;
     a.instances = L.instances(p.kind());
+    a.stage = p.kind() == PieceKind::stage;
+    a.has_cost = p.has_cost();
+    a.constant_hessian = p.constant_hessian();
     a.rows = p.rows();
     a.vars = static_cast<int>(p.variables().size());
     a.jac_entries = static_cast<int>(p.jacobian_entries().size());
@@ -384,12 +387,12 @@ bool PathFollowingNlp::eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt:
   for (int k = 0; k <= layout_.N; ++k) {
     double stage = 0.0;
     for (const Assembled& a : pieces_)
-      if (a.piece->kind() == PieceKind::stage && a.piece->has_cost()) stage += a.piece->cost(ctx, k, x);
+      if (a.stage && a.has_cost) stage += a.piece->cost(ctx, k, x);
     f += stage;
   }
   double terminal = 0.0;
   for (const Assembled& a : pieces_)
-    if (a.piece->kind() == PieceKind::terminal && a.piece->has_cost()) terminal += a.piece->cost(ctx, 0, x);
+    if (!a.stage && a.has_cost) terminal += a.piece->cost(ctx, 0, x);
   f += terminal;
   obj_value = f;
   return std::isfinite(f);
@@ -400,7 +403,7 @@ bool PathFollowingNlp::eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool,
   std::fill(grad_f, grad_f + n, 0.0);
   double* g = scratch_piece_.data();
   for (const Assembled& a : pieces_) {
-    if (!a.piece->has_cost()) continue;
+    if (!a.has_cost) continue;
     for (int i = 0; i < a.instances; ++i) {
       a.piece->cost_gradient(ctx, i, x, g);
       for (int v = 0; v < a.vars; ++v) {
@@ -470,7 +473,7 @@ bool PathFollowingNlp::eval_h(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt:
   for (int e = 0; e < nnz; ++e) values[e] = obj_factor * constant_hessian_[e];
   const PieceContext ctx = context();
   for (const Assembled& a : pieces_) {
-    if (a.piece->constant_hessian()) continue;
+    if (a.constant_hessian) continue;
     const HessianSink sink(a.hess_slot.data(), a.hess_entries, values);
     // Screened-out instances have zero multipliers: nothing to add.
     a.piece->add_hessian(ctx, x, obj_factor, RowMultipliers(scratch_lambda_.data(), a.first_row.data()),

@@ -111,6 +111,7 @@ class PathFollowingNlp final : public Ipopt::TNLP {
   struct Assembled {
     std::unique_ptr<OcpPiece> piece;
     int instances = 0, rows = 0, vars = 0, jac_entries = 0, hess_entries = 0;
+    bool stage = true, has_cost = false, constant_hessian = false;  // the piece's, cached
     std::vector<int> first_row;  // per instance, full layout
     std::vector<int> var_index;  // global variable or -1 (data)
     std::vector<int> jac_index;  // index into the full Jacobian pattern or -1

@@ -105,15 +105,7 @@ class OcpPiece {
   int base_node(const PieceContext& ctx, int instance) const {
     return kind() == PieceKind::terminal ? ctx.layout->N + 1 : instance;
   }
-  // The value a variable reference has at x (u_{-1} is the last applied input).
-  double value_of(const PieceContext& ctx, int instance, const double* x, const VarRef& ref) const;
 };
-
-inline double OcpPiece::value_of(const PieceContext& ctx, int instance, const double* x, const VarRef& ref) const {
-  const int node = base_node(ctx, instance) + ref.node;
-  if (node >= 0) return x[ctx.layout->var(node, ref.local)];
-  return ref.local == kDelta ? ctx.data->u_prev.delta : ctx.data->u_prev.a;
-}
 
 // A piece written once as templated functions of its NV variables; exact derivatives
 // by AutoDiff (autodiff.hpp). Derived provides
@@ -143,8 +135,14 @@ class SmoothPiece : public OcpPiece {
   }
 
   std::array<double, NV> gather(const PieceContext& ctx, int instance, const double* x) const {
+    const int base = base_node(ctx, instance);
     std::array<double, NV> y;
-    for (int i = 0; i < NV; ++i) y[i] = value_of(ctx, instance, x, Derived::kVariables[i]);
+    for (int i = 0; i < NV; ++i) {
+      const VarRef& ref = Derived::kVariables[i];
+      const int node = base + ref.node;
+      y[i] = node >= 0 ? x[ctx.layout->var(node, ref.local)]
+                       : (ref.local == kDelta ? ctx.data->u_prev.delta : ctx.data->u_prev.a);
+    }
     return y;
   }
 
