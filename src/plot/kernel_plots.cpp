@@ -1,5 +1,7 @@
 #include "plot/kernel_plots.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -23,12 +25,6 @@ const Color kFalseNegative{255, 170, 60};
 int nearest_clamped(const Axis& a, double x) {
   const double t = std::round((x - a.start) / a.step());
   return static_cast<int>(std::clamp(t, 0.0, double(a.n - 1)));
-}
-
-std::string fmt(const char* format, double v) {
-  char buf[128];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
 }
 
 struct PlaneAxes {
@@ -67,13 +63,13 @@ std::array<int, 3> cell_indices(SlicePlane p, int col, int row, int fixed) {
 std::string slice_title(SlicePlane p, double fixed) {
   switch (p) {
     case SlicePlane::d_v:
-      return "d-v slice at mu = " + fmt("%.3f rad", fixed);
+      return "d-v slice at mu = " + fmt::format("{:.3f} rad", fixed);
     case SlicePlane::mu_v:
-      return "mu-v slice at d = " + fmt("%.3f m", fixed);
+      return "mu-v slice at d = " + fmt::format("{:.3f} m", fixed);
     case SlicePlane::d_mu:
       break;
   }
-  return "d-mu slice at v = " + fmt("%.2f m/s", fixed);
+  return "d-mu slice at v = " + fmt::format("{:.2f} m/s", fixed);
 }
 
 double fixed_value(const KernelSpec& s, SlicePlane p, double v_slice) {

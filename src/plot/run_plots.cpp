@@ -1,5 +1,7 @@
 #include "plot/run_plots.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -33,12 +35,6 @@ std::vector<double> map(const std::vector<StepRecord>& rs, F f) {
   return out;
 }
 
-std::string fmt(const char* format, double v) {
-  char buf[128];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
-
 std::string heading(const std::string& title, const std::string& what) { return title.empty() ? what : title + ": " + what; }
 
 Figure speed_figure(const std::vector<StepRecord>& rs, const std::string& title) {
@@ -53,7 +49,7 @@ Figure speed_figure(const std::vector<StepRecord>& rs, const std::string& title)
   if (!rs.empty()) {
     double vmax = 0;
     for (const StepRecord& r : rs) vmax = std::max(vmax, r.v);
-    ax.note(fmt("top speed %.2f m/s", vmax) + fmt(", %.0f m driven", rs.back().s - rs.front().s));
+    ax.note(fmt::format("top speed {:.2f} m/s", vmax) + fmt::format(", {:.0f} m driven", rs.back().s - rs.front().s));
   }
   return fig;
 }
@@ -77,7 +73,7 @@ Figure lateral_figure(const std::vector<StepRecord>& rs, const VehicleParams& ca
   if (!rs.empty()) {
     double margin = rs.front().edge_margin;
     for (const StepRecord& r : rs) margin = std::min(margin, r.edge_margin);
-    ax.note(fmt("smallest corner-to-edge margin %.3f m", margin));
+    ax.note(fmt::format("smallest corner-to-edge margin {:.3f} m", margin));
   }
   return fig;
 }
@@ -142,7 +138,7 @@ Figure inputs_figure(const std::vector<StepRecord>& rs, const VehicleParams& car
   comb.plot(t, c, {.color = colors::blue, .label = "combined sqrt(a_lat^2 + a_long^2)"});
   if (!rs.empty()) {
     const double mean = std::accumulate(c.begin(), c.end(), 0.0) / static_cast<double>(c.size());
-    comb.note(fmt("mean combined %.3f m/s^2", mean) + fmt(", max %.3f", *std::max_element(c.begin(), c.end())));
+    comb.note(fmt::format("mean combined {:.3f} m/s^2", mean) + fmt::format(", max {:.3f}", *std::max_element(c.begin(), c.end())));
   }
   return fig;
 }
@@ -158,7 +154,7 @@ Figure solve_time_figure(const std::vector<StepRecord>& rs, const std::string& t
   ax.plot(t, ms, {.color = colors::blue, .width = 1, .label = "solve time"});
   if (!rs.empty()) {
     const double mean = std::accumulate(ms.begin(), ms.end(), 0.0) / static_cast<double>(ms.size());
-    ax.hline(mean, {.color = colors::orange, .line = LineStyle::dashed, .label = fmt("mean %.1f ms", mean)});
+    ax.hline(mean, {.color = colors::orange, .line = LineStyle::dashed, .label = fmt::format("mean {:.1f} ms", mean)});
     std::vector<double> sorted = ms;
     std::sort(sorted.begin(), sorted.end());
     const double p95 = sorted[static_cast<std::size_t>(std::ceil(0.95 * sorted.size())) - 1];
@@ -173,8 +169,8 @@ Figure solve_time_figure(const std::vector<StepRecord>& rs, const std::string& t
       ax.plot(ft, fy, {.color = colors::red, .line = LineStyle::none, .marker = Marker::circle, .label = "fallback: shifted plan"});
     if (!xt.empty())
       ax.plot(xt, xy, {.color = colors::black, .line = LineStyle::none, .marker = Marker::cross, .marker_size = 5, .label = "fallback: fail-safe"});
-    ax.note(std::to_string(rs.size()) + " steps" + fmt(", p95 %.1f ms", p95) +
-            fmt(", max %.1f ms", sorted.back()) + ", " + std::to_string(fallbacks) + " fallback steps");
+    ax.note(std::to_string(rs.size()) + " steps" + fmt::format(", p95 {:.1f} ms", p95) +
+            fmt::format(", max {:.1f} ms", sorted.back()) + ", " + std::to_string(fallbacks) + " fallback steps");
   }
   return fig;
 }

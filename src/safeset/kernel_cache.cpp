@@ -1,5 +1,7 @@
 #include "safeset/kernel_cache.hpp"
 
+#include <fmt/format.h>
+
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -33,9 +35,7 @@ std::string default_kernel_cache_dir() {
 KernelCache::KernelCache(std::string dir) : dir_(std::move(dir)) {}
 
 std::string KernelCache::path_for(const KernelSpec& spec) const {
-  char name[64];
-  std::snprintf(name, sizeof name, "kernel-%016llx.bin", static_cast<unsigned long long>(fnv1a(spec_fingerprint(spec))));
-  return dir_ + "/" + name;
+  return dir_ + "/" + fmt::format("kernel-{:016x}.bin", fnv1a(spec_fingerprint(spec)));
 }
 
 bool KernelCache::contains(const KernelSpec& spec) const { return std::filesystem::exists(path_for(spec)); }

@@ -1,5 +1,7 @@
 #include "safeset/nn_kernel.hpp"
 
+#include <fmt/format.h>
+
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
@@ -24,8 +26,7 @@ std::string number_text(double x, int digits) {
     const auto r = std::to_chars(buf, buf + sizeof buf, x);  // shortest exact round trip
     return std::string(buf, r.ptr);
   }
-  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-  return buf;
+  return fmt::format("{:.{}g}", x, digits);
 }
 
 std::string read_all(const std::string& path) {

@@ -2,9 +2,10 @@ add_library(advroad_sim
   plant.cpp
   closed_loop.cpp
   metrics.cpp
+  metric_schema.cpp
   step_record.cpp
   random_road.cpp
   stress.cpp
 )
 target_compile_definitions(advroad_sim PRIVATE ADVROAD_CONFIG_DIR="${ADVROAD_CONFIG_DIR}")
-target_link_libraries(advroad_sim PUBLIC advroad_model advroad_road advroad_mpc nlohmann_json::nlohmann_json)
+target_link_libraries(advroad_sim PUBLIC advroad_model advroad_road advroad_mpc nlohmann_json::nlohmann_json PRIVATE fmt::fmt)

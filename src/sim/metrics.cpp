@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "model/error.hpp"
+#include "sim/metric_schema.hpp"
 
 namespace advroad {
 
@@ -26,10 +27,7 @@ RunMetrics compute_metrics(const std::vector<StepRecord>& records, bool complete
     sum_comb += comb;
     m.comb_acc_max = std::max(m.comb_acc_max, comb);
     m.lat_acc_max = std::max(m.lat_acc_max, std::abs(r.a_lat));
-    if (r.fallback != Fallback::none) {
-      ++m.fallback_steps;
-      ++m.infeasible_solves;
-    }
+    if (r.fallback != Fallback::none) ++m.fallback_steps;
     if (r.fallback == Fallback::failsafe) ++m.failsafe_steps;
     if (r.full_accel) ++m.full_accel_steps;
     sum_time += r.solve_time_s;
@@ -51,25 +49,10 @@ RunMetrics compute_metrics(const std::vector<StepRecord>& records, bool complete
 }
 
 nlohmann::json to_json(const RunMetrics& m) {
-  return {{"completed", m.completed},
-          {"sim_time_s", m.sim_time_s},
-          {"distance_m", m.distance_m},
-          {"road_departures", m.road_departures},
-          {"min_edge_margin_m", m.min_edge_margin_m},
-          {"max_abs_d_m", m.max_abs_d_m},
-          {"mean_abs_d_m", m.mean_abs_d_m},
-          {"v_max_mps", m.v_max_mps},
-          {"comb_acc_mean", m.comb_acc_mean},
-          {"comb_acc_max", m.comb_acc_max},
-          {"lat_acc_max", m.lat_acc_max},
-          {"infeasible_solves", m.infeasible_solves},
-          {"fallback_steps", m.fallback_steps},
-          {"failsafe_steps", m.failsafe_steps},
-          {"full_accel_steps", m.full_accel_steps},
-          {"solve_time_mean_s", m.solve_time_mean_s},
-          {"solve_time_p95_s", m.solve_time_p95_s},
-          {"solve_time_max_s", m.solve_time_max_s},
-          {"iterations_mean", m.iterations_mean}};
+  nlohmann::json j = nlohmann::json::object();
+  for (const MetricSpec& spec : metric_schema())
+    if (spec.of_run) j[spec.key] = spec.of_run(m);
+  return j;
 }
 
 void write_json(const std::string& path, const nlohmann::json& json) {

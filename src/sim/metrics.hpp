@@ -20,8 +20,7 @@ struct RunMetrics {
   double comb_acc_mean = 0.0;   // sqrt(a_lat^2 + a_long^2) of the plant
   double comb_acc_max = 0.0;
   double lat_acc_max = 0.0;
-  int infeasible_solves = 0;    // steps whose solve was not accepted
-  int fallback_steps = 0;       // steps that applied a fallback (shifted plan or fail-safe)
+  int fallback_steps = 0;       // steps whose solve was not accepted: a fallback applied (shifted plan or fail-safe)
   int failsafe_steps = 0;       // ... of which the fail-safe policy (no plan left)
   int full_accel_steps = 0;     // steps whose plan needed the full a_max (margin given up)
   double solve_time_mean_s = 0.0;
@@ -32,7 +31,7 @@ struct RunMetrics {
 
 RunMetrics compute_metrics(const std::vector<StepRecord>& records, bool completed);
 
-// The keys of SPEC/issue: completed, sim_time_s, distance_m, road_departures, ...
+// The closed loop's keys of the metrics schema (sim/metric_schema.hpp).
 nlohmann::json to_json(const RunMetrics& metrics);
 
 // Writes JSON (pretty, one key per line); throws InputError when it cannot.

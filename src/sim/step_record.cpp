@@ -1,8 +1,10 @@
 #include "sim/step_record.hpp"
 
-#include <cstdio>
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <fstream>
-#include <memory>
+#include <iterator>
 #include <sstream>
 
 #include "model/error.hpp"
@@ -11,14 +13,76 @@ namespace advroad {
 
 namespace {
 
-constexpr const char* kHeader =
-    "t,s,d,mu,v,delta,a,a_lat,a_long,kappa,kmax_used,kmax_ahead,speed_limit,lane_left,lane_right,"
-    "edge_margin,solve_time_s,iterations,status,fallback,x,y,yaw,lane_id";
+// The columns of log.csv, in the order written: its header names them, and a
+// reader finds each by that name (not by position).
+struct Column {
+  const char* name;
+  const char* format = nullptr;             // fmt format of a number
+  double StepRecord::*number = nullptr;
+  int StepRecord::*integer = nullptr;
+  std::string StepRecord::*text = nullptr;  // none of the three: the fallback
+};
+
+Column number(const char* name, const char* format, double StepRecord::*member) { return {name, format, member}; }
+Column integer(const char* name, int StepRecord::*member) { return {name, nullptr, nullptr, member}; }
+Column text(const char* name, std::string StepRecord::*member) { return {name, nullptr, nullptr, nullptr, member}; }
+
+const std::vector<Column>& columns() {
+  static const std::vector<Column> all = {
+      number("t", "{:.3f}", &StepRecord::t),
+      number("s", "{:.4f}", &StepRecord::s),
+      number("d", "{:.5f}", &StepRecord::d),
+      number("mu", "{:.6f}", &StepRecord::mu),
+      number("v", "{:.4f}", &StepRecord::v),
+      number("delta", "{:.6f}", &StepRecord::delta),
+      number("a", "{:.5f}", &StepRecord::a),
+      number("a_lat", "{:.5f}", &StepRecord::a_lat),
+      number("a_long", "{:.5f}", &StepRecord::a_long),
+      number("kappa", "{:.7g}", &StepRecord::kappa),
+      number("kmax_used", "{:.7g}", &StepRecord::kmax_used),
+      number("kmax_ahead", "{:.7g}", &StepRecord::kmax_ahead),
+      number("speed_limit", "{:.3f}", &StepRecord::speed_limit),
+      number("lane_left", "{:.3f}", &StepRecord::lane_left),
+      number("lane_right", "{:.3f}", &StepRecord::lane_right),
+      number("edge_margin", "{:.5f}", &StepRecord::edge_margin),
+      number("solve_time_s", "{:.6f}", &StepRecord::solve_time_s),
+      integer("iterations", &StepRecord::iterations),
+      text("status", &StepRecord::status),
+      {"fallback"},
+      number("x", "{:.4f}", &StepRecord::x),
+      number("y", "{:.4f}", &StepRecord::y),
+      number("yaw", "{:.6f}", &StepRecord::yaw),
+      text("lane_id", &StepRecord::lane_id),
+  };
+  return all;
+}
 
 Fallback parse_fallback(const std::string& name) {
   if (name == "shifted-plan") return Fallback::shifted_plan;
   if (name == "failsafe") return Fallback::failsafe;
   return Fallback::none;
+}
+
+std::vector<std::string> split_fields(const std::string& line) {
+  std::vector<std::string> f;
+  std::stringstream fields(line);
+  for (std::string cell; std::getline(fields, cell, ',');) f.push_back(cell);
+  if (!line.empty() && line.back() == ',') f.emplace_back();
+  return f;
+}
+
+void write_field(std::string& out, const Column& c, const StepRecord& r) {
+  if (c.number) fmt::format_to(std::back_inserter(out), fmt::runtime(c.format), r.*c.number);
+  else if (c.integer) out += std::to_string(r.*c.integer);
+  else if (c.text) out += r.*c.text;
+  else out += fallback_name(r.fallback);
+}
+
+void read_field(const Column& c, const std::string& field, StepRecord& r) {
+  if (c.number) r.*c.number = std::stod(field);
+  else if (c.integer) r.*c.integer = std::stoi(field);
+  else if (c.text) r.*c.text = field;
+  else r.fallback = parse_fallback(field);
 }
 
 }  // namespace
@@ -27,49 +91,56 @@ std::vector<StepRecord> read_log_csv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot be read");
   std::string line;
-  if (!std::getline(in, line) || line != kHeader) throw InputError(path + ": not an advroad log (unexpected header)");
+  if (!std::getline(in, line)) throw InputError(path + ": not an advroad log (no header)");
+  const std::vector<std::string> header = split_fields(line);
+  // The field of each column, found by its name in the header.
+  std::vector<std::size_t> field_of;
+  for (const Column& c : columns()) {
+    const auto it = std::find(header.begin(), header.end(), c.name);
+    if (it == header.end()) throw InputError(path + ": not an advroad log: its header has no column '" + c.name + "'");
+    field_of.push_back(static_cast<std::size_t>(it - header.begin()));
+  }
   std::vector<StepRecord> records;
   int number = 1;
   while (std::getline(in, line)) {
     ++number;
     if (line.empty()) continue;
-    std::vector<std::string> f;
-    std::stringstream fields(line);
-    for (std::string cell; std::getline(fields, cell, ',');) f.push_back(cell);
-    if (line.back() == ',') f.emplace_back();
-    if (f.size() != 24) throw InputError(path + ":" + std::to_string(number) + ": expected 24 fields, got " + std::to_string(f.size()));
-    try {
-      StepRecord r;
-      double* numbers[] = {&r.t, &r.s, &r.d, &r.mu, &r.v, &r.delta, &r.a, &r.a_lat, &r.a_long, &r.kappa, &r.kmax_used,
-                           &r.kmax_ahead, &r.speed_limit, &r.lane_left, &r.lane_right, &r.edge_margin, &r.solve_time_s};
-      for (std::size_t i = 0; i < std::size(numbers); ++i) *numbers[i] = std::stod(f[i]);
-      r.iterations = std::stoi(f[17]);
-      r.status = f[18];
-      r.fallback = parse_fallback(f[19]);
-      r.x = std::stod(f[20]);
-      r.y = std::stod(f[21]);
-      r.yaw = std::stod(f[22]);
-      r.lane_id = f[23];
-      records.push_back(std::move(r));
-    } catch (const std::logic_error&) {
-      throw InputError(path + ":" + std::to_string(number) + ": malformed number");
+    const std::vector<std::string> f = split_fields(line);
+    if (f.size() != header.size())
+      throw InputError(path + ":" + std::to_string(number) + ": expected " + std::to_string(header.size()) + " fields, got " +
+                       std::to_string(f.size()));
+    StepRecord r;
+    for (std::size_t i = 0; i < columns().size(); ++i) {
+      try {
+        read_field(columns()[i], f[field_of[i]], r);
+      } catch (const std::logic_error&) {
+        throw InputError(path + ":" + std::to_string(number) + ": column " + columns()[i].name + ": malformed number '" +
+                         f[field_of[i]] + "'");
+      }
     }
+    records.push_back(std::move(r));
   }
   return records;
 }
 
 void write_log_csv(const std::string& path, const std::vector<StepRecord>& records) {
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "w"), &std::fclose);
-  if (!file) throw InputError(path + ": cannot be written");
-  std::FILE* f = file.get();
-  std::fprintf(f, "%s\n", kHeader);
-  for (const StepRecord& r : records) {
-    std::fprintf(f, "%.3f,%.4f,%.5f,%.6f,%.4f,%.6f,%.5f,%.5f,%.5f,%.7g,%.7g,%.7g,%.3f,%.3f,%.3f,%.5f,%.6f,%d,%s,%s,%.4f,%.4f,%.6f,%s\n",
-                 r.t, r.s, r.d, r.mu, r.v, r.delta, r.a, r.a_lat, r.a_long, r.kappa, r.kmax_used, r.kmax_ahead, r.speed_limit,
-                 r.lane_left, r.lane_right, r.edge_margin, r.solve_time_s, r.iterations, r.status.c_str(),
-                 fallback_name(r.fallback).c_str(), r.x, r.y, r.yaw, r.lane_id.c_str());
+  std::ofstream out(path);
+  if (!out) throw InputError(path + ": cannot be written");
+  std::string line;
+  for (const Column& c : columns()) {
+    if (!line.empty()) line += ',';
+    line += c.name;
   }
-  if (std::ferror(f)) throw InputError(path + ": write failed");
+  out << line << '\n';
+  for (const StepRecord& r : records) {
+    line.clear();
+    for (const Column& c : columns()) {
+      if (&c != &columns().front()) line += ',';
+      write_field(line, c, r);
+    }
+    out << line << '\n';
+  }
+  if (!out) throw InputError(path + ": write failed");
 }
 
 }  // namespace advroad

@@ -1,7 +1,8 @@
 #include "sim/stress.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
-#include <cstdio>
 #include <map>
 #include <sstream>
 
@@ -26,7 +27,6 @@ StressOutcome run_stress_case(const StressSetup& setup, const StressCase& c) {
   o.completed = run.metrics.completed;
   o.end = run_end_name(run.end);
   o.road_departures = run.metrics.road_departures;
-  o.infeasible_solves = run.metrics.infeasible_solves;
   o.fallback_steps = run.metrics.fallback_steps;
   o.failsafe_steps = run.metrics.failsafe_steps;
   o.min_edge_margin_m = run.metrics.min_edge_margin_m;
@@ -41,7 +41,6 @@ nlohmann::json to_json(const StressOutcome& o) {
           {"completed", o.completed},
           {"end", o.end},
           {"road_departures", o.road_departures},
-          {"infeasible_solves", o.infeasible_solves},
           {"fallback_steps", o.fallback_steps},
           {"failsafe_steps", o.failsafe_steps},
           {"min_edge_margin_m", o.min_edge_margin_m},
@@ -56,7 +55,6 @@ StressOutcome stress_outcome_from_json(const nlohmann::json& j) {
   o.completed = j.at("completed");
   o.end = j.at("end");
   o.road_departures = j.at("road_departures");
-  o.infeasible_solves = j.at("infeasible_solves");
   o.fallback_steps = j.at("fallback_steps");
   o.failsafe_steps = j.at("failsafe_steps");
   o.min_edge_margin_m = j.at("min_edge_margin_m");
@@ -80,7 +78,6 @@ std::vector<StressSummary> summarise(const std::vector<StressOutcome>& outcomes)
     r.completed += o.completed;
     r.roads_with_departures += o.road_departures > 0;
     r.road_departures += o.road_departures;
-    r.infeasible_solves += o.infeasible_solves;
     r.fallback_steps += o.fallback_steps;
     r.failsafe_steps += o.failsafe_steps;
     r.min_edge_margin_m = std::min(r.min_edge_margin_m, o.min_edge_margin_m);
@@ -96,26 +93,23 @@ std::vector<StressSummary> summarise(const std::vector<StressOutcome>& outcomes)
 
 std::string stress_table_markdown(const std::vector<StressSummary>& rows) {
   std::ostringstream out;
-  out << "| variant | roads | completed | roads with departures | departure steps | infeasible solves | fallback steps | "
+  out << "| variant | roads | completed | roads with departures | departure steps | fallback steps | "
          "fail-safe steps | min edge margin [m] | mean speed [m/s] | mean solve [ms] |\n";
-  out << "|---|---|---|---|---|---|---|---|---|---|---|\n";
-  char line[512];
-  for (const StressSummary& r : rows) {
-    std::snprintf(line, sizeof line, "| %s | %d | %d | %d | %d | %d | %d | %d | %.3f | %.2f | %.2f |\n", r.variant.c_str(), r.roads,
-                  r.completed, r.roads_with_departures, r.road_departures, r.infeasible_solves, r.fallback_steps,
-                  r.failsafe_steps, r.min_edge_margin_m, r.mean_speed_mps, 1e3 * r.solve_time_mean_s);
-    out << line;
-  }
+  out << "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const StressSummary& r : rows)
+    out << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {:.3f} | {:.2f} | {:.2f} |\n", r.variant, r.roads, r.completed,
+                       r.roads_with_departures, r.road_departures, r.fallback_steps, r.failsafe_steps, r.min_edge_margin_m,
+                       r.mean_speed_mps, 1e3 * r.solve_time_mean_s);
   return out.str();
 }
 
 std::string stress_table_csv(const std::vector<StressSummary>& rows) {
   std::ostringstream out;
-  out << "variant,roads,completed,roads_with_departures,road_departures,infeasible_solves,fallback_steps,failsafe_steps,"
+  out << "variant,roads,completed,roads_with_departures,road_departures,fallback_steps,failsafe_steps,"
          "min_edge_margin_m,mean_speed_mps,solve_time_mean_s\n";
   for (const StressSummary& r : rows)
     out << r.variant << ',' << r.roads << ',' << r.completed << ',' << r.roads_with_departures << ',' << r.road_departures << ','
-        << r.infeasible_solves << ',' << r.fallback_steps << ',' << r.failsafe_steps << ',' << r.min_edge_margin_m << ','
+        << r.fallback_steps << ',' << r.failsafe_steps << ',' << r.min_edge_margin_m << ','
         << r.mean_speed_mps << ',' << r.solve_time_mean_s << '\n';
   return out.str();
 }

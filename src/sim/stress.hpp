@@ -28,7 +28,6 @@ struct StressOutcome {
   bool completed = false;
   std::string end;              // run_end_name
   int road_departures = 0;      // steps with a corner outside the lane (0 or 1: the run ends there)
-  int infeasible_solves = 0;
   int fallback_steps = 0;
   int failsafe_steps = 0;       // steps where no fallback plan was left
   double min_edge_margin_m = 0.0;
@@ -56,7 +55,7 @@ StressOutcome stress_outcome_from_json(const nlohmann::json& j);
 struct StressSummary {
   std::string variant;
   int roads = 0, completed = 0, roads_with_departures = 0;
-  int road_departures = 0, infeasible_solves = 0, fallback_steps = 0, failsafe_steps = 0;
+  int road_departures = 0, fallback_steps = 0, failsafe_steps = 0;
   double min_edge_margin_m = 0.0, mean_speed_mps = 0.0, solve_time_mean_s = 0.0;
 };
 std::vector<StressSummary> summarise(const std::vector<StressOutcome>& outcomes);

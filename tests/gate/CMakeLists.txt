@@ -1,13 +1,16 @@
 # advroad check (the regression gate) and advroad compare.
 
-# Unit tests of the baseline rules and of the comparison table (the sources of the
-# advroad program, compiled in).
+# Unit tests of the baseline rules, the comparison table, the metrics schema and the
+# process pool (the sources of the advroad program, compiled in).
 advroad_add_test(test_gate
-  SOURCES test_baseline.cpp test_compare_table.cpp
+  SOURCES test_baseline.cpp test_compare_table.cpp test_metric_schema.cpp test_process_pool.cpp
           ${PROJECT_SOURCE_DIR}/tools/advroad/baseline.cpp ${PROJECT_SOURCE_DIR}/tools/advroad/compare_table.cpp
-  LIBS advroad_mpc nlohmann_json::nlohmann_json
+          ${PROJECT_SOURCE_DIR}/tools/advroad/process_pool.cpp
+  LIBS advroad_sim nlohmann_json::nlohmann_json fmt::fmt
   LABELS gate)
 target_include_directories(test_gate PRIVATE ${PROJECT_SOURCE_DIR}/tools/advroad)
+target_compile_definitions(test_gate PRIVATE ADVROAD_GATE_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                                             ADVROAD_BASELINES="${PROJECT_SOURCE_DIR}/tests/baselines")
 
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 set(EXPECT ${PROJECT_SOURCE_DIR}/tests/cli/expect_exit.sh)
@@ -47,6 +50,11 @@ gate_case(check.update_needs_one_run 2 "give one METRICS.json, not 2"
 add_test(NAME gate.check.update
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/update_roundtrip.sh ${ADVROAD} ${WORK}/update ${DATA})
 set_tests_properties(gate.check.update PROPERTIES LABELS "gate;cli")
+
+# The metrics section of docs/outputs.md is generated from the schema; stale docs fail.
+add_test(NAME gate.schema.docs_up_to_date
+         COMMAND ${EXPECT} 0 "up to date" -- ${ADVROAD} schema --doc ${PROJECT_SOURCE_DIR}/docs/outputs.md --check)
+set_tests_properties(gate.schema.docs_up_to_date PROPERTIES LABELS "gate;cli")
 
 # --- advroad compare ---------------------------------------------------------------
 # A short city scenario (the first 220 m: the first bend), written into the build

@@ -163,6 +163,33 @@ TEST(Baseline, UpdateRefusesAMetricTheRunLacks) {
   EXPECT_THROW(updated_baseline(&old, run_metrics()), InputError);
 }
 
+// An old baseline may still gate infeasible_solves, which runs no longer write (it
+// always equalled fallback_steps): shown as retired, not a regression; --update drops it.
+TEST(Baseline, ARetiredMetricIsShownNotGatedAndDroppedByUpdate) {
+  const Baseline old = baseline_of(R"({"metrics": {"infeasible_solves": {"baseline": 0, "abs": 30, "rel": 1.0, "worse": "higher"},
+                                                    "fallback_steps": {"baseline": 0, "abs": 30, "rel": 1.0, "worse": "higher"}}})");
+  const std::vector<MetricCheck> checks = check_metrics(old, run_metrics());
+  EXPECT_EQ(find(checks, "infeasible_solves").verdict, Verdict::info);
+  EXPECT_EQ(find(checks, "infeasible_solves").value, "(retired)");
+  EXPECT_NE(find(checks, "infeasible_solves").why.find("fallback_steps"), std::string::npos);
+  EXPECT_EQ(find(checks, "fallback_steps").verdict, Verdict::ok);
+  const ojson doc = updated_baseline(&old, run_metrics());
+  EXPECT_FALSE(doc["metrics"].contains("infeasible_solves"));
+  EXPECT_TRUE(doc["metrics"].contains("fallback_steps"));
+}
+
+// A new baseline's rules are the schema's, written as before the schema (30, not 30.0).
+TEST(Baseline, NewBaselineRulesAsWritten) {
+  nlohmann::json m = run_metrics();
+  m["failsafe_steps"] = 0;
+  m["solve_time_p95_s"] = 0.02;
+  const ojson doc = updated_baseline(nullptr, m);
+  EXPECT_EQ(doc["metrics"]["fallback_steps"].dump(), R"({"baseline":0,"abs":30,"rel":1.0,"worse":"higher"})");
+  EXPECT_EQ(doc["metrics"]["min_edge_margin_m"].dump(), R"({"baseline":0.39,"abs":0.1,"worse":"lower","min":0.05})");
+  EXPECT_EQ(doc["metrics"]["solve_time_p95_s"].dump(), R"({"baseline":0.02})");
+  EXPECT_EQ(doc["description"], "city, dd-adaptive at 2 s");
+}
+
 TEST(Baseline, TableListsEveryMetric) {
   const Baseline b = baseline_of(R"({"metrics": {"completed": {"baseline": true, "must_be": true},
                                                   "max_abs_d_m": {"baseline": 0.1, "abs": 0.05, "worse": "higher"}}})");

@@ -6,6 +6,7 @@
 
 #include "compare_table.hpp"
 #include "model/error.hpp"
+#include "sim/metric_schema.hpp"
 
 namespace advroad::cli {
 namespace {
@@ -84,11 +85,13 @@ TEST(Table, RowsColumnsAndThePaperBeside) {
   city.cells.push_back({"none", 2.0, std::nullopt, "exit 2: bad input"});
   const std::string md = comparison_markdown(variants, {city});
   const auto md_lines = lines(md);
-  ASSERT_GE(md_lines.size(), 2 + table_rows().size());
+  const auto rows = table_metrics();
+  ASSERT_EQ(rows.size(), 9u);
+  ASSERT_GE(md_lines.size(), 2 + rows.size());
   EXPECT_EQ(md_lines[0], "| road | metric | dd-adaptive@2 | none@2 |");
-  for (std::size_t i = 0; i < table_rows().size(); ++i) {
+  for (std::size_t i = 0; i < rows.size(); ++i) {
     const std::string& line = md_lines[2 + i];
-    EXPECT_NE(line.find("| " + table_rows()[i].label + " |"), std::string::npos) << line;
+    EXPECT_NE(line.find("| " + std::string(rows[i]->column.label) + " |"), std::string::npos) << line;
     EXPECT_EQ(fields(line, '|').size(), 5u) << line;  // "", road, metric, two variants
   }
   EXPECT_NE(md_lines[2].find("0.0095 (paper 0.0368)"), std::string::npos) << md_lines[2];

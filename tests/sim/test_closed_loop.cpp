@@ -7,6 +7,7 @@
 
 #include "mpc/controller.hpp"
 #include "sim/closed_loop.hpp"
+#include "sim/metric_schema.hpp"
 
 using namespace advroad;
 
@@ -181,12 +182,11 @@ TEST(ClosedLoop, InjectedSolverFailuresAreCaughtByTheFallbackChainAndCounted) {
   EXPECT_GT(run.metrics.min_edge_margin_m, 0.0);
   EXPECT_EQ(run.metrics.fallback_steps, injected);
   EXPECT_EQ(run.metrics.failsafe_steps, injected - N);
-  EXPECT_EQ(run.metrics.infeasible_solves, injected);
   const nlohmann::json json = to_json(run.metrics);
-  EXPECT_EQ(json.at("fallback_steps"), injected);
-  EXPECT_EQ(json.at("failsafe_steps"), injected - N);
-  EXPECT_EQ(json.at("infeasible_solves"), injected);
-  EXPECT_EQ(json.at("road_departures"), 0);
+  EXPECT_EQ(json.at(metric_key::fallback_steps), injected);
+  EXPECT_EQ(json.at(metric_key::failsafe_steps), injected - N);
+  EXPECT_EQ(json.at(metric_key::road_departures), 0);
+  EXPECT_FALSE(json.contains("infeasible_solves"));  // retired: it always equalled fallback_steps
   EXPECT_EQ(mpc.counters().shifted_plan, N);
   EXPECT_EQ(mpc.counters().failsafe, injected - N);
 }

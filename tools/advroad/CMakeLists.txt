@@ -3,8 +3,9 @@ target_include_directories(advroad_cli_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(advroad_cli_common PUBLIC advroad_model CLI11::CLI11)
 
 add_executable(advroad main.cpp cmd_kernel.cpp cmd_run.cpp cmd_stress.cpp cmd_plot.cpp
-  cmd_compare.cpp cmd_check.cpp)
-target_link_libraries(advroad PRIVATE advroad_cli_common advroad_safeset advroad_plugin advroad_plot nlohmann_json::nlohmann_json)
+  cmd_compare.cpp cmd_check.cpp cmd_schema.cpp process_pool.cpp)
+target_link_libraries(advroad PRIVATE advroad_cli_common advroad_safeset advroad_plugin advroad_plot nlohmann_json::nlohmann_json
+  fmt::fmt)
 
 # `advroad train` is advroad-train, built only when libtorch was found (src/learn
 # builds advroad_learn); advroad itself never links libtorch.

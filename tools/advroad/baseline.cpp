@@ -3,13 +3,15 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "model/error.hpp"
+#include "sim/metric_schema.hpp"
 
 namespace advroad::cli {
 namespace {
@@ -17,25 +19,19 @@ namespace {
 using ojson = nlohmann::ordered_json;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string fmt(const char* format, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
-
 // A value as shown in the table: numbers with up to 6 significant digits.
 template <typename Json>
 std::string show(const Json& v) {
   if (v.is_boolean()) return v.template get<bool>() ? "true" : "false";
   if (v.is_number_integer()) return std::to_string(v.template get<long long>());
-  if (v.is_number()) return fmt("%.6g", v.template get<double>());
+  if (v.is_number()) return fmt::format("{:.6g}", v.template get<double>());
   if (v.is_string()) return v.template get<std::string>();
   return v.dump();
 }
 
 double rounded(double v) {
   if (!std::isfinite(v) || v == 0) return v;
-  return std::stod(fmt("%.6g", v));
+  return std::stod(fmt::format("{:.6g}", v));
 }
 
 // The same value, ignoring whether JSON stored a number as an integer or a double.
@@ -66,7 +62,7 @@ Interval accepted_interval(const MetricRule& r) {
   return i;
 }
 
-std::string show_bound(double v) { return fmt("%.6g", v); }
+std::string show_bound(double v) { return fmt::format("{:.6g}", v); }
 
 double number(const ojson& entry, const char* key, const std::string& where, bool non_negative) {
   const ojson& v = entry.at(key);
@@ -123,11 +119,34 @@ ojson recorded(const nlohmann::json& value) {
   return value.is_number_float() ? ojson(rounded(value.get<double>())) : ojson(value);
 }
 
-ojson rule(const nlohmann::json& baseline, std::initializer_list<std::pair<const char*, ojson>> fields) {
+// A new baseline's entry for a metric of the run, from the schema's rule; null when
+// the schema puts none there.
+ojson default_rule(const GateRule& g, const nlohmann::json& value) {
   ojson r;
-  r["baseline"] = recorded(baseline);
-  for (const auto& [k, v] : fields) r[k] = v;
-  return r;
+  switch (g.kind) {
+    case GateRule::Kind::none: return nullptr;
+    case GateRule::Kind::must_be:
+      r["baseline"] = value;
+      r["must_be"] = g.must_be;
+      return r;
+    case GateRule::Kind::shown:
+    case GateRule::Kind::tolerance:
+      if (!value.is_number()) return nullptr;
+      r["baseline"] = recorded(value);
+      // A whole abs is a count of steps, written as one (30, not 30.0).
+      if (g.abs) r["abs"] = *g.abs == std::floor(*g.abs) ? ojson(static_cast<long long>(*g.abs)) : ojson(*g.abs);
+      if (g.rel) r["rel"] = *g.rel;
+      if (g.worse) r["worse"] = g.worse;
+      if (g.min) r["min"] = *g.min;
+      return r;
+  }
+  return nullptr;
+}
+
+// The schema's reason when `name` is a retired metric, else nullptr.
+const char* retired(const std::string& name) {
+  const MetricSpec* m = find_metric(name);
+  return m ? m->retired : nullptr;
 }
 
 }  // namespace
@@ -204,6 +223,13 @@ std::vector<MetricCheck> check_metrics(const Baseline& baseline, const nlohmann:
     c.baseline = show(r.baseline);
     c.accepted = r.accepted();
     const auto it = metrics.find(r.name);
+    if (it == metrics.end() && retired(r.name)) {
+      c.value = "(retired)";
+      c.verdict = Verdict::info;
+      c.why = std::string("a retired metric: ") + retired(r.name) + "; --update drops it";
+      out.push_back(c);
+      continue;
+    }
     if (it == metrics.end()) {
       c.value = "(missing)";
       c.verdict = r.gated() ? Verdict::regression : Verdict::info;
@@ -269,34 +295,11 @@ std::string check_table(const std::vector<MetricCheck>& checks) {
 
 ojson default_baseline_rules(const nlohmann::json& metrics) {
   ojson rules;
-  auto add = [&](const char* key, std::initializer_list<std::pair<const char*, ojson>> fields) {
-    if (metrics.contains(key) && metrics.at(key).is_number()) rules[key] = rule(metrics.at(key), fields);
-  };
-  // Lane keeping: the task done, never off the road, no SUMO incident.
-  if (metrics.contains("completed")) rules["completed"] = {{"baseline", metrics.at("completed")}, {"must_be", true}};
-  for (const char* key : {"road_departures", "collisions", "teleports"})
-    if (metrics.contains(key)) rules[key] = {{"baseline", metrics.at(key)}, {"must_be", 0}};
-  // Geometry of the drive: a route's length, how close the car came to the edges.
-  add("distance_m", {{"rel", 0.02}});
-  add("sim_time_s", {{"rel", 0.15}, {"worse", "higher"}});
-  add("min_edge_margin_m", {{"abs", 0.1}, {"worse", "lower"}, {"min", 0.05}});
-  add("max_abs_d_m", {{"abs", 0.1}, {"worse", "higher"}});
-  add("mean_abs_d_m", {{"abs", 0.03}, {"worse", "higher"}});
-  add("v_max_mps", {{"rel", 0.05}});
-  // Comfort.
-  add("comb_acc_mean", {{"rel", 0.15}});
-  add("comb_acc_max", {{"rel", 0.3}, {"worse", "higher"}});
-  add("lat_acc_max", {{"rel", 0.3}, {"worse", "higher"}});
-  // The controller: fallbacks, and the solver's effort in iterations (which does not
-  // depend on the machine's load, unlike its time).
-  add("fallback_steps", {{"abs", 30}, {"rel", 1.0}, {"worse", "higher"}});
-  add("infeasible_solves", {{"abs", 30}, {"rel", 1.0}, {"worse", "higher"}});
-  add("failsafe_steps", {{"abs", 5}, {"worse", "higher"}});
-  add("iterations_mean", {{"rel", 0.5}, {"worse", "higher"}});
-  // Wall clock: only a sanity bound (ten times the baseline), or shown.
-  add("solve_time_mean_s", {{"rel", 9.0}, {"worse", "higher"}});
-  add("solve_time_p95_s", {});
-  add("real_time_factor", {});
+  for (const MetricSpec& m : metric_schema()) {
+    const auto it = metrics.find(m.key);
+    if (m.retired || it == metrics.end()) continue;
+    if (ojson r = default_rule(m.gate, *it); !r.is_null()) rules[m.key] = std::move(r);
+  }
   return rules;
 }
 
@@ -304,21 +307,24 @@ ojson updated_baseline(const Baseline* existing, const nlohmann::json& metrics) 
   ojson doc;
   if (existing) {
     doc = existing->document;
+    for (const MetricRule& r : existing->rules)
+      if (!metrics.contains(r.name) && retired(r.name)) doc["metrics"].erase(r.name);
     for (auto& [name, entry] : doc["metrics"].items()) {
       const auto it = metrics.find(name);
       if (it == metrics.end()) throw InputError(existing->file + ": metric '" + name + "' is not in the run; remove it from the baseline");
       entry["baseline"] = recorded(*it);
     }
   } else {
-    const std::string scenario = metrics.value("scenario", std::string("?")), terminal = metrics.value("terminal", std::string("?"));
-    const double horizon = metrics.value("horizon_s", NAN);
-    doc["description"] = scenario + ", " + terminal + " at " + fmt("%g", horizon) + " s";
+    const std::string scenario = metrics.value(metric_key::scenario, std::string("?"));
+    const std::string terminal = metrics.value(metric_key::terminal, std::string("?"));
+    const double horizon = metrics.value(metric_key::horizon_s, NAN);
+    doc["description"] = fmt::format("{}, {} at {:g} s", scenario, terminal, horizon);
     doc["metrics"] = default_baseline_rules(metrics);
   }
   ojson run;
   const ojson old_run = doc.contains("run") ? doc["run"] : ojson::object();
-  for (const char* key : {"scenario", "terminal", "horizon_s"})
-    if (metrics.contains(key)) run[key] = metrics.at(key);
+  for (const MetricSpec& m : metric_schema())
+    if (m.source == MetricSource::identity && metrics.contains(m.key)) run[m.key] = metrics.at(m.key);
   for (const auto& [key, v] : old_run.items())
     if (!run.contains(key) && metrics.contains(key)) run[key] = metrics.at(key);
   // Keep the keys in the order description, run, metrics.

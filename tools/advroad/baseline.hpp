@@ -23,7 +23,8 @@
 //                    (default); the other direction is never one
 //   min X, max Y     hard bounds on the value, whatever the baseline
 // A metric missing from the run, or of another type than its baseline, is a
-// regression.
+// regression; one the metrics schema (sim/metric_schema.hpp) lists as retired is
+// shown, not gated, and --update drops it.
 #include <nlohmann/json.hpp>
 
 #include <optional>
@@ -84,8 +85,8 @@ std::string check_table(const std::vector<MetricCheck>& checks);
 // default_baseline_rules() around the run's values.
 nlohmann::ordered_json updated_baseline(const Baseline* existing, const nlohmann::json& metrics);
 
-// The rules a new baseline gets (lane keeping and comfort; solver times shown, not
-// gated, since they follow the machine's load).
+// The rules a new baseline gets: the metrics schema's (lane keeping and comfort;
+// solver times shown or loosely bounded, since they follow the machine's load).
 nlohmann::ordered_json default_baseline_rules(const nlohmann::json& metrics);
 
 }  // namespace advroad::cli

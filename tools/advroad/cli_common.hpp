@@ -24,6 +24,7 @@ void add_run_command(CLI::App& app, Action& action);
 void add_stress_command(CLI::App& app, Action& action);
 void add_compare_command(CLI::App& app, Action& action);
 void add_check_command(CLI::App& app, Action& action);
+void add_schema_command(CLI::App& app, Action& action);
 // advroad-train (links libtorch): its options go on the program's own app.
 void configure_train_command(CLI::App& app, Action& action);
 

@@ -1,6 +1,8 @@
 // advroad check: the regression gate. A run's metrics.json against a stored
 // baseline with per-metric tolerances (schema in baseline.hpp); --update rewrites
 // the baseline from a run when a change is intended.
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +12,7 @@
 #include "baseline.hpp"
 #include "cli_common.hpp"
 #include "model/error.hpp"
+#include "sim/metric_schema.hpp"
 
 namespace advroad::cli {
 namespace {
@@ -23,12 +26,9 @@ struct CheckOptions {
 };
 
 std::string run_name(const nlohmann::json& m) {
-  std::string name = m.value("scenario", std::string("?")) + " " + m.value("terminal", std::string("?"));
-  if (m.contains("horizon_s") && m["horizon_s"].is_number()) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, " @ %g s", m["horizon_s"].get<double>());
-    name += buf;
-  }
+  std::string name = m.value(metric_key::scenario, std::string("?")) + " " + m.value(metric_key::terminal, std::string("?"));
+  if (m.contains(metric_key::horizon_s) && m[metric_key::horizon_s].is_number())
+    name += fmt::format(" @ {:g} s", m[metric_key::horizon_s].get<double>());
   return name;
 }
 

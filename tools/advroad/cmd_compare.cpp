@@ -10,10 +10,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <cerrno>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -28,13 +28,14 @@
 #include "model/vehicle.hpp"
 #include "mpc/mpc_config.hpp"
 #include "plot/run_plots.hpp"
+#include "process_pool.hpp"
 #include "scenario.hpp"
+#include "sim/metric_schema.hpp"
 
 namespace advroad::cli {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 
 struct CompareOptions {
   std::vector<std::string> scenarios;
@@ -61,12 +62,6 @@ struct Road {
   std::vector<std::size_t> job_of_variant;  // per --variants item
 };
 
-std::string fmt(const char* format, double v) {
-  char buf[128];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
-
 // The same checks `advroad run` makes before it starts SUMO, so that a typo in the
 // 11th variant stops the comparison before the first run rather than after it.
 void check_run_settings(const Scenario& sc, const std::string& terminal, double horizon_s, const std::string& item) {
@@ -86,29 +81,23 @@ fs::path self_executable() {
   return self;
 }
 
-// Forks and execs `advroad run`, its output going to DIR/run.log.
-pid_t launch(const Job& job, const Scenario& sc, const fs::path& self) {
+// In the forked child: execs `advroad run`, its output going to DIR/run.log.
+int exec_run(const Job& job, const Scenario& sc, const fs::path& self) {
   std::vector<std::string> args = {"advroad",     "run", sc.file, "--terminal", job.terminal, "--horizon-s", format_seconds(job.horizon_s),
                                    "--out",       job.dir.string()};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   const std::string log = (job.dir / "run.log").string();
-  std::fflush(nullptr);
-  const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error(std::string("cannot start a run: fork failed: ") + std::strerror(errno));
-  if (pid == 0) {
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) {
-      ::dup2(fd, STDOUT_FILENO);
-      ::dup2(fd, STDERR_FILENO);
-      ::close(fd);
-    }
-    ::execv(self.c_str(), argv.data());
-    std::fprintf(stderr, "advroad compare: cannot run %s: %s\n", self.c_str(), std::strerror(errno));
-    std::_Exit(127);
+  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd >= 0) {
+    ::dup2(fd, STDOUT_FILENO);
+    ::dup2(fd, STDERR_FILENO);
+    ::close(fd);
   }
-  return pid;
+  ::execv(self.c_str(), argv.data());
+  std::fprintf(stderr, "advroad compare: cannot run %s: %s\n", self.c_str(), std::strerror(errno));
+  return 127;
 }
 
 // The last line of the run's log that says what went wrong (else its last line).
@@ -125,18 +114,18 @@ std::string reason_from_log(const fs::path& log) {
 
 // Reads what a finished child left: metrics.json when it exited 0 (completed) or 1
 // (the task failed); anything else is an error of the comparison.
-void collect(Job& job, int status) {
+void collect(Job& job, const TaskEnd& end) {
   const fs::path log = job.dir / "run.log";
   const fs::path metrics = job.dir / "metrics.json";
-  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const int code = WIFEXITED(end.status) ? WEXITSTATUS(end.status) : -1;
   std::string why;
-  if (WIFSIGNALED(status)) {
-    why = std::string("killed by signal ") + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
+  if (WIFSIGNALED(end.status)) {
+    why = end.how();
   } else if (code != kOk && code != kFailed) {
-    why = "exit " + std::to_string(code);
+    why = end.how();
     if (const std::string reason = reason_from_log(log); !reason.empty()) why += ": " + reason;
   } else if (!fs::exists(metrics)) {
-    why = "exit " + std::to_string(code) + " without metrics.json";
+    why = end.how() + " without metrics.json";
   } else {
     try {
       std::ifstream in(metrics);
@@ -155,38 +144,24 @@ std::string summary(const Job& job) {
   if (!job.metrics) return "ERROR, no metrics: " + job.error;
   const nlohmann::json& m = *job.metrics;
   auto num = [&](const char* key) { return m.contains(key) && m[key].is_number() ? m[key].get<double>() : NAN; };
-  const std::string outcome = m.value("outcome", std::string("?"));
-  std::string text = outcome + fmt(", %.0f m", num("distance_m")) + fmt(" in %.1f s", num("sim_time_s"));
-  text += fmt(", v max %.2f m/s", num("v_max_mps")) + fmt(", max |d| %.3f m", num("max_abs_d_m"));
-  text += fmt(", mean solve %.1f ms", 1e3 * num("solve_time_mean_s")) + fmt(", fallbacks %.0f", num("fallback_steps"));
-  return text + fmt(" [%.0f s wall]", job.wall_s);
+  namespace k = metric_key;
+  const std::string outcome = m.value(k::outcome, std::string("?"));
+  return fmt::format("{}, {:.0f} m in {:.1f} s, v max {:.2f} m/s, max |d| {:.3f} m, mean solve {:.1f} ms, fallbacks {:.0f} [{:.0f} s wall]",
+                     outcome, num(k::distance_m), num(k::sim_time_s), num(k::v_max_mps), num(k::max_abs_d_m),
+                     1e3 * num(k::solve_time_mean_s), num(k::fallback_steps), job.wall_s);
 }
 
 // Runs the jobs, at most `parallel` at a time, printing a line per finished run.
 void run_jobs(std::vector<Job>& jobs, const std::vector<Road>& roads, int parallel) {
   const fs::path self = self_executable();
-  std::map<pid_t, std::pair<std::size_t, Clock::time_point>> active;
-  std::size_t next = 0, done = 0;
-  while (done < jobs.size()) {
-    while (static_cast<int>(active.size()) < parallel && next < jobs.size()) {
-      active[launch(jobs[next], roads[jobs[next].road].scenario, self)] = {next, Clock::now()};
-      ++next;
-    }
-    int status = 0;
-    const pid_t pid = ::waitpid(-1, &status, 0);
-    if (pid < 0) {
-      if (errno == EINTR) continue;
-      throw std::runtime_error(std::string("waiting for the runs failed: ") + std::strerror(errno));
-    }
-    const auto it = active.find(pid);
-    if (it == active.end()) continue;
-    Job& job = jobs[it->second.first];
-    job.wall_s = std::chrono::duration<double>(Clock::now() - it->second.second).count();
-    active.erase(it);
-    collect(job, status);
-    ++done;
-    std::fprintf(stderr, "[%zu/%zu] %s: %s\n", done, jobs.size(), job.label.c_str(), summary(job).c_str());
-  }
+  run_in_processes(
+      jobs.size(), parallel, [&](std::size_t i, int) { return exec_run(jobs[i], roads[jobs[i].road].scenario, self); },
+      [&](const TaskEnd& end) {
+        Job& job = jobs[end.task];
+        job.wall_s = end.wall_s;
+        collect(job, end);
+        std::fprintf(stderr, "[%zu/%zu] %s: %s\n", end.finished, end.total, job.label.c_str(), summary(job).c_str());
+      });
 }
 
 // Writes `text` to `path` through a temporary file, so that a reader never sees half.
@@ -210,7 +185,7 @@ std::vector<std::string> write_overlays(const std::vector<VariantSpec>& variants
       const fs::path log = job.dir / "log.csv";
       if (!job.metrics || !fs::exists(log)) continue;
       std::string label = job.terminal + " @ " + format_seconds(job.horizon_s) + " s";
-      const std::string outcome = job.metrics->value("outcome", std::string());
+      const std::string outcome = job.metrics->value(metric_key::outcome, std::string());
       if (outcome != "completed") label += " (" + outcome + ")";
       try {
         runs.push_back({label, read_log_csv(log.string())});

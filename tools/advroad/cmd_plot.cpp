@@ -1,5 +1,7 @@
 // advroad plot: PNG plots of kernels (slices), networks beside grid kernels, and
 // closed-loop runs (one in detail, several overlaid).
+#include <fmt/format.h>
+
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
@@ -22,12 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string fmt(const char* format, double v) {
-  char buf[128];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
-
 // The output must go to an existing folder, as PNG: checked before any work.
 void check_png_output(const std::string& path) {
   if (path.empty()) throw InputError("--out must name the output PNG");
@@ -40,14 +36,14 @@ void check_png_output(const std::string& path) {
 double checked_v_slice(const Kernel& kernel, double v, const std::string& file) {
   if (std::isnan(v)) return kernel.spec.v.end / 2;
   if (!(v >= kernel.spec.v.start && v <= kernel.spec.v.end))
-    throw InputError("--v " + fmt("%g", v) + " m/s is outside the speed axis of " + file + " [" + fmt("%g", kernel.spec.v.start) + ", " +
-                     fmt("%g", kernel.spec.v.end) + "] m/s");
+    throw InputError(fmt::format("--v {:g} m/s is outside the speed axis of {} [{:g}, {:g}] m/s", v, file, kernel.spec.v.start,
+                                 kernel.spec.v.end));
   return v;
 }
 
 std::string kernel_summary(const Kernel& k) {
   const KernelSpec& s = k.spec;
-  return fmt("kmax = %g 1/m", s.kappa_max) + ", " + game_name(s.game) + " game, " + std::to_string(s.d.n) + " x " +
+  return fmt::format("kmax = {:g} 1/m", s.kappa_max) + ", " + game_name(s.game) + " game, " + std::to_string(s.d.n) + " x " +
          std::to_string(s.mu.n) + " x " + std::to_string(s.v.n) + " grid";
 }
 
@@ -115,12 +111,12 @@ int run_nn_plot(const NnPlotOptions& o) {
     std::fprintf(stderr, "advroad plot nn: warning: kmax %g of %s is outside the network's training range [%g, %g]\n", kmax,
                  o.kernel.c_str(), net.kmax_min(), net.kmax_max());
   const Agreement a = agreement(kernel, net);
-  const std::string name = "network (h_nn >= " + fmt("%g", net.cutoff()) + ")";
+  const std::string name = "network (h_nn >= " + fmt::format("{:g}", net.cutoff()) + ")";
   const std::string title = !o.title.empty()
                                 ? o.title
                                 : fs::path(o.model).filename().string() + " vs " + fs::path(o.kernel).filename().string() + ", " +
-                                      kernel_summary(kernel) + fmt(": accuracy %.2f %%", 100 * a.accuracy) +
-                                      fmt(", fn %.2f %%", 100 * a.false_negative) + fmt(", fp %.2f %%", 100 * a.false_positive);
+                                      kernel_summary(kernel) + fmt::format(": accuracy {:.2f} %", 100 * a.accuracy) +
+                                      fmt::format(", fn {:.2f} %", 100 * a.false_negative) + fmt::format(", fp {:.2f} %", 100 * a.false_positive);
   const SetPredicate safe = [&](double d, double mu, double vv) { return net.is_safe(d, mu, vv, kmax); };
   compare_figure(kernel, safe, "network", v, title).save(o.out);
   std::printf("%s\naccuracy %.4f %%, false negatives %.4f %%, false positives %.4f %% of %lld cells (%s)\n", o.out.c_str(),
@@ -159,7 +155,7 @@ std::string default_label(const fs::path& dir) {
     const nlohmann::json* terminal = find_key(j, "terminal");
     const nlohmann::json* horizon = find_key(j, "horizon_s");
     if (terminal && horizon && terminal->is_string() && horizon->is_number())
-      return terminal->get<std::string>() + " @ " + fmt("%g", horizon->get<double>()) + " s";
+      return terminal->get<std::string>() + " @ " + fmt::format("{:g}", horizon->get<double>()) + " s";
   } catch (const nlohmann::json::exception&) {
     // A metrics file that is not JSON does not keep the log from being plotted.
   }

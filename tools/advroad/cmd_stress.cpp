@@ -1,11 +1,13 @@
 // advroad stress: every terminal variant on every random adversarial road, closed
-// loop on the plant (no SUMO). Runs as --jobs worker processes (Ipopt/MUMPS keep
-// global state, so processes rather than threads), each reporting finished runs
-// as JSON lines through a pipe. Every input is checked before the output folder is
+// loop on the plant (no SUMO). Each run is a child process (Ipopt/MUMPS keep global
+// state, so processes rather than threads), --jobs at a time, reporting its outcome
+// as a JSON line through a pipe. Every input is checked before the output folder is
 // created; a worker that dies is reported, not silently missing from the tables.
-#include <sys/wait.h>
 #include <unistd.h>
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +17,7 @@
 #include "cli_common.hpp"
 #include "model/error.hpp"
 #include "mpc/nndk_terminal.hpp"
+#include "process_pool.hpp"
 #include "safeset/discriminating_domain.hpp"
 #include "sim/stress.hpp"
 
@@ -49,17 +52,16 @@ std::vector<std::string> split(const std::string& text) {
   return out;
 }
 
-void worker(const StressSetup& setup, const std::vector<StressCase>& cases, int job, int jobs, int fd) {
-  for (std::size_t i = job; i < cases.size(); i += jobs) {
-    nlohmann::json line;
-    try {
-      line = to_json(run_stress_case(setup, cases[i]));
-    } catch (const std::exception& e) {
-      line = {{"road", cases[i].road}, {"variant", cases[i].variant}, {"error", e.what()}};
-    }
-    const std::string text = line.dump() + "\n";
-    if (::write(fd, text.data(), text.size()) < 0) std::_Exit(3);
+// In a task's child process: one run, reported as a JSON line (its error as one too).
+int run_case(const StressSetup& setup, const StressCase& c, int fd) {
+  nlohmann::json line;
+  try {
+    line = to_json(run_stress_case(setup, c));
+  } catch (const std::exception& e) {
+    line = {{"road", c.road}, {"variant", c.variant}, {"error", e.what()}};
   }
+  const std::string text = line.dump() + "\n";
+  return ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size()) ? 0 : 3;
 }
 
 void check_positive(const char* option, double value) {
@@ -113,53 +115,34 @@ int run(const StressOptions& o) {
   }
   prepare_output_folder(o.out);
 
-  int pipe_fds[2];
-  if (::pipe(pipe_fds) != 0) throw std::runtime_error("cannot create a pipe");
-  std::fflush(nullptr);
-  const int jobs = std::min<int>(o.jobs, static_cast<int>(cases.size()));
-  std::vector<pid_t> children;
-  for (int job = 0; job < jobs; ++job) {
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-      ::close(pipe_fds[0]);
-      worker(setup, cases, job, jobs, pipe_fds[1]);
-      ::close(pipe_fds[1]);
-      std::_Exit(0);
-    }
-    children.push_back(pid);
-  }
-  ::close(pipe_fds[1]);
   std::vector<StressOutcome> outcomes;
   std::vector<std::string> errors;
-  FILE* in = ::fdopen(pipe_fds[0], "r");
-  char buffer[8192];
-  std::size_t done = 0;
-  while (std::fgets(buffer, sizeof buffer, in)) {
-    const nlohmann::json j = nlohmann::json::parse(buffer);
-    ++done;
-    if (j.contains("error")) {
-      errors.push_back(j.at("variant").get<std::string>() + " road " + std::to_string(j.at("road").get<int>()) + ": " +
-                       j.at("error").get<std::string>());
-      std::fprintf(stderr, "[%zu/%zu] %s road %d: error\n", done, cases.size(), j.at("variant").get<std::string>().c_str(),
-                   j.at("road").get<int>());
-      continue;
-    }
-    outcomes.push_back(stress_outcome_from_json(j));
-    const StressOutcome& r = outcomes.back();
-    std::fprintf(stderr, "[%zu/%zu] %-14s road %4d: %-12s departures %d, fallbacks %d, fail-safe %d\n", done, cases.size(),
-                 r.variant.c_str(), r.road, r.completed ? "completed" : r.end.c_str(), r.road_departures, r.fallback_steps,
-                 r.failsafe_steps);
-  }
-  std::fclose(in);
-  for (pid_t pid : children) {
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-      errors.push_back("a worker process " + (WIFSIGNALED(status) ? "was killed by signal " + std::to_string(WTERMSIG(status))
-                                                                  : "exited with status " + std::to_string(WEXITSTATUS(status))));
-  }
-  if (done < cases.size())
-    errors.push_back(std::to_string(cases.size() - done) + " of " + std::to_string(cases.size()) + " runs did not report");
+  std::size_t reported = 0;
+  const int jobs = std::min<int>(o.jobs, static_cast<int>(cases.size()));
+  run_in_processes(
+      cases.size(), jobs, [&](std::size_t i, int fd) { return run_case(setup, cases[i], fd); },
+      [&](const TaskEnd& end) {
+        const StressCase& c = cases[end.task];
+        if (!end.exited_ok()) errors.push_back("a worker process (" + c.variant + " road " + std::to_string(c.road) + ") " + end.how());
+        nlohmann::json j;
+        try {
+          j = nlohmann::json::parse(end.report);
+        } catch (const nlohmann::json::exception&) {
+          return;  // no report: counted below
+        }
+        ++reported;
+        if (j.contains("error")) {
+          errors.push_back(fmt::format("{} road {}: {}", c.variant, c.road, j.at("error").get<std::string>()));
+          fmt::print(stderr, "[{}/{}] {} road {}: error\n", end.finished, end.total, c.variant, c.road);
+          return;
+        }
+        outcomes.push_back(stress_outcome_from_json(j));
+        const StressOutcome& r = outcomes.back();
+        fmt::print(stderr, "[{}/{}] {:<14} road {:4}: {:<12} departures {}, fallbacks {}, fail-safe {}\n", end.finished, end.total,
+                   r.variant, r.road, r.completed ? "completed" : r.end, r.road_departures, r.fallback_steps, r.failsafe_steps);
+      });
+  if (reported < cases.size())
+    errors.push_back(std::to_string(cases.size() - reported) + " of " + std::to_string(cases.size()) + " runs did not report");
 
   std::sort(outcomes.begin(), outcomes.end(), [](const StressOutcome& a, const StressOutcome& b) {
     return a.road != b.road ? a.road < b.road : a.variant < b.variant;

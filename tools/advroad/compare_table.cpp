@@ -1,12 +1,14 @@
 #include "compare_table.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
-#include <cstdio>
 #include <set>
 #include <sstream>
 
 #include "model/error.hpp"
 #include "mpc/mpc_config.hpp"
+#include "sim/metric_schema.hpp"
 
 namespace advroad::cli {
 namespace {
@@ -15,12 +17,6 @@ std::string trim(const std::string& text) {
   const auto begin = text.find_first_not_of(" \t");
   if (begin == std::string::npos) return "";
   return text.substr(begin, text.find_last_not_of(" \t") - begin + 1);
-}
-
-std::string fmt(const char* format, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
 }
 
 double parse_seconds(const std::string& item, std::string text) {
@@ -64,38 +60,30 @@ const nlohmann::json* metric(const RunCell& cell, const std::string& key) {
 std::optional<double> paper_value(const RoadRuns& road, const RunCell& cell, const std::string& key) {
   const std::optional<PaperFigures> paper = paper_figures(road.road, cell.terminal, cell.horizon_s);
   if (!paper) return std::nullopt;
-  if (key == "solve_time_mean_s") return paper->solve_time_mean_s;
-  if (key == "comb_acc_mean") return paper->comb_acc_mean;
+  if (key == metric_key::solve_time_mean_s) return paper->solve_time_mean_s;
+  if (key == metric_key::comb_acc_mean) return paper->comb_acc_mean;
   return std::nullopt;
 }
 
-// printf format of a row's numbers in the Markdown table.
-const char* markdown_format(const std::string& key) {
-  if (key == "solve_time_mean_s" || key == "comb_acc_mean") return "%.4f";  // as the paper
-  if (key == "min_edge_margin_m" || key == "max_abs_d_m") return "%.3f";
-  if (key == "v_max_mps") return "%.2f";
-  if (key == "distance_m") return "%.0f";
-  return "%g";
-}
-
-std::string markdown_cell(const RoadRuns& road, const RunCell& cell, const std::string& key) {
+std::string markdown_cell(const RoadRuns& road, const RunCell& cell, const MetricSpec& row) {
   if (!cell.metrics) return "no metrics";
+  const std::string key = row.key;
   const nlohmann::json* v = metric(cell, key);
   std::string text;
-  if (key == "completed") {
+  if (key == metric_key::completed) {
     const bool done = v && v->is_boolean() && v->get<bool>();
-    const nlohmann::json* outcome = metric(cell, "outcome");
+    const nlohmann::json* outcome = metric(cell, metric_key::outcome);
     text = done ? "yes" : "no" + (outcome && outcome->is_string() ? " (" + outcome->get<std::string>() + ")" : std::string());
   } else if (v && v->is_number()) {
-    text = fmt(markdown_format(key), v->get<double>());
+    text = fmt::format(fmt::runtime(row.column.format), v->get<double>());
   } else {
     text = "n/a";
   }
-  if (const std::optional<double> paper = paper_value(road, cell, key)) text += " (paper " + fmt("%.4f", *paper) + ")";
+  if (const std::optional<double> paper = paper_value(road, cell, key)) text += fmt::format(" (paper {:.4f})", *paper);
   return text;
 }
 
-std::string csv_number(std::optional<double> v) { return v ? fmt("%.6g", *v) : ""; }
+std::string csv_number(std::optional<double> v) { return v ? fmt::format("{:.6g}", *v) : ""; }
 
 std::string csv_field(const std::string& text) {
   if (text.find_first_of(",\"\n") == std::string::npos) return text;
@@ -158,7 +146,7 @@ std::vector<VariantSpec> parse_variants(const std::string& list) {
   return out;
 }
 
-std::string format_seconds(double seconds) { return fmt("%.10g", seconds); }
+std::string format_seconds(double seconds) { return fmt::format("{:.10g}", seconds); }
 
 std::string run_folder_name(const std::string& terminal, double horizon_s) { return terminal + "-" + format_seconds(horizon_s) + "s"; }
 
@@ -167,21 +155,6 @@ std::optional<PaperFigures> paper_figures(const std::string& road, const std::st
     if (road == e.road && terminal == e.terminal && std::abs(horizon_s - e.horizon_s) < 1e-9)
       return PaperFigures{finite(e.solve_time_mean_s), finite(e.comb_acc_mean)};
   return std::nullopt;
-}
-
-const std::vector<TableRow>& table_rows() {
-  static const std::vector<TableRow> rows = {
-      {"solve_time_mean_s", "mean solve time [s]"},
-      {"comb_acc_mean", "mean combined acceleration [m/s^2]"},
-      {"completed", "completed"},
-      {"distance_m", "distance [m]"},
-      {"road_departures", "road departures"},
-      {"min_edge_margin_m", "min edge margin [m]"},
-      {"max_abs_d_m", "max abs(d) [m]"},
-      {"v_max_mps", "v max [m/s]"},
-      {"fallback_steps", "fallback steps"},
-  };
-  return rows;
 }
 
 std::string comparison_markdown(const std::vector<VariantSpec>& variants, const std::vector<RoadRuns>& roads) {
@@ -194,10 +167,10 @@ std::string comparison_markdown(const std::vector<VariantSpec>& variants, const 
   std::vector<std::string> missing;
   for (const RoadRuns& road : roads) {
     bool first = true;
-    for (const TableRow& row : table_rows()) {
-      out << "| " << (first ? road_label(road) : road.road) << " | " << row.label << " |";
+    for (const MetricSpec* row : table_metrics()) {
+      out << "| " << (first ? road_label(road) : road.road) << " | " << row->column.label << " |";
       first = false;
-      for (const RunCell& cell : road.cells) out << ' ' << markdown_cell(road, cell, row.key) << " |";
+      for (const RunCell& cell : road.cells) out << ' ' << markdown_cell(road, cell, *row) << " |";
       out << '\n';
     }
     for (std::size_t i = 0; i < road.cells.size() && i < variants.size(); ++i)
@@ -222,11 +195,12 @@ std::string comparison_csv(const std::vector<VariantSpec>& variants, const std::
   };
   for (const RoadRuns& road : roads) {
     line(road, "horizon_s", [](const RunCell& c) { return format_seconds(c.horizon_s); });
-    for (const TableRow& row : table_rows()) {
-      line(road, row.key, [&](const RunCell& c) { return csv_cell(c, row.key); });
-      if (row.key == "solve_time_mean_s" || row.key == "comb_acc_mean")
-        line(road, row.key + "_paper", [&](const RunCell& c) { return csv_number(paper_value(road, c, row.key)); });
-      if (row.key == "completed") line(road, "outcome", [](const RunCell& c) { return csv_cell(c, "outcome"); });
+    for (const MetricSpec* row : table_metrics()) {
+      const std::string key = row->key;
+      line(road, key, [&](const RunCell& c) { return csv_cell(c, key); });
+      if (row->column.paper) line(road, key + "_paper", [&](const RunCell& c) { return csv_number(paper_value(road, c, key)); });
+      if (key == metric_key::completed)
+        line(road, metric_key::outcome, [](const RunCell& c) { return csv_cell(c, metric_key::outcome); });
     }
   }
   return out.str();

@@ -62,14 +62,9 @@ struct RoadRuns {
   std::vector<RunCell> cells;
 };
 
-// The rows of the table per road, in order; `key` is the CSV name.
-struct TableRow {
-  std::string key, label;
-};
-const std::vector<TableRow>& table_rows();
-
 // The paper's layout: a row per (road, metric), a column per variant; our figures
-// beside the paper's where it has them.
+// beside the paper's where it has them. The rows, their labels and number formats
+// are the metrics schema's table columns (table_metrics() in sim/metric_schema.hpp).
 std::string comparison_markdown(const std::vector<VariantSpec>& variants, const std::vector<RoadRuns>& roads);
 // Same rows and columns, raw numbers; the paper's figures as rows "<key>_paper".
 std::string comparison_csv(const std::vector<VariantSpec>& variants, const std::vector<RoadRuns>& roads);

@@ -1,0 +1,215 @@
+#include "sim/metric_schema.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "sim/metrics.hpp"
+
+namespace advroad {
+namespace {
+
+using Kind = GateRule::Kind;
+
+GateRule must_be(nlohmann::json value) { return {Kind::must_be, std::move(value), {}, {}, {}, nullptr}; }
+GateRule tolerance(std::optional<double> abs, std::optional<double> rel, const char* worse = nullptr,
+                   std::optional<double> min = {}) {
+  return {Kind::tolerance, {}, abs, rel, min, worse};
+}
+GateRule shown() { return {Kind::shown, {}, {}, {}, {}, nullptr}; }
+GateRule none() { return {}; }
+TableColumn row(int index, const char* label, const char* format = "{:g}", bool paper = false) {
+  return {index, label, format, paper};
+}
+TableColumn no_row() { return {}; }
+
+template <auto Member>
+nlohmann::json field(const RunMetrics& m) {
+  return m.*Member;
+}
+
+constexpr auto kLoop = MetricSource::closed_loop;
+constexpr auto kCosim = MetricSource::cosim;
+constexpr auto kIdentity = MetricSource::identity;
+constexpr auto kBool = MetricType::boolean;
+constexpr auto kInt = MetricType::integer;
+constexpr auto kNumber = MetricType::number;
+constexpr auto kText = MetricType::text;
+
+// The rules of a new baseline: lane keeping exact; the drive's geometry and comfort
+// within a few per cent or cm; the controller's fallbacks and its effort in Ipopt
+// iterations (independent of the machine's load, unlike its time); wall clock only as
+// a sanity bound of ten times the baseline, or shown.
+std::vector<MetricSpec> build_schema() {
+  return {
+      {"completed", kBool, "", kLoop, field<&RunMetrics::completed>,
+       "the run reached its end (the scenario's end point) on the road, within its time limit",  //
+       must_be(true), row(2, "completed")},
+      {"road_departures", kInt, "", kLoop, field<&RunMetrics::road_departures>,
+       "steps with a car corner outside the lane (edge margin < 0)",  //
+       must_be(0), row(4, "road departures")},
+      {"collisions", kInt, "", kCosim, nullptr,
+       "collision events SUMO reported (any vehicle; a pair counts once)",  //
+       must_be(0), no_row()},
+      {"teleports", kInt, "", kCosim, nullptr,
+       "teleports SUMO reported (any vehicle)",  //
+       must_be(0), no_row()},
+      {"distance_m", kNumber, "m", kLoop, field<&RunMetrics::distance_m>,
+       "arc length s travelled: the last step's s minus the first's",  //
+       tolerance({}, 0.02), row(3, "distance [m]", "{:.0f}")},
+      {"sim_time_s", kNumber, "s", kLoop, field<&RunMetrics::sim_time_s>,
+       "simulated time: the last step's t plus one control period",  //
+       tolerance({}, 0.15, "higher"), no_row()},
+      {"min_edge_margin_m", kNumber, "m", kLoop, field<&RunMetrics::min_edge_margin_m>,
+       "minimum over the steps of the nearest car corner's distance to the lane edge (> 0 inside)",  //
+       tolerance(0.1, {}, "lower", 0.05), row(5, "min edge margin [m]", "{:.3f}")},
+      {"max_abs_d_m", kNumber, "m", kLoop, field<&RunMetrics::max_abs_d_m>,
+       "maximum over the steps of abs(d), the lateral offset from the lane's centre line",  //
+       tolerance(0.1, {}, "higher"), row(6, "max abs(d) [m]", "{:.3f}")},
+      {"mean_abs_d_m", kNumber, "m", kLoop, field<&RunMetrics::mean_abs_d_m>,
+       "mean over the steps of abs(d)",  //
+       tolerance(0.03, {}, "higher"), no_row()},
+      {"v_max_mps", kNumber, "m/s", kLoop, field<&RunMetrics::v_max_mps>,
+       "maximum over the steps of the speed v",  //
+       tolerance({}, 0.05), row(7, "v max [m/s]", "{:.2f}")},
+      {"comb_acc_mean", kNumber, "m/s^2", kLoop, field<&RunMetrics::comb_acc_mean>,
+       "mean over the steps of sqrt(a_lat^2 + a_long^2) of the plant",  //
+       tolerance({}, 0.15), row(1, "mean combined acceleration [m/s^2]", "{:.4f}", true)},
+      {"comb_acc_max", kNumber, "m/s^2", kLoop, field<&RunMetrics::comb_acc_max>,
+       "maximum over the steps of sqrt(a_lat^2 + a_long^2)",  //
+       tolerance({}, 0.3, "higher"), no_row()},
+      {"lat_acc_max", kNumber, "m/s^2", kLoop, field<&RunMetrics::lat_acc_max>,
+       "maximum over the steps of abs(a_lat)",  //
+       tolerance({}, 0.3, "higher"), no_row()},
+      {"fallback_steps", kInt, "", kLoop, field<&RunMetrics::fallback_steps>,
+       "steps whose solve was not accepted, so that a fallback was applied (the previous plan shifted, or the "
+       "fail-safe policy)",
+       tolerance(30, 1.0, "higher"), row(8, "fallback steps")},
+      {"failsafe_steps", kInt, "", kLoop, field<&RunMetrics::failsafe_steps>,
+       "fallback steps that applied the fail-safe policy (no plan left)",  //
+       tolerance(5, {}, "higher"), no_row()},
+      {"iterations_mean", kNumber, "", kLoop, field<&RunMetrics::iterations_mean>,
+       "mean over the steps of Ipopt's iterations",  //
+       tolerance({}, 0.5, "higher"), no_row()},
+      {"solve_time_mean_s", kNumber, "s", kLoop, field<&RunMetrics::solve_time_mean_s>,
+       "mean over the steps of the MPC solve's wall-clock time",  //
+       tolerance({}, 9.0, "higher"), row(0, "mean solve time [s]", "{:.4f}", true)},
+      {"solve_time_p95_s", kNumber, "s", kLoop, field<&RunMetrics::solve_time_p95_s>,
+       "95th percentile (nearest rank) of the solve times",  //
+       shown(), no_row()},
+      {"real_time_factor", kNumber, "", kCosim, nullptr,
+       "simulated seconds per wall-clock second of the whole run",  //
+       shown(), no_row()},
+      {"solve_time_max_s", kNumber, "s", kLoop, field<&RunMetrics::solve_time_max_s>,
+       "maximum of the solve times",  //
+       none(), no_row()},
+      {"full_accel_steps", kInt, "", kLoop, field<&RunMetrics::full_accel_steps>,
+       "steps whose applied plan needed the full a_max (the planning margin given up)",  //
+       none(), no_row()},
+      {"outcome", kText, "", kCosim, nullptr,
+       "how the run ended: completed, road_departure, collision, teleport, ego_removed, time_limit or error",  //
+       none(), no_row()},
+      {"message", kText, "", kCosim, nullptr,
+       "what went wrong, when the run did not complete (absent otherwise)",  //
+       none(), no_row()},
+      {"background_vehicles", kInt, "", kCosim, nullptr,
+       "distinct other vehicles seen in SUMO",  //
+       none(), no_row()},
+      {"background_max_speed_mps", kNumber, "m/s", kCosim, nullptr,
+       "the fastest other vehicle's speed (sampled every 20 SUMO steps)",  //
+       none(), no_row()},
+      {"sumo_steps", kInt, "", kCosim, nullptr, "SUMO simulation steps", none(), no_row()},
+      {"wall_time_s", kNumber, "s", kCosim, nullptr, "wall-clock time of the co-simulation", none(), no_row()},
+      {"scenario", kText, "", kIdentity, nullptr, "the scenario's name", none(), no_row()},
+      {"terminal", kText, "", kIdentity, nullptr, "the terminal variant", none(), no_row()},
+      {"horizon_s", kNumber, "s", kIdentity, nullptr, "the prediction horizon", none(), no_row()},
+      {"infeasible_solves", kInt, "", kLoop, nullptr, "steps whose solve was not accepted", none(), no_row(),
+       "it always equalled fallback_steps (a step falls back exactly when its solve is not accepted)"},
+  };
+}
+
+const char* type_name(MetricType type) {
+  switch (type) {
+    case MetricType::boolean: return "true/false";
+    case MetricType::integer: return "integer";
+    case MetricType::number: return "number";
+    case MetricType::text: return "text";
+  }
+  return "";
+}
+
+const char* source_name(MetricSource source) {
+  switch (source) {
+    case MetricSource::closed_loop: return "closed loop";
+    case MetricSource::cosim: return "SUMO run";
+    case MetricSource::identity: return "run identity";
+  }
+  return "";
+}
+
+std::string gate_text(const GateRule& g) {
+  switch (g.kind) {
+    case Kind::none: return "";
+    case Kind::shown: return "shown, not gated";
+    case Kind::must_be: return "must be " + g.must_be.dump();
+    case Kind::tolerance: {
+      std::string tol;
+      if (g.abs) tol = fmt::format("{:g}", *g.abs);
+      if (g.rel) tol = (tol.empty() ? "" : "max(" + tol + ", ") + fmt::format("{:g} %", 100 * *g.rel) + (g.abs ? ")" : "");
+      std::string text = g.worse ? fmt::format("{} by more than {}", g.worse, tol) : "off by more than " + tol;
+      if (g.min) text += fmt::format("; never below {:g}", *g.min);
+      return "regression when " + text;
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
+const std::vector<MetricSpec>& metric_schema() {
+  static const std::vector<MetricSpec> schema = build_schema();
+  return schema;
+}
+
+const MetricSpec* find_metric(std::string_view key) {
+  for (const MetricSpec& m : metric_schema())
+    if (key == m.key) return &m;
+  return nullptr;
+}
+
+std::vector<const MetricSpec*> table_metrics() {
+  std::vector<const MetricSpec*> rows;
+  for (const MetricSpec& m : metric_schema())
+    if (m.column.row >= 0) rows.push_back(&m);
+  std::sort(rows.begin(), rows.end(), [](const MetricSpec* a, const MetricSpec* b) { return a->column.row < b->column.row; });
+  return rows;
+}
+
+void put_metric(nlohmann::json& metrics, std::string_view key, nlohmann::json value) {
+  const MetricSpec* m = find_metric(key);
+  if (!m || m->retired) throw std::logic_error("metrics.json key '" + std::string(key) + "' is not in the schema (src/sim/metric_schema.cpp)");
+  metrics[m->key] = std::move(value);
+}
+
+std::string metric_schema_markdown() {
+  std::string out =
+      "| key | type | unit | written by | how it is computed | new baseline's rule | comparison table |\n"
+      "|---|---|---|---|---|---|---|\n";
+  std::string retired;
+  for (const MetricSpec& m : metric_schema()) {
+    if (m.retired) {
+      retired += fmt::format("- `{}` ({}): no longer written; {}. A baseline that still lists it shows it as retired, "
+                             "not gated, and `--update` drops it.\n",
+                             m.key, m.description, m.retired);
+      continue;
+    }
+    const std::string column = m.column.row < 0 ? "" : std::string(m.column.label) + (m.column.paper ? " (beside the paper's)" : "");
+    out += fmt::format("| `{}` | {} | {} | {} | {} | {} | {} |\n", m.key, type_name(m.type), m.unit, source_name(m.source),
+                       m.description, gate_text(m.gate), column);
+  }
+  if (!retired.empty()) out += "\nRetired keys:\n\n" + retired;
+  return out;
+}
+
+}  // namespace advroad

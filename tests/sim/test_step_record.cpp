@@ -1,0 +1,112 @@
+// log.csv: written with a header, read by the header's column names (so that a
+// reordered or extended log still reads, and a missing column is named).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "model/error.hpp"
+#include "sim/step_record.hpp"
+
+namespace advroad {
+namespace {
+
+namespace fs = std::filesystem;
+
+StepRecord sample(double t) {
+  StepRecord r;
+  r.t = t;
+  r.s = 10 + t;
+  r.d = -0.125;
+  r.v = 12.5;
+  r.kappa = 0.0123456;
+  r.edge_margin = 0.4;
+  r.solve_time_s = 0.012;
+  r.iterations = 7;
+  r.status = "Solve_Succeeded";
+  r.fallback = Fallback::shifted_plan;
+  r.lane_id = "k1_0";
+  return r;
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream in(line);
+  for (std::string f; std::getline(in, f, ',');) out.push_back(f);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+class LogCsv : public ::testing::Test {
+ protected:
+  fs::path dir = fs::temp_directory_path() / ("advroad-log-csv-" + std::to_string(::getpid()));
+  void SetUp() override { fs::create_directories(dir); }
+  void TearDown() override { fs::remove_all(dir); }
+};
+
+TEST_F(LogCsv, RoundTripKeepsEveryColumn) {
+  const fs::path log = dir / "log.csv";
+  write_log_csv(log.string(), {sample(0.0), sample(0.05)});
+  const std::string text = read_text(log);
+  EXPECT_EQ(text.substr(0, text.find('\n')),
+            "t,s,d,mu,v,delta,a,a_lat,a_long,kappa,kmax_used,kmax_ahead,speed_limit,lane_left,lane_right,edge_margin,"
+            "solve_time_s,iterations,status,fallback,x,y,yaw,lane_id");
+  const std::vector<StepRecord> back = read_log_csv(log.string());
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_DOUBLE_EQ(back[1].t, 0.05);
+  EXPECT_DOUBLE_EQ(back[1].d, -0.125);
+  EXPECT_DOUBLE_EQ(back[1].kappa, 0.0123456);
+  EXPECT_EQ(back[1].iterations, 7);
+  EXPECT_EQ(back[1].status, "Solve_Succeeded");
+  EXPECT_EQ(back[1].fallback, Fallback::shifted_plan);
+  EXPECT_EQ(back[1].lane_id, "k1_0");
+}
+
+// The columns reversed and one added: the same records.
+TEST_F(LogCsv, ColumnsAreFoundByName) {
+  const fs::path log = dir / "log.csv", shuffled = dir / "shuffled.csv";
+  write_log_csv(log.string(), {sample(0.0), sample(0.05)});
+  std::ifstream in(log);
+  std::ofstream out(shuffled);
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> f = split(line);
+    std::reverse(f.begin(), f.end());
+    f.push_back(f.size() == 24 && f.back() == "t" ? "extra" : "1");
+    std::string joined;
+    for (const std::string& x : f) joined += (joined.empty() ? "" : ",") + x;
+    out << joined << '\n';
+  }
+  out.close();
+  const std::vector<StepRecord> a = read_log_csv(log.string()), b = read_log_csv(shuffled.string());
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_DOUBLE_EQ(a[i].t, b[i].t);
+    EXPECT_DOUBLE_EQ(a[i].s, b[i].s);
+    EXPECT_EQ(a[i].status, b[i].status);
+    EXPECT_EQ(a[i].fallback, b[i].fallback);
+    EXPECT_EQ(a[i].lane_id, b[i].lane_id);
+  }
+}
+
+TEST_F(LogCsv, AMissingColumnIsNamed) {
+  const fs::path log = dir / "log.csv";
+  std::ofstream(log) << "t,s,d\n0,1,2\n";
+  try {
+    read_log_csv(log.string());
+    FAIL() << "a log without most columns was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(log.string() + ": not an advroad log: its header has no column 'mu'"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace advroad
