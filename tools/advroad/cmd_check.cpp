@@ -47,7 +47,7 @@ bool check_one(const Baseline& baseline, const std::string& file) {
   std::printf("%s (%s) against %s\n%s", file.c_str(), run_name(metrics).c_str(), baseline.file.c_str(), check_table(checks).c_str());
   const std::vector<std::string> bad = regressions(checks);
   int gated = 0;
-  for (const MetricRule& r : baseline.rules) gated += r.gated();
+  for (const MetricCheck& c : checks) gated += c.verdict != Verdict::info;  // a retired metric is not gated
   if (bad.empty()) {
     std::printf("ok: all %d gated metrics within the baseline\n\n", gated);
     return false;
