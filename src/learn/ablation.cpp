@@ -1,4 +1,6 @@
 // The ablation of SPEC section 6: nine networks on one data set, beside the paper's figures.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -23,15 +25,11 @@ std::string file_stem(const NetworkConfig& n) {
 }
 
 std::string pct(double fraction, int digits = 2) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, 100.0 * fraction);
-  return buf;
+  return fmt::format("{:.{}f}", 100.0 * fraction, digits);
 }
 
 std::string pair(double a, double b) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.2f/%.2f", a, b);
-  return buf;
+  return fmt::format("{:.2f}/{:.2f}", a, b);
 }
 
 // A variant finished by an earlier run: its figures from DIR/<stem>.metrics.json.
@@ -111,8 +109,7 @@ std::string ablation_markdown(const std::vector<AblationRow>& rows, const NnConf
   for (const AblationRow& r : rows) {
     const TrainResult& x = r.result;
     const AblationVariant& v = r.variant;
-    char time[32];
-    std::snprintf(time, sizeof time, "%.1f", x.train_seconds);
+    const std::string time = fmt::format("{:.1f}", x.train_seconds);
     md << "| " << variant_name(v.network) << " | " << x.model.parameter_count() << " | "
        << pct(x.test.accuracy) << "/" << pct(x.validation.accuracy) << " | " << pair(v.paper_acc[0], v.paper_acc[1]) << " | "
        << pct(x.test.false_negative) << "/" << pct(x.validation.false_negative) << " | " << pair(v.paper_fn[0], v.paper_fn[1])
@@ -129,15 +126,12 @@ std::string ablation_csv(const std::vector<AblationRow>& rows) {
   for (const AblationRow& r : rows) {
     const TrainResult& x = r.result;
     const AblationVariant& v = r.variant;
-    char line[512];
-    std::snprintf(line, sizeof line,
-                  "%s,%s,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f\n",
-                  variant_name(v.network).c_str(), activation_name(v.network.activation), v.network.depth, v.network.width,
-                  x.model.parameter_count(), 100 * x.test.accuracy, 100 * x.test.false_negative, 100 * x.test.false_positive,
-                  100 * x.validation.accuracy, 100 * x.validation.false_negative, 100 * x.validation.false_positive,
-                  v.paper_acc[0], v.paper_fn[0], v.paper_fp[0], v.paper_acc[1], v.paper_fn[1], v.paper_fp[1], x.train_seconds,
-                  x.eval_seconds);
-    csv << line;
+    csv << fmt::format("{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.2f},{:.2f},{:.2f},{:.2f},{:.2f},{:.2f},{:.2f},{:.2f}\n",
+                       variant_name(v.network), activation_name(v.network.activation), v.network.depth, v.network.width,
+                       x.model.parameter_count(), 100 * x.test.accuracy, 100 * x.test.false_negative, 100 * x.test.false_positive,
+                       100 * x.validation.accuracy, 100 * x.validation.false_negative, 100 * x.validation.false_positive,
+                       v.paper_acc[0], v.paper_fn[0], v.paper_fp[0], v.paper_acc[1], v.paper_fn[1], v.paper_fp[1], x.train_seconds,
+                       x.eval_seconds);
   }
   return csv.str();
 }

@@ -1,5 +1,7 @@
 #include "learn/kernel_set.hpp"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -23,10 +25,8 @@ KernelSpec wanted_spec(const DataConfig& data, const VehicleParams& car, double 
 }
 
 std::string describe(const Kernel& k) {
-  char line[160];
-  std::snprintf(line, sizeof line, "kmax %-8g %3d x %3d x %3d, %9lld safe cells", k.spec.kappa_max, k.spec.d.n, k.spec.mu.n,
-                k.spec.v.n, static_cast<long long>(k.stats.safe_cells));
-  return line;
+  return fmt::format("kmax {:<8g} {:3} x {:3} x {:3}, {:9} safe cells", k.spec.kappa_max, k.spec.d.n, k.spec.mu.n, k.spec.v.n,
+                     static_cast<long long>(k.stats.safe_cells));
 }
 
 }  // namespace
@@ -88,9 +88,7 @@ KernelSet load_kernel_set(const DataConfig& data, const std::string& dir, const 
     Kernel k = cache.get(spec);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (progress) {
-      char tail[64];
-      std::snprintf(tail, sizeof tail, "  (%.1f s)", s);
-      progress(std::string(cached ? "cached   " : "computed ") + describe(k) + tail);
+      progress(std::string(cached ? "cached   " : "computed ") + describe(k) + fmt::format("  ({:.1f} s)", s));
     }
     (job.test ? set.test : set.training).push_back(std::move(k));
   }

@@ -1,5 +1,6 @@
 #include "plot/figure.hpp"
 
+#include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -258,9 +259,7 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
 }
 
 std::string format_tick(double value, double step) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals_for(step), value);
-  std::string s = buf;
+  std::string s = fmt::format("{:.{}f}", value, decimals_for(step));
   if (s.find_first_not_of("-0.") == std::string::npos && s[0] == '-') s.erase(0, 1);  // "-0.0" -> "0.0"
   return s;
 }

@@ -11,7 +11,7 @@ target_link_libraries(advroad PRIVATE advroad_cli_common advroad_safeset advroad
 # builds advroad_learn); advroad itself never links libtorch.
 if(TARGET advroad_learn)
   add_executable(advroad-train train_main.cpp cmd_train.cpp)
-  target_link_libraries(advroad-train PRIVATE advroad_cli_common advroad_learn)
+  target_link_libraries(advroad-train PRIVATE advroad_cli_common advroad_learn fmt::fmt)
 endif()
 
 # advroad compare and check: the table and the baseline rules (unit-tested in tests/gate).

@@ -1,5 +1,7 @@
 // advroad train: learn the neural-network discriminating kernel (SPEC section 6) from
 // the paper's kernel set with libtorch, or run the ablation of nine networks.
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -29,9 +31,7 @@ struct TrainOptions {
 };
 
 std::string percent(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3f %%", 100 * x);
-  return buf;
+  return fmt::format("{:.3f} %", 100 * x);
 }
 
 learn::TrainProgress progress_lines() {
@@ -62,9 +62,7 @@ void print_metrics(const learn::TrainResult& r) {
               static_cast<unsigned long long>(r.config.training.seed));
   row("test", r.test);
   for (const auto& [kmax, m] : r.test_per_kernel) {
-    char name[32];
-    std::snprintf(name, sizeof name, "  kmax %g", kmax);
-    row(name, m);
+    row(fmt::format("  kmax {:g}", kmax).c_str(), m);
   }
   row("validation", r.validation);
   std::printf("training     %.1f s (%d epochs), evaluation %.1f s, data set %.1f s\n", r.train_seconds,
