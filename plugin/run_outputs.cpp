@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "model/error.hpp"
+#include "sim/metric_schema.hpp"
 #include "sim/metrics.hpp"
 #include "sim/step_record.hpp"
 
@@ -26,19 +27,20 @@ fs::path existing_ancestor(const fs::path& dir) {
 }  // namespace
 
 nlohmann::json cosim_metrics_json(const Scenario& sc, const CoSimResult& r) {
+  namespace k = metric_key;
   nlohmann::json j = to_json(r.run.metrics);
-  j["collisions"] = r.collisions;
-  j["teleports"] = r.teleports;
-  j["background_vehicles"] = r.background_vehicles;
-  j["background_max_speed_mps"] = r.background_max_speed;
-  j["sumo_steps"] = r.sumo_steps;
-  j["real_time_factor"] = r.real_time_factor;
-  j["wall_time_s"] = r.wall_time_s;
-  j["scenario"] = sc.name;
-  j["terminal"] = r.terminal;
-  j["horizon_s"] = r.horizon_s;
-  j["outcome"] = outcome_name(r.outcome);
-  if (!r.message.empty()) j["message"] = r.message;
+  put_metric(j, k::collisions, r.collisions);
+  put_metric(j, k::teleports, r.teleports);
+  put_metric(j, k::background_vehicles, r.background_vehicles);
+  put_metric(j, k::background_max_speed_mps, r.background_max_speed);
+  put_metric(j, k::sumo_steps, r.sumo_steps);
+  put_metric(j, k::real_time_factor, r.real_time_factor);
+  put_metric(j, k::wall_time_s, r.wall_time_s);
+  put_metric(j, k::scenario, sc.name);
+  put_metric(j, k::terminal, r.terminal);
+  put_metric(j, k::horizon_s, r.horizon_s);
+  put_metric(j, k::outcome, outcome_name(r.outcome));
+  if (!r.message.empty()) put_metric(j, k::message, r.message);
   return j;
 }
 
