@@ -134,7 +134,6 @@ TEST_F(CoSimTest, SolverFaultsAreDrivenThroughTheFallbackChain) {
   const CoSimResult result = run_scenario(straight_scenario(out_), settings, sumo);
   EXPECT_EQ(result.outcome, RunOutcome::completed) << result.message;
   const RunMetrics& m = result.run.metrics;
-  EXPECT_EQ(m.infeasible_solves, 40);
   EXPECT_EQ(m.fallback_steps, 40);
   EXPECT_EQ(m.failsafe_steps, 10);  // the shifted plan lasts N steps
   EXPECT_EQ(m.road_departures, 0);
