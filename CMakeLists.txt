@@ -47,13 +47,6 @@ find_package(fmt REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT IMPORTED_TARGET ipopt)
-# SuiteSparse's AMD (libsuitesparse-dev, no pkg-config file): the fill-reducing order
-# of src/mpc/sparse_ldlt.
-find_path(AMD_INCLUDE_DIR suitesparse/amd.h REQUIRED)
-find_library(AMD_LIBRARY amd REQUIRED)
-add_library(SuiteSparse::AMD UNKNOWN IMPORTED)
-set_target_properties(SuiteSparse::AMD PROPERTIES IMPORTED_LOCATION "${AMD_LIBRARY}"
-                                                  INTERFACE_INCLUDE_DIRECTORIES "${AMD_INCLUDE_DIR}")
 
 # Where the default configuration files live, compiled in so the CLI finds them
 # from any working directory; every tool still takes an explicit file.

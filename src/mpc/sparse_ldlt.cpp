@@ -1,10 +1,10 @@
 #include "mpc/sparse_ldlt.hpp"
 
-#include <suitesparse/amd.h>
+#include <Eigen/OrderingMethods>
+#include <Eigen/SparseCore>
 
 #include <algorithm>
 #include <cmath>
-#include <new>
 #include <stdexcept>
 #include <string>
 
@@ -118,16 +118,17 @@ std::vector<int> elimination_order(int n, const int* row_start, const int* col_i
       }
       col_start.push_back(static_cast<int>(rows.size()));
     }
-    // AMD (Amestoy, Davis, Duff), SuiteSparse's: order[k] is the kept node eliminated
-    // k-th. The rows of a column need not be sorted (AMD_OK_BUT_JUMBLED).
-    std::vector<int> order(m);
-    const int status = amd_order(m, col_start.data(), rows.data(), order.data(), nullptr, nullptr);
-    if (status == AMD_OUT_OF_MEMORY) throw std::bad_alloc();
-    if (status != AMD_OK && status != AMD_OK_BUT_JUMBLED)
-      throw std::invalid_argument("sparse LDL^T: AMD rejected the pattern (status " + std::to_string(status) + ")");
-    for (int k = 0; k < m; ++k) {
-      position[kept[order[k]]] = k;
-      kept_in_order[k] = kept[order[k]];
+    Eigen::SparseMatrix<double, Eigen::ColMajor, int> pattern(m, m);
+    pattern.resizeNonZeros(static_cast<Eigen::Index>(rows.size()));
+    std::copy(col_start.begin(), col_start.end(), pattern.outerIndexPtr());
+    std::copy(rows.begin(), rows.end(), pattern.innerIndexPtr());
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> amd;
+    Eigen::internal::minimum_degree_ordering(pattern, amd);  // what Eigen's AMDOrdering calls
+    // As Eigen's own Cholesky uses it: the inverse gives each node its position.
+    const Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> position_of = amd.inverse();
+    for (int a = 0; a < m; ++a) {
+      position[kept[a]] = position_of.indices()[a];
+      kept_in_order[position_of.indices()[a]] = kept[a];
     }
   }
 

@@ -6,8 +6,8 @@
 // most of its time in per-call overhead on matrices this small (the N = 40 KKT system
 // is 495 x 495, about 4,000 nonzeros in L): 0.5 ms per factorisation, 60 % of a
 // closed loop's CPU. An up-looking LDL^T (the algorithm of T. Davis's LDL) over a
-// fill-reducing ordering (SuiteSparse's AMD), with the structure analysed once, does
-// the same work without the overhead.
+// fill-reducing ordering (Eigen's AMD), with the structure analysed once, does the
+// same work without the overhead.
 //
 // No dynamic pivoting: a pivot smaller than pivot_tolerance times the largest diagonal
 // magnitude is replaced by that threshold with the pivot's sign (static pivoting, as

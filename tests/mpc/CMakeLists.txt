@@ -9,7 +9,7 @@ advroad_add_test(test_mpc
 add_library(ipopt_unbound_module MODULE ipopt_unbound_module.cpp ${PROJECT_SOURCE_DIR}/src/mpc/ipopt_interposition.cpp
                                         ${PROJECT_SOURCE_DIR}/src/mpc/sparse_ldlt.cpp)
 target_include_directories(ipopt_unbound_module PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(ipopt_unbound_module PRIVATE PkgConfig::IPOPT SuiteSparse::AMD)
+target_link_libraries(ipopt_unbound_module PRIVATE PkgConfig::IPOPT Eigen3::Eigen)
 advroad_add_test(test_ipopt_unbound SOURCES test_ipopt_unbound.cpp LIBS PkgConfig::IPOPT ${CMAKE_DL_LIBS} LABELS mpc)
 target_compile_definitions(test_ipopt_unbound PRIVATE ADVROAD_UNBOUND_MODULE="$<TARGET_FILE:ipopt_unbound_module>")
 add_dependencies(test_ipopt_unbound ipopt_unbound_module)
