@@ -32,7 +32,7 @@ mpc_test::SegmentRoad bench_road() {
   return mpc_test::SegmentRoad(segments, 10.0, 15.0);
 }
 
-// CPU time of this thread: less sensitive than wall time to the colleagues' builds
+// CPU time of this thread: less sensitive than wall time to other processes
 // sharing the two cores.
 double thread_cpu_seconds() {
   timespec t{};
