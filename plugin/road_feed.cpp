@@ -43,7 +43,7 @@ RoadFeed::RoadFeed(sumo::SumoApi& api, const Scenario& sc, const VehicleParams& 
     : lanes_(checked_lanes(api, sc, car)),
       end_s_(route_end_s(lanes_, sc, car)),
       horizon_s_(config.horizon_s),
-      a_max_(car.a_comb_max),
+      a_max_(car.a_comb_max * config.planning_accel_fraction),
       stop_distance_factor_(config.adaptive_kmax.stop_distance_factor) {}
 
 double RoadFeed::lookahead(double top_speed) const {
@@ -56,7 +56,9 @@ Road RoadFeed::first_road() {
     const std::vector<PathPoint> more = lanes_.read_until(lanes_.length_read() + kFirstReadStepM);
     points.insert(points.end(), more.begin(), more.end());
   }
-  return Road::from_polyline(points);
+  Road road = Road::from_polyline(points);
+  road.set_open_end(!lanes_.finished());
+  return road;
 }
 
 void RoadFeed::grow(Road& road, double progress, double speed) {
@@ -64,6 +66,7 @@ void RoadFeed::grow(Road& road, double progress, double speed) {
   if (!lanes_.finished() && road.length() - progress < ahead) {
     road.extend(lanes_.read_until(progress + ahead + kReadAheadM));
     road.trim_before(progress - kKeepBehindM);
+    road.set_open_end(!lanes_.finished());
   }
 }
 

@@ -14,13 +14,15 @@ namespace advroad {
 // - v T bounds the horizon's end as long as the car keeps below top_speed (the
 //   fastest speed limit read so far, or the car's speed when that is higher).
 // - The minimum speed lets a car that starts from rest read more than its own length.
-// - The margin covers the road's fit, which is not final near the last points read,
-//   and the longer window of a controller that plans with less than a_max
-//   (planning_accel_fraction f makes its stopping distance 1/f times longer): with
-//   a_max = a_comb_max and f = 0.9, up to stopping distances of 300 m (about 18 m/s
-//   with a_comb_max = 1.6 m/s^2). Faster, Algorithm 1's window can end past the
-//   known road, by up to stop_distance_factor * stop * (1/f - 1) - margin right
-//   before the feed reads more (plugin/road_feed.hpp reads 200 m beyond the reach).
+// - The margin covers the road's fit, which is not final within refit_length (15 m)
+//   of the last points read (the braking envelope counts that stretch as not yet
+//   known, SPEC 8.1), and the distance driven between two reads.
+// a_max is the controller's planning a_max (a_comb_max * planning_accel_fraction):
+// Algorithm 1's window and the braking envelope's stopping distance v^2 / (2 a_max)
+// are both measured with it, so the known road then always reaches past the
+// horizon's end plus stop_distance_factor stopping distances plus the margin, and the
+// settled road (length less refit_length) past the horizon's reach plus the stopping
+// distance at the top speed.
 constexpr double kLookaheadMinSpeed = 5.0;   // [m/s]
 constexpr double kLookaheadMarginM = 50.0;   // [m]
 

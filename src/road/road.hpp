@@ -16,6 +16,7 @@
 // (on a bend it falls short of the arc length of r by (c kappa)^2 / 24 relative,
 // c the vertex spacing: 2e-4 for 1 m on R = 15 m).
 #include <Eigen/Core>
+#include <algorithm>
 #include <span>
 #include <string>
 
@@ -77,6 +78,13 @@ class Road final : public RoadView {
   // Known road: s in [start(), length()]; start() is 0 until trim_before().
   double start() const { return start_; }
   double length() const override { return end_; }
+  // While the road may still be extended (set_open_end(true)), the last refit_length
+  // metres can change: they are not settled yet.
+  double settled_length() const override {
+    return open_end_ ? std::max(start_, end_ - options_.refit_length) : end_;
+  }
+  // Whether more road will be appended at the far end (a road fed piecewise).
+  void set_open_end(bool open) { open_end_ = open; }
   // O(1), no allocation. Held constant (derivatives 0) outside the known road.
   CurvatureSample curvature(double s) const override { return kappa_.at(s); }
   double speed_limit(double s) const override { return speed_limits_.at(s); }
@@ -147,6 +155,7 @@ class Road final : public RoadView {
   StepProfile<LaneWidths, SameWidths> widths_;
   double start_ = 0.0;
   double end_ = 0.0;
+  bool open_end_ = false;
 };
 
 }  // namespace advroad

@@ -19,6 +19,9 @@ class RoadView {
   virtual ~RoadView() = default;
   // Arc length [0, length()] over which the road is known.
   virtual double length() const = 0;
+  // The end of the road that no longer changes when more road is loaded (the
+  // braking envelope's s_known, SPEC 8.1): length() unless the road is still growing.
+  virtual double settled_length() const { return length(); }
   // Twice continuously differentiable in s; constant extrapolation beyond the ends.
   virtual CurvatureSample curvature(double s) const = 0;
   virtual double speed_limit(double s) const = 0;

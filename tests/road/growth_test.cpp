@@ -140,5 +140,15 @@ TEST(RoadGrowth, TenKilometreDriveStaysBounded) {
   EXPECT_LT(test::worst_point_distance(road, slice(points, first_kept, seen), chord[first_kept]), 0.02);
 }
 
+// The settled road of a road fed piecewise stops refit_length before its end.
+TEST(RoadGrowth, AGrowingRoadCountsItsLastStretchAsNotSettled) {
+  std::vector<PathPoint> points;
+  for (int i = 0; i <= 100; ++i) points.push_back(PathPoint{static_cast<double>(i), 0.0});
+  Road road = Road::from_polyline(points);
+  EXPECT_DOUBLE_EQ(road.settled_length(), road.length());
+  road.set_open_end(true);
+  EXPECT_DOUBLE_EQ(road.settled_length(), road.length() - road.options().refit_length);
+}
+
 }  // namespace
 }  // namespace advroad
