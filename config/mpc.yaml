@@ -132,6 +132,19 @@ mpc:
                           # raised to kmax_min, above kmax_max the terminal set is Z_DD)
                           # are read from the model file.
 
+  # dd-envelope, the braking-envelope terminal set (SPEC section 8.1): v_{N+1} below
+  # the largest speed V(s) from which braking within U(v), steering along the road at
+  # mu = 0, respects every bend, speed limit and obstacle known ahead.
+  envelope:
+    # What lies beyond the road loaded so far: stop (the car must be able to stop
+    # before it; sound against anything, also the route's end) | adversarial-road
+    # (the paper's assumption: |kappa| <= kmax_unknown, no obstacle and no lower limit
+    # beyond; sound only under it).
+    beyond_known: stop
+    kmax_unknown: 0.2     # [1/m] adversarial-road's curvature bound (<= the steering
+                          # limit's tan(delta_max) / (L + d_max tan(delta_max)) ~ 0.23)
+    grid_spacing_m: 1.0   # [m] grid of V(s)'s backward pass, in (0, 1]
+
   # Ipopt 3.11.9 options, applied in this order (any Ipopt option may be added here).
   ipopt:
     print_level: 0

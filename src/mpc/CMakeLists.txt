@@ -7,6 +7,8 @@ add_library(advroad_mpc
   terminal_basic.cpp
   terminal_zdd.cpp
   terminal_nndk.cpp
+  terminal_envelope.cpp
+  braking_envelope.cpp
   warm_start.cpp
   solve_attempts.cpp
   fallback_policy.cpp

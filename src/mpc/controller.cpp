@@ -75,6 +75,7 @@ struct MpcController::Impl {
   MpcCounters counters;
   FaultInjection fault;
   std::string_view last_form = "none";
+  std::vector<double> obstacles_s;
 
   Impl(const MpcConfig& c, const VehicleParams& v, std::shared_ptr<const SmoothTerminalFunction> network)
       : config(c), car(v), plan_car(v) {
@@ -140,6 +141,7 @@ struct MpcController::Impl {
     ctx.measured = measured;
     ctx.road = &road;
     ctx.has_plan = plan.valid;
+    ctx.obstacles_s = obstacles_s;
     if (plan.valid) {
       const int t = layout.var(N() + 1, 0);
       ctx.plan_s = plan.point.x[t + kS];
@@ -294,6 +296,7 @@ MpcStepResult MpcController::step(const PathState<double>& measured, const Input
 }
 
 void MpcController::reset() { impl_->reset(); }
+void MpcController::set_obstacles(std::vector<double> obstacles_s) { impl_->obstacles_s = std::move(obstacles_s); }
 void MpcController::set_fault_injection(const FaultInjection& fault) { impl_->fault = fault; }
 const MpcCounters& MpcController::counters() const { return impl_->counters; }
 const MpcConfig& MpcController::config() const { return impl_->config; }

@@ -74,6 +74,9 @@ class MpcController {
   MpcController& operator=(MpcController&&) noexcept;
 
   MpcStepResult step(const PathState<double>& measured, const Input<double>& last_applied, const RoadView& road);
+  // Points on the road (arc length s) the car must be able to stop before, kept until
+  // changed (SPEC 8.2; dd-envelope sets V = 0 there, the other sets ignore them).
+  void set_obstacles(std::vector<double> obstacles_s);
   // Forgets the plan, the kmax history and the counters.
   void reset();
 

@@ -7,6 +7,8 @@
 
 #include "model/config.hpp"
 #include "model/error.hpp"
+#include "model/vehicle.hpp"
+#include "safeset/discriminating_domain.hpp"
 #include "mpc/terminal_set.hpp"
 
 #ifndef ADVROAD_CONFIG_DIR
@@ -93,6 +95,15 @@ void validate(const MpcConfig& c, const std::string& origin) {
   if (!(c.adaptive_kmax.stop_distance_factor >= 1))
     fail("adaptive_kmax.stop_distance_factor", c.adaptive_kmax.stop_distance_factor, "must be >= 1");
   if (!(c.speed_limit_sample_step > 0)) fail("speed_limit_sample_step", c.speed_limit_sample_step, "must be > 0");
+  // The steering-limit bound of SPEC section 4 for the default car and the kernel
+  // grid's d_max (1.25 - W_c / 2); the terminal set checks it for the car it drives.
+  const double kmax_unknown = c.envelope.kmax_unknown;
+  if (!(kmax_unknown > 0)) fail("envelope.kmax_unknown", kmax_unknown, "must be > 0");
+  if (kmax_unknown > dd_kmax_bound(VehicleParams{}, LaneWidths{1.25, 1.25}))
+    fail("envelope.kmax_unknown", kmax_unknown,
+         "is above the steering-limit bound tan(delta_max) / (L + d_max tan(delta_max)) of SPEC 4");
+  if (!(c.envelope.grid_spacing_m > 0 && c.envelope.grid_spacing_m <= 1))
+    fail("envelope.grid_spacing_m", c.envelope.grid_spacing_m, "must be in (0, 1]");
   if (!(c.feasibility_tol > 0)) fail("feasibility_tol", c.feasibility_tol, "must be > 0");
   if (!(c.road_screening_margin >= 0))
     fail("road_screening_margin", c.road_screening_margin, "must be >= 0 (0: keep all road rows)");
@@ -175,6 +186,7 @@ MpcConfig load_mpc_config(const std::string& path) {
       .section("weights")
       .section("adaptive_kmax")
       .section("nndk")
+      .section("envelope")
       .section("ipopt")
       .reject_unknown();
   try {
@@ -215,6 +227,18 @@ MpcConfig load_mpc_config(const std::string& path) {
   FieldReader(mpc["nndk"], path + ": mpc.nndk")
       .text("network_file", c.nndk.network_file)
       .reject_unknown();
+  std::string beyond = c.envelope.beyond_known == BeyondKnown::stop ? "stop" : "adversarial-road";
+  FieldReader(mpc["envelope"], path + ": mpc.envelope")
+      .text("beyond_known", beyond)
+      .number("kmax_unknown", c.envelope.kmax_unknown)
+      .number("grid_spacing_m", c.envelope.grid_spacing_m)
+      .reject_unknown();
+  if (beyond == "stop")
+    c.envelope.beyond_known = BeyondKnown::stop;
+  else if (beyond == "adversarial-road")
+    c.envelope.beyond_known = BeyondKnown::adversarial_road;
+  else
+    throw InputError(path + ": mpc.envelope.beyond_known '" + beyond + "' (valid: stop, adversarial-road)");
   const YAML::Node ipopt = mpc["ipopt"];
   if (ipopt.IsDefined() && !ipopt.IsNull()) {
     if (!ipopt.IsMap()) throw InputError(path + ": mpc.ipopt must be a mapping of option: value");

@@ -75,6 +75,24 @@ struct NndkConfig {
                              // is refused with InputError
 };
 
+// What the braking envelope (dd-envelope, SPEC section 8.1) assumes beyond the road
+// known so far (s_known).
+//  stop:             the car must be able to stop before s_known, V(s_known) = 0 (sound
+//                    against anything, and it covers the route's end).
+//  adversarial_road: the paper's assumption: |kappa| <= kmax_unknown, no obstacle and
+//                    no lower speed limit beyond s_known, V(s_known) =
+//                    sqrt(a_max (1 - d_max kmax_unknown) / kmax_unknown). Sound only
+//                    under that assumption.
+enum class BeyondKnown { stop, adversarial_road };
+
+struct EnvelopeConfig {
+  BeyondKnown beyond_known = BeyondKnown::stop;
+  // [1/m] the road class's curvature bound beyond s_known (adversarial_road); at most
+  // the steering-limit bound tan(delta_max) / (L + d_max tan(delta_max)) (SPEC 4).
+  double kmax_unknown = 0.2;
+  double grid_spacing_m = 1.0;  // [m] grid of the backward pass, in (0, 1]
+};
+
 struct MpcConfig {
   double horizon_s = 2.0;  // N = horizon_s / ts
   double ts = 0.05;
@@ -86,6 +104,7 @@ struct MpcConfig {
   bool terminal_speed_from_limits = true;
   double speed_limit_sample_step = 1.0;  // [m] sampling of the (piecewise-constant) limit
   NndkConfig nndk;
+  EnvelopeConfig envelope;
   // Deceleration b = fraction * a_max the horizon is assumed able to brake with: speed
   // bounds (speed limits per node, the terminal set's v_bar and kmax) are never set
   // below v_0 - b t, so that a curve or a lower limit entering the look-ahead keeps

@@ -7,6 +7,8 @@
 
 namespace advroad::mpc {
 
+class BrakingEnvelope;
+
 // Speed limits and lane widths are piecewise constant in s (not differentiable), so
 // they are evaluated at the warm start's predicted s_k and held fixed during the solve.
 struct SolveData {
@@ -22,6 +24,8 @@ struct SolveData {
   bool network_on = false;
   double network_kmax = 0.0;
   double nn_cutoff = 0.25;
+  // dd-envelope's V(s) (braking_envelope.hpp; null: its row is inactive).
+  const BrakingEnvelope* envelope = nullptr;
   std::array<double, 4> terminal_lower{-2e19, -2e19, -2e19, -2e19};
   std::array<double, 4> terminal_upper{2e19, 2e19, 2e19, 2e19};
   // Radius of U(v) and a_max of Z_DD's speed rows in this solve [m/s^2]; 0: the car's
@@ -35,6 +39,7 @@ struct SolveData {
     zdd_kmax = 0.0;
     network_on = false;
     network_kmax = 0.0;
+    envelope = nullptr;
     terminal_lower.fill(-2e19);
     terminal_upper.fill(2e19);
   }

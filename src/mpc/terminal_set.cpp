@@ -26,6 +26,7 @@ std::vector<std::unique_ptr<Registration>>& registry() {
     add("dd-fixed", make_dd_fixed_terminal, false);
     add("dd-adaptive", make_dd_adaptive_terminal, false);
     add("nndk-adaptive", make_nndk_adaptive_terminal, true);
+    add("dd-envelope", make_dd_envelope_terminal, false);
     return builtin;
   }();
   return entries;

@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -40,6 +41,8 @@ struct TerminalContext {
   bool has_plan = false;
   double plan_s = 0.0, plan_v = 0.0;
   int plan_age = 0;
+  // Points on the road (arc length) the car must stop before (SPEC 8.2).
+  std::span<const double> obstacles_s;
 };
 
 // What a terminal set is built from.
@@ -63,6 +66,10 @@ class TerminalSet {
   virtual void apply(const TerminalChoice& choice, SolveData& data) const = 0;
   // Upper bound the set puts on v_{N+1} at offset d (infinite if none).
   virtual double speed_bound(const TerminalChoice& choice, double d, const LaneWidths& lane) const;
+  // The same at arc length s, for sets whose bound depends on s (dd-envelope).
+  virtual double speed_bound_at(const TerminalChoice& choice, double /*s*/, double d, const LaneWidths& lane) const {
+    return speed_bound(choice, d, lane);
+  }
   // The retry rule: the set to solve the same step with after `failed` did not converge.
   virtual std::optional<TerminalChoice> retry(const TerminalChoice& /*failed*/) const { return std::nullopt; }
   // Forgets the history (kmax filter).
@@ -88,5 +95,6 @@ std::unique_ptr<TerminalSet> make_zero_velocity_terminal(const TerminalSetup& se
 std::unique_ptr<TerminalSet> make_dd_fixed_terminal(const TerminalSetup& setup);
 std::unique_ptr<TerminalSet> make_dd_adaptive_terminal(const TerminalSetup& setup);
 std::unique_ptr<TerminalSet> make_nndk_adaptive_terminal(const TerminalSetup& setup);
+std::unique_ptr<TerminalSet> make_dd_envelope_terminal(const TerminalSetup& setup);
 
 }  // namespace advroad::mpc

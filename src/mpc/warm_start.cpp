@@ -64,7 +64,7 @@ void WarmStart::from_plan(PrimalDual& start, const Plan& plan, bool with_duals, 
     const int prev = layout_.var(k - 1, 0);
     const PathState<double> x{start.x[prev + kS], start.x[prev + kD], start.x[prev + kMu], start.x[prev + kV]};
     double v_high = road.speed_limit(x.s);
-    if (k == N() + 1) v_high = std::min(v_high, terminal_set.speed_bound(terminal, x.d, road.widths(x.s)));
+    if (k == N() + 1) v_high = std::min(v_high, terminal_set.speed_bound_at(terminal, x.s, x.d, road.widths(x.s)));
     const double a = std::clamp(start.x[prev + kA], -x.v / config_.ts, (v_high - x.v) / config_.ts);
     const Input<double> u = project_to_admissible(
         {steady_state_policy(x.d, road.curvature(x.s).kappa, car_).delta, a}, x.v, car_);
@@ -122,7 +122,8 @@ void WarmStart::inserting(PrimalDual& start, const Plan& plan, const RoadView& r
   const PathState<double> xm{old.x[om + kS], old.x[om + kD], old.x[om + kMu], old.x[om + kV]};
   double a_ins = 0.0;
   if (m == last) {  // appended at the end: continue the last acceleration within the bounds
-    double v_high = std::min(road.speed_limit(xm.s), terminal_set.speed_bound(terminal, xm.d, road.widths(xm.s)));
+    double v_high =
+        std::min(road.speed_limit(xm.s), terminal_set.speed_bound_at(terminal, xm.s, xm.d, road.widths(xm.s)));
     a_ins = std::clamp(old.x[layout_.var(N(), kA)], -xm.v / config_.ts, (v_high - xm.v) / config_.ts);
   }
   const Input<double> u_ins =

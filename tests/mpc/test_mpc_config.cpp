@@ -55,6 +55,9 @@ TEST(MpcConfig, BundledFileMatchesTheDocumentedDefaults) {
   EXPECT_EQ(file.speed_limit_sample_step, defaults.speed_limit_sample_step);
   EXPECT_EQ(file.adaptive_kmax.decay_quantum, defaults.adaptive_kmax.decay_quantum);
   EXPECT_EQ(file.nndk.network_file, defaults.nndk.network_file);
+  EXPECT_EQ(file.envelope.beyond_known, defaults.envelope.beyond_known);
+  EXPECT_EQ(file.envelope.kmax_unknown, defaults.envelope.kmax_unknown);
+  EXPECT_EQ(file.envelope.grid_spacing_m, defaults.envelope.grid_spacing_m);
   EXPECT_EQ(file.ipopt_options, defaults.ipopt_options);
   EXPECT_EQ(file.horizon_steps(), 40);
 }
@@ -107,6 +110,26 @@ TEST(MpcConfig, LinearSolverIsLdltOrMumps) {
   MpcConfig programmatic;
   programmatic.ipopt_options.emplace_back("linear_solver", "mumps");
   EXPECT_THROW(validate(programmatic, "test"), InputError);
+}
+
+// dd-envelope's section: one-line errors naming the key.
+TEST(MpcConfig, EnvelopeSectionIsCheckedKeyByKey) {
+  const MpcConfig c = load_mpc_config(write_temp(
+      "mpc_env.yaml", "mpc:\n  envelope:\n    beyond_known: adversarial-road\n    kmax_unknown: 0.1\n"
+                      "    grid_spacing_m: 0.5\n"));
+  EXPECT_EQ(c.envelope.beyond_known, BeyondKnown::adversarial_road);
+  EXPECT_EQ(c.envelope.kmax_unknown, 0.1);
+  EXPECT_EQ(c.envelope.grid_spacing_m, 0.5);
+  const std::pair<std::string, std::string> bad[] = {
+      {"kmax_unknown: 0", "mpc.envelope.kmax_unknown"},     {"kmax_unknown: -0.1", "mpc.envelope.kmax_unknown"},
+      {"kmax_unknown: 0.3", "mpc.envelope.kmax_unknown"},   {"grid_spacing_m: 0", "mpc.envelope.grid_spacing_m"},
+      {"grid_spacing_m: -1", "mpc.envelope.grid_spacing_m"}, {"grid_spacing_m: 1.5", "mpc.envelope.grid_spacing_m"},
+      {"beyond_known: maybe", "mpc.envelope.beyond_known"}, {"kmax: 0.1", "kmax"}};
+  for (const auto& [line, key] : bad) {
+    const std::string error = error_of(write_temp("mpc_env_bad.yaml", "mpc:\n  envelope:\n    " + line + "\n"));
+    EXPECT_NE(error.find(key), std::string::npos) << line << ": " << error;
+    EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+  }
 }
 
 TEST(MpcConfig, TerminalNames) {

@@ -268,7 +268,8 @@ INSTANTIATE_TEST_SUITE_P(Variants, NlpDerivatives,
                                            Case{TerminalVariant::nndk_adaptive, true},
                                            Case{TerminalVariant::nndk_adaptive, false},
                                            Case{TerminalVariant::dd_adaptive, false, 1.3},
-                                           Case{TerminalVariant::nndk_adaptive, true, 1.3}),
+                                           Case{TerminalVariant::nndk_adaptive, true, 1.3},
+                                           Case{TerminalVariant{"dd-envelope"}}),
                          [](const ::testing::TestParamInfo<Case>& info) {
                            const bool zdd_of_nndk = info.param.variant == TerminalVariant::nndk_adaptive && !info.param.network;
                            std::string name = terminal_name(info.param.variant) + (zdd_of_nndk ? "_zdd" : "") +

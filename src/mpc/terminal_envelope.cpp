@@ -1,0 +1,145 @@
+// dd-envelope, the braking-envelope terminal set of SPEC section 8.1: mu_{N+1} = 0,
+// d_{N+1} in the Z_DD band of the narrowest lane ahead, v_{N+1} <= V(s_{N+1}) with V
+// the smooth braking envelope (braking_envelope.hpp) of the road known so far, and
+// s_{N+1} before the point where the car must have stopped. The backup manoeuvre
+// behind it (steady-state steering, braking within U(v)) respects everything known
+// ahead, so the set needs no smoothing filter and is never relaxed; a step without a
+// solution is a solver failure or a model mismatch. No retry rule.
+#include <algorithm>
+#include <cmath>
+
+#include "model/error.hpp"
+#include "mpc/adaptive_kmax.hpp"
+#include "mpc/braking_envelope.hpp"
+#include "mpc/terminal_set.hpp"
+#include "safeset/discriminating_domain.hpp"
+
+namespace advroad::mpc {
+namespace {
+
+// v_{N+1}^2 - V_s^2(s_{N+1}) <= 0 (the smooth envelope of V^2, see
+// BrakingEnvelope::smooth_sq); without an envelope (before apply) the inactive row 0 in
+// [-1, 1].
+class EnvelopeRow final : public SmoothPiece<EnvelopeRow, 2, 1> {
+ public:
+  static constexpr bool kHasCost = false;
+  static constexpr std::array<VarRef, 2> kVariables{{{0, kS}, {0, kV}}};
+  static constexpr std::array<std::pair<int, int>, 3> kHessianEntries{{{0, 0}, {1, 0}, {1, 1}}};
+  const char* name() const override { return "envelope-row"; }
+  PieceKind kind() const override { return PieceKind::terminal; }
+  void bounds(const PieceContext& ctx, int, double* lower, double* upper) const override {
+    const bool on = ctx.data->envelope != nullptr;
+    lower[0] = on ? -kInfBound : -1.0;
+    upper[0] = on ? 0.0 : 1.0;
+  }
+  template <class T>
+  std::array<T, 1> residuals_of(const PieceContext& ctx, int, const std::array<T, 2>& y) const {
+    if (!ctx.data->envelope) {
+      T zero = y[1] * 0.0;
+      return {zero};
+    }
+    T row = y[1] * y[1] - ctx.data->envelope->smooth_sq(y[0]);
+    return {row};
+  }
+};
+
+// [m] beyond the horizon's reach plus the stopping distance at v_cap, the envelope
+// ends (with a stop): on a road known far ahead (the whole road in the simulator) the
+// grid stays a few hundred points, and a point that recedes with the car is as sound
+// an end as s_known.
+constexpr double kExtentMarginM = 50.0;
+
+class EnvelopeTerminal final : public TerminalSet {
+ public:
+  static constexpr std::string_view kForm = "envelope";
+
+  explicit EnvelopeTerminal(const TerminalSetup& setup) : setup_(setup) {
+    const EnvelopeConfig& env = setup.config->envelope;
+    const double bound = dd_kmax_bound(setup.car, LaneWidths{1.25, 1.25});
+    if (env.beyond_known == BeyondKnown::adversarial_road && env.kmax_unknown > bound)
+      throw InputError("mpc.envelope.kmax_unknown = " + std::to_string(env.kmax_unknown) +
+                       " is above the vehicle's steering-limit bound " + std::to_string(bound) + " 1/m");
+  }
+
+  std::vector<std::unique_ptr<OcpPiece>> constraint_pieces() const override {
+    std::vector<std::unique_ptr<OcpPiece>> pieces;
+    pieces.push_back(std::make_unique<EnvelopeRow>());
+    return pieces;
+  }
+
+  TerminalChoice choose(const TerminalContext& ctx) override {
+    const MpcConfig& config = *setup_.config;
+    const RoadView& road = *ctx.road;
+    const double a_plan = setup_.plan_car.a_comb_max;
+    const double factor = config.adaptive_kmax.stop_distance_factor;
+    // Where the plan ends, and Algorithm 1's window from there: its narrowest lane
+    // gives the band d_{N+1} (and the backup) keeps.
+    const LookaheadWindow window =
+        ctx.has_plan ? kmax_lookahead(ctx.plan_s, ctx.plan_v, a_plan, factor)
+                     : kmax_lookahead_cold(ctx.measured.s, ctx.measured.v, config.horizon_s, a_plan,
+                                           setup_.car.v_cap, factor);
+    narrowest_ = narrowest_lane(road, window.begin, window.end, config.speed_limit_sample_step);
+    const double half_width = setup_.car.half_width();
+    const double d_max = std::max(0.0, std::max(narrowest_.left, narrowest_.right) - half_width);
+
+    const double v_top = setup_.car.v_cap;
+    const double extent = ctx.measured.s + v_top * config.horizon_s + v_top * v_top / (2.0 * a_plan) + kExtentMarginM;
+    EnvelopeInput in;
+    in.road = &road;
+    in.s_begin = ctx.measured.s;
+    in.s_known = std::min(road.settled_length(), extent);
+    in.a_max = a_plan;
+    in.d_max = d_max;
+    in.v_bar = v_top;
+    in.beyond = in.s_known < road.settled_length() ? BeyondKnown::stop : config.envelope.beyond_known;
+    in.kmax_unknown = config.envelope.kmax_unknown;
+    in.obstacles_s = ctx.obstacles_s;
+    in.spacing = config.envelope.grid_spacing_m;
+    envelope_ = BrakingEnvelope::compute(in);
+
+    TerminalChoice c;
+    c.form = kForm;
+    c.kmax_ahead = road.max_abs_curvature(window.begin, window.end);
+    c.v_bar = envelope_.smooth(window.begin);
+    return c;
+  }
+
+  void apply(const TerminalChoice&, SolveData& data) const override {
+    const double half_width = setup_.car.half_width();
+    data.envelope = &envelope_;
+    data.terminal_lower[kMu] = data.terminal_upper[kMu] = 0.0;
+    data.terminal_lower[kD] = std::min(0.0, -(narrowest_.right - half_width));
+    data.terminal_upper[kD] = std::max(0.0, narrowest_.left - half_width);
+    data.terminal_upper[kS] = std::min(data.terminal_upper[kS], envelope_.stop_by());
+  }
+
+  double speed_bound(const TerminalChoice& choice, double, const LaneWidths&) const override { return choice.v_bar; }
+  double speed_bound_at(const TerminalChoice&, double s, double, const LaneWidths&) const override {
+    return envelope_.smooth(s);
+  }
+
+ private:
+  // The smallest half-widths on each side over [s0, s1], sampled every `step`.
+  static LaneWidths narrowest_lane(const RoadView& road, double s0, double s1, double step) {
+    LaneWidths narrowest = road.widths(s0);
+    for (double s = s0 + step;; s += step) {
+      const LaneWidths w = road.widths(std::min(s, s1));
+      narrowest.left = std::min(narrowest.left, w.left);
+      narrowest.right = std::min(narrowest.right, w.right);
+      if (s >= s1) break;
+    }
+    return narrowest;
+  }
+
+  TerminalSetup setup_;
+  BrakingEnvelope envelope_;
+  LaneWidths narrowest_{0.0, 0.0};
+};
+
+}  // namespace
+
+std::unique_ptr<TerminalSet> make_dd_envelope_terminal(const TerminalSetup& setup) {
+  return std::make_unique<EnvelopeTerminal>(setup);
+}
+
+}  // namespace advroad::mpc

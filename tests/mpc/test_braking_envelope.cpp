@@ -1,0 +1,346 @@
+// dd-envelope (SPEC section 8.1): the braking envelope's backward pass on its own, its
+// smooth under-approximation, its row's derivatives through the assembler and Ipopt's
+// checker, closed loops that stop behind a fixed obstacle, and the look-ahead the
+// plugin loads.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "model/error.hpp"
+#include "mpc/braking_envelope.hpp"
+#include "mpc/controller.hpp"
+#include "mpc/lookahead.hpp"
+#include "mpc/nlp.hpp"
+#include "mpc/terminal_set.hpp"
+#include "mpc_test_support.hpp"
+#include "road/road.hpp"  // RoadOptions
+
+namespace advroad {
+namespace {
+
+using mpc::BrakingEnvelope;
+using mpc::EnvelopeInput;
+using mpc_test::SegmentRoad;
+
+constexpr double kAPlan = 1.44;  // 0.9 * 1.6
+
+EnvelopeInput input_on(const RoadView& road, double s_known, double d_max = 0.3) {
+  EnvelopeInput in;
+  in.road = &road;
+  in.s_begin = 0.0;
+  in.s_known = s_known;
+  in.a_max = kAPlan;
+  in.d_max = d_max;
+  in.v_bar = 35.0;
+  return in;
+}
+
+TEST(BrakingEnvelope, OnAStraightItIsTheStoppingProfile) {
+  const SegmentRoad road({{500.0, 0.0}}, 10.0, 30.0);
+  const BrakingEnvelope env = BrakingEnvelope::compute(input_on(road, 200.0));
+  ASSERT_EQ(env.grid_points(), 201);
+  for (int i = 0; i < env.grid_points(); ++i) {
+    const double s = env.grid_s(i);
+    EXPECT_NEAR(env.grid_value(i), std::min(30.0, std::sqrt(2.0 * kAPlan * (200.0 - s))), 1e-9) << "s " << s;
+  }
+  EXPECT_EQ(env.stop_by(), 200.0);
+  // Braking from V itself ends at the known road's end.
+  EXPECT_NEAR(env.stop_position(100.0, env.grid_value(100)), 200.0, 1e-6);
+}
+
+TEST(BrakingEnvelope, ABendCapsItAndBrakingForItStartsEarlier) {
+  const double d_max = 0.3, k = 1.0 / 30.0;
+  const auto road = mpc_test::straight_then_bend(100.0, 30.0, 1.2, 300.0, 30.0);
+  const BrakingEnvelope env = BrakingEnvelope::compute(input_on(road, 400.0, d_max));
+  const double cap = std::sqrt(kAPlan * (1.0 - d_max * k) / k);
+  for (int i = 0; i < env.grid_points(); ++i) {
+    const double s = env.grid_s(i);
+    if (s >= 105.0 && s <= 131.0) EXPECT_LE(env.grid_value(i), cap + 1e-12) << "s " << s;
+    // Before the bend (its curvature is full from 105 m): no faster than braking to the cap there.
+    if (s <= 105.0) EXPECT_LE(env.grid_value(i), std::sqrt(cap * cap + 2.0 * kAPlan * (105.0 - s)) + 1e-9);
+  }
+  EXPECT_NEAR(env.grid_at(120.0), cap, 1e-9);  // inside the bend the cap itself
+  EXPECT_GT(env.grid_at(0.0), 17.0);           // far before it much faster
+}
+
+TEST(BrakingEnvelope, AnObstacleZeroesItAndBoundsTheStop) {
+  const SegmentRoad road({{500.0, 0.0}}, 10.0, 30.0);
+  EnvelopeInput in = input_on(road, 400.0);
+  const std::vector<double> obstacles{-20.0, 150.5, 300.0};  // the first is behind
+  in.obstacles_s = obstacles;
+  const BrakingEnvelope env = BrakingEnvelope::compute(in);
+  EXPECT_EQ(env.stop_by(), 150.5);
+  for (int i = 0; i < env.grid_points(); ++i)
+    EXPECT_LE(env.grid_value(i), std::sqrt(2.0 * kAPlan * std::max(0.0, 150.5 - env.grid_s(i))) + 1e-9);
+  EXPECT_EQ(env.smooth(150.0), 0.0);
+  EXPECT_EQ(env.smooth(200.0), 0.0);
+  EXPECT_GT(env.smooth(100.0), 10.0);
+}
+
+TEST(BrakingEnvelope, AdversarialRoadBeyondEndsAtTheZddSpeedOfKmaxUnknown) {
+  const SegmentRoad road({{500.0, 0.0}}, 10.0, 30.0);
+  EnvelopeInput in = input_on(road, 200.0);
+  in.beyond = BeyondKnown::adversarial_road;
+  in.kmax_unknown = 0.2;
+  const BrakingEnvelope env = BrakingEnvelope::compute(in);
+  const double v_end = std::sqrt(kAPlan * (1.0 - 0.3 * 0.2) / 0.2);
+  EXPECT_NEAR(env.grid_value(env.grid_points() - 1), v_end, 1e-12);
+  EXPECT_NEAR(env.grid_value(100), std::sqrt(v_end * v_end + 2.0 * kAPlan * 100.0), 1e-9);
+  EXPECT_TRUE(std::isinf(env.stop_by()));
+}
+
+// The smooth envelope never lies above the grid values: on [s_i, s_{i+1}] it is below
+// both; on the approach to the bend (braking, V falls by < 0.5 m/s per metre) it lags
+// them by about two grid spacings of braking.
+TEST(BrakingEnvelope, SmoothEnvelopeNeverExceedsTheGridValues) {
+  const auto road = mpc_test::straight_then_bend(100.0, 25.0, 1.2, 300.0, 20.0);
+  for (double spacing : {1.0, 0.5, 0.37}) {
+    EnvelopeInput in = input_on(road, 350.0);
+    in.spacing = spacing;
+    const std::vector<double> obstacles{260.0};
+    in.obstacles_s = obstacles;
+    const BrakingEnvelope env = BrakingEnvelope::compute(in);
+    double worst_gap = 0.0;
+    for (int i = 0; i + 1 < env.grid_points(); ++i) {
+      const double bound = std::min(env.grid_value(i), env.grid_value(i + 1));
+      for (double t = 0.0; t <= 1.0; t += 0.125) {
+        const double s = env.grid_s(i) + t * spacing;
+        EXPECT_LE(env.smooth(s), bound + 1e-12) << "spacing " << spacing << " s " << s;
+        EXPECT_GE(env.smooth(s), -1e-12);
+        if (env.grid_s(i) < 90.0) worst_gap = std::max(worst_gap, bound - env.smooth(s));
+      }
+    }
+    EXPECT_LT(worst_gap, 0.5) << "spacing " << spacing;
+  }
+}
+
+// The smooth envelope is one the backup can follow: braking at the rate U(v) leaves
+// keeps v^2 below it, d(V_s^2)/ds >= -2 b (on a straight b = a_max), up to the stop.
+TEST(BrakingEnvelope, SmoothEnvelopeCanBeFollowedByBraking) {
+  const SegmentRoad road({{500.0, 0.0}}, 10.0, 20.0);
+  EnvelopeInput in = input_on(road, 400.0);
+  const std::vector<double> obstacles{180.3};
+  in.obstacles_s = obstacles;
+  const BrakingEnvelope env = BrakingEnvelope::compute(in);
+  for (double s = 0.0; s < 185.0; s += 0.05) {
+    const double slope = (env.smooth_sq(s + 1e-4) - env.smooth_sq(s - 1e-4)) / 2e-4;
+    EXPECT_GE(slope, -2.0 * kAPlan - 1e-6) << "s " << s;
+  }
+  EXPECT_GT(env.smooth(175.0), 2.0);  // it reaches the stop within a few spacings
+}
+
+// More known road never lowers the envelope (the grids coincide: anchored at s = 0).
+TEST(BrakingEnvelope, MoreKnownRoadNeverLowersIt) {
+  const auto road = mpc_test::straight_then_bend(150.0, 30.0, 1.0, 300.0, 25.0);
+  EnvelopeInput near = input_on(road, 140.3), far = input_on(road, 260.8);
+  near.s_begin = far.s_begin = 12.4;
+  const BrakingEnvelope a = BrakingEnvelope::compute(near), b = BrakingEnvelope::compute(far);
+  for (int i = 0; i < a.grid_points(); ++i) {
+    ASSERT_EQ(a.grid_s(i), b.grid_s(i));
+    EXPECT_LE(a.grid_value(i), b.grid_value(i) + 1e-12);
+    EXPECT_LE(a.smooth(a.grid_s(i) + 0.3), b.smooth(a.grid_s(i) + 0.3) + 1e-12);
+  }
+}
+
+// The look-ahead the plugin loads (with the planning a_max): the settled part always
+// exceeds the horizon's reach plus the stopping distance at the top speed, and the
+// known road Algorithm 1's window.
+TEST(RoadLookahead, ExceedsTheReachPlusTheStoppingDistance) {
+  const double a_plan = MpcConfig{}.planning_accel_fraction * VehicleParams{}.a_comb_max;
+  const double factor = MpcConfig{}.adaptive_kmax.stop_distance_factor;
+  const double refit = RoadOptions{}.refit_length;
+  for (double horizon : {2.0, 9.0, 14.0}) {
+    for (double v = 0.0; v <= 35.0; v += 0.1) {
+      const double ahead = road_lookahead_m(v, horizon, a_plan, factor);
+      EXPECT_GT(ahead - refit, v * horizon + v * v / (2.0 * a_plan)) << "v " << v << " T " << horizon;
+      EXPECT_GT(ahead, v * horizon + factor * 1.5 * v * v / a_plan) << "v " << v << " T " << horizon;
+    }
+  }
+}
+
+// The row v_{N+1}^2 - V_s^2(s_{N+1}) <= 0 through the assembler, on a stretch where V varies
+// with s (braking for a bend), against central differences.
+TEST(EnvelopeTerminal, RowDerivativesMatchCentralDifferencesThroughTheAssembler) {
+  constexpr int N = 3;
+  MpcConfig config;
+  const VehicleParams car;
+  VehicleParams plan_car = car;
+  plan_car.a_comb_max *= config.planning_accel_fraction;
+  const auto set = mpc::make_terminal_set("dd-envelope", {&config, car, plan_car, nullptr});
+  Ipopt::SmartPtr<mpc::PathFollowingNlp> nlp =
+      new mpc::PathFollowingNlp(N, 0.05, car, config.weights, set->constraint_pieces(), nullptr);
+  const auto road = mpc_test::straight_then_bend(14.0, 10.0, 1.0, 100.0, 12.0);
+  auto& data = nlp->data();
+  data.road = &road;
+  for (auto& lane : data.lanes) lane = {1.6, 1.7};
+  mpc::TerminalContext ctx;
+  ctx.measured = {5.0, 0.0, 0.0, 6.0};
+  ctx.road = &road;
+  set->apply(set->choose(ctx), data);
+  Ipopt::Index n, m, nj, nh;
+  Ipopt::TNLP::IndexStyleEnum style;
+  nlp->get_nlp_info(n, m, nj, nh, style);
+  const auto owner = nlp->row_owner(m - 1);
+  ASSERT_GE(owner.piece, 0);
+  EXPECT_STREQ(nlp->piece(owner.piece).name(), "envelope-row");
+
+  std::vector<Ipopt::Index> jr(nj), jc(nj), hr(nh), hc(nh);
+  nlp->eval_jac_g(n, nullptr, false, m, nj, jr.data(), jc.data(), nullptr);
+  nlp->eval_h(n, nullptr, false, 1.0, m, nullptr, false, nh, hr.data(), hc.data(), nullptr);
+  const auto& L = nlp->layout();
+  const int s_col = L.var(N + 1, mpc::kS), v_col = L.var(N + 1, mpc::kV);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (double s_end : {7.3, 8.9, 10.2, 11.55}) {
+    std::vector<double> x(n);
+    for (int k = 0; k <= N + 1; ++k) {
+      x[L.var(k, mpc::kS)] = 5.0 + (s_end - 5.0) * k / (N + 1);
+      x[L.var(k, mpc::kD)] = 0.3 * u(rng);
+      x[L.var(k, mpc::kMu)] = 0.1 * u(rng);
+      x[L.var(k, mpc::kV)] = 6.0 + u(rng);
+      if (k <= N) x[L.var(k, mpc::kDelta)] = 0.1 * u(rng), x[L.var(k, mpc::kA)] = u(rng);
+    }
+    std::vector<double> lambda(m, 0.0);
+    lambda[m - 1] = 0.7;
+    auto row_value = [&](const std::vector<double>& at) {
+      std::vector<double> g(m);
+      nlp->eval_g(n, at.data(), true, m, g.data());
+      return g[m - 1];
+    };
+    auto jacobian_row = [&](const std::vector<double>& at) {
+      std::vector<double> values(nj), row(n, 0.0);
+      nlp->eval_jac_g(n, at.data(), true, m, nj, nullptr, nullptr, values.data());
+      for (int e = 0; e < nj; ++e)
+        if (jr[e] == m - 1) row[jc[e]] += values[e];
+      return row;
+    };
+    std::vector<double> hv(nh);
+    nlp->eval_h(n, x.data(), true, 0.0, m, lambda.data(), true, nh, nullptr, nullptr, hv.data());
+    double h_ss = 0.0;
+    for (int e = 0; e < nh; ++e)
+      if (hr[e] == s_col && hc[e] == s_col) h_ss += hv[e];
+    const std::vector<double> row = jacobian_row(x);
+    const double h = 1e-6;
+    std::vector<double> xp = x, xm = x;
+    xp[s_col] += h;
+    xm[s_col] -= h;
+    EXPECT_NEAR(row[s_col], (row_value(xp) - row_value(xm)) / (2 * h), 1e-6) << "s " << s_end;
+    EXPECT_NEAR(row[v_col], 2.0 * x[v_col], 1e-12);
+    EXPECT_NEAR(h_ss, lambda[m - 1] * (jacobian_row(xp)[s_col] - jacobian_row(xm)[s_col]) / (2 * h), 1e-4)
+        << "s " << s_end;
+    EXPECT_GT(row[s_col], 0.0) << "s " << s_end;  // V falls towards the bend: the row grows with s
+  }
+}
+
+TEST(EnvelopeTerminal, IpoptDerivativeCheckerReportsNoErrors) {
+  const std::string file = ::testing::TempDir() + "mpc_derivative_test_dd_envelope.txt";
+  std::remove(file.c_str());
+  MpcConfig config;
+  config.terminal = parse_terminal("dd-envelope");
+  config.horizon_s = 0.5;
+  config.ipopt_options.push_back({"derivative_test", "second-order"});
+  config.ipopt_options.push_back({"point_perturbation_radius", "0.1"});
+  config.ipopt_options.push_back({"output_file", file});
+  config.ipopt_options.push_back({"file_print_level", "5"});
+  MpcController controller(config, VehicleParams{});
+  const auto road = mpc_test::straight_then_bend(10.0, 10.0, 1.2, 100.0, 12.0);
+  controller.step({5.0, 0.2, 0.05, 6.0}, {0.0, 0.0}, road);
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find("Starting derivative checker for second derivatives"), std::string::npos);
+  EXPECT_NE(text.str().find("No errors detected by derivative checker"), std::string::npos)
+      << text.str().substr(0, 4000);
+}
+
+struct StopRun {
+  double s_max = 0.0, v_final = 0.0, plan_s_max = 0.0;
+  int steps = 0, solved = 0, fallbacks = 0;
+  double solve_time_s = 0.0;
+};
+
+// The kinematic plant from `x` with a fixed obstacle at s_obstacle.
+StopRun drive_to_obstacle(const RoadView& road, PathState<double> x, double s_obstacle, int steps) {
+  MpcConfig config;
+  config.terminal = parse_terminal("dd-envelope");
+  const VehicleParams car;
+  MpcController controller(config, car);
+  controller.set_obstacles({s_obstacle});
+  Input<double> last{0.0, 0.0};
+  StopRun run;
+  for (int i = 0; i < steps; ++i) {
+    const MpcStepResult r = controller.step(x, last, road);
+    ++run.steps;
+    run.solved += r.solved;
+    run.fallbacks += r.fallback != Fallback::none;
+    run.solve_time_s += r.solve_time_s;
+    EXPECT_FALSE(r.terminal_relaxed);
+    if (r.solved) {
+      EXPECT_EQ(r.plan_states.back().mu, 0.0);
+      for (const PathState<double>& p : r.plan_states) run.plan_s_max = std::max(run.plan_s_max, p.s);
+    }
+    last = r.input;
+    x = mpc_test::kinematic_plant(x, r.input, road, car.wheelbase, config.ts);
+    run.s_max = std::max(run.s_max, x.s);
+  }
+  run.v_final = x.v;
+  return run;
+}
+
+TEST(EnvelopeTerminal, StopsBehindAFixedObstacleOnAStraight) {
+  const SegmentRoad road({{600.0, 0.0}}, 10.0, 15.0);
+  const StopRun run = drive_to_obstacle(road, {0.0, 0.2, 0.0, 10.0}, 150.0, 500);
+  std::printf("straight: s_max %.2f m (obstacle 150), v_final %.4f m/s, solved %d/%d, mean solve %.2f ms\n",
+              run.s_max, run.v_final, run.solved, run.steps, 1e3 * run.solve_time_s / run.steps);
+  EXPECT_EQ(run.fallbacks, 0);
+  EXPECT_EQ(run.solved, run.steps);
+  EXPECT_LE(run.s_max, 150.0 + 1e-4);
+  EXPECT_LE(run.plan_s_max, 150.0 + 1e-4);  // Ipopt meets bounds within its tolerance
+  EXPECT_GT(run.s_max, 140.0);  // it does drive up to it
+  EXPECT_LT(run.v_final, 1e-3);
+}
+
+TEST(EnvelopeTerminal, StopsBehindAFixedObstacleInABend) {
+  const auto road = mpc_test::straight_then_bend(60.0, 40.0, 1.2, 300.0, 15.0);
+  const StopRun run = drive_to_obstacle(road, {0.0, -0.2, 0.0, 8.0}, 90.0, 400);
+  std::printf("bend: s_max %.2f m (obstacle 90), v_final %.4f m/s, solved %d/%d, mean solve %.2f ms\n", run.s_max,
+              run.v_final, run.solved, run.steps, 1e3 * run.solve_time_s / run.steps);
+  EXPECT_EQ(run.fallbacks, 0);
+  EXPECT_EQ(run.solved, run.steps);
+  EXPECT_LE(run.s_max, 90.0 + 1e-4);
+  EXPECT_LE(run.plan_s_max, 90.0 + 1e-4);
+  EXPECT_GT(run.s_max, 80.0);
+  EXPECT_LT(run.v_final, 1e-3);
+}
+
+// Without obstacles, on a known road: the whole way, every step solved, never relaxed.
+TEST(EnvelopeTerminal, DrivesABendWithoutFallbacks) {
+  const auto road = mpc_test::straight_then_bend(80.0, 30.0, 1.2, 400.0, 15.0);
+  const StopRun run = drive_to_obstacle(road, {0.0, 0.2, 0.0, 5.0}, 1e9, 500);
+  std::printf("bend, no obstacle: s %.1f m, solved %d/%d, mean solve %.2f ms\n", run.s_max, run.solved, run.steps,
+              1e3 * run.solve_time_s / run.steps);
+  EXPECT_EQ(run.fallbacks, 0);
+  EXPECT_GT(run.s_max, 200.0);
+}
+
+TEST(EnvelopeTerminal, RefusesAKmaxUnknownAboveTheCarsSteeringBound) {
+  MpcConfig config;
+  config.terminal = parse_terminal("dd-envelope");
+  config.envelope.beyond_known = BeyondKnown::adversarial_road;
+  config.envelope.kmax_unknown = 0.2;
+  VehicleParams car;
+  car.delta_max = 0.4;  // tan(0.4) / (2.68 + 0.34 tan(0.4)) ~ 0.16
+  try {
+    MpcController controller(config, car);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("mpc.envelope.kmax_unknown"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace advroad
