@@ -29,9 +29,11 @@ double lateral_factor(double k, double d_max) {
 // left side grows and the right falls with x: one root, from
 // (1 + 4 h^2 c^2) x^2 - 2 x1 x + x1^2 - 4 h^2 a^2 = 0. Without a real root x1 is above
 // the lateral limit already (then the cap decides).
-double backward_speed_sq(double x1, double h, double a, double c) {
-  const double q = 4.0 * h * h * c * c;
-  const double disc = (1.0 + q) * 4.0 * h * h * a * a - q * x1 * x1;
+// With the brake fraction f the rate is f b(x): the same root with h f for h.
+double backward_speed_sq(double x1, double h, double a, double c, double f) {
+  const double hf = h * f;
+  const double q = 4.0 * hf * hf * c * c;
+  const double disc = (1.0 + q) * 4.0 * hf * hf * a * a - q * x1 * x1;
   if (!(disc >= 0.0)) return x1;
   return (x1 + std::sqrt(disc)) / (1.0 + q);
 }
@@ -73,10 +75,10 @@ BrakingEnvelope BrakingEnvelope::compute(const EnvelopeInput& in) {
     const double cap = interval_cap(k, limit, in);
     const double c = lateral_factor(k, in.d_max);
     const double x1 = env.values_[i + 1] * env.values_[i + 1];
-    const double v = std::min(cap, std::sqrt(backward_speed_sq(x1, s1 - s0, in.a_max, c)));
+    const double v = std::min(cap, std::sqrt(backward_speed_sq(x1, s1 - s0, in.a_max, c, in.brake_fraction)));
     env.values_[i] = v;
     const double a_lat = std::min(in.a_max, c * v * v);
-    env.brake_[i] = std::sqrt(std::max(0.0, in.a_max * in.a_max - a_lat * a_lat));
+    env.brake_[i] = in.brake_fraction * std::sqrt(std::max(0.0, in.a_max * in.a_max - a_lat * a_lat));
   }
   // Control point m of the padded grid (ghost points hold the end values) is used by
   // the spline's intervals m-3..m, whose grid points are m-3..m+1: its value is the

@@ -31,6 +31,10 @@ struct EnvelopeInput {
   double kmax_unknown = 0.2;              // [1/m], adversarial_road only
   std::span<const double> obstacles_s;    // points where V = 0 (those 1 m behind s_begin ignored)
   double spacing = 1.0;                   // grid spacing [m], in (0, 1]
+  // The backup brakes with this fraction of what U(v) leaves (sound for any fraction
+  // in (0, 1]; below 1 the plan can brake harder than the envelope assumes, which
+  // absorbs the plant's mismatch instead of leaving the next NLP infeasible).
+  double brake_fraction = 1.0;
 };
 
 class BrakingEnvelope {

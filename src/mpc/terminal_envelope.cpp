@@ -95,6 +95,7 @@ class EnvelopeTerminal final : public TerminalSet {
     in.kmax_unknown = config.envelope.kmax_unknown;
     in.obstacles_s = ctx.obstacles_s;
     in.spacing = config.envelope.grid_spacing_m;
+    in.brake_fraction = config.feasibility_brake_fraction;
     envelope_ = BrakingEnvelope::compute(in);
 
     TerminalChoice c;

@@ -116,7 +116,7 @@ void add_run_command(CLI::App& app, Action& action) {
   auto o = std::make_shared<RunOptions>();
   CLI::App* cmd = app.add_subcommand("run", "Run a scenario: the MPC drives the ego through SUMO traffic, headless");
   cmd->add_option("scenario", o->scenario, "Scenario file (YAML)")->required();
-  cmd->add_option("--terminal", o->terminal, "Terminal constraint: none, zero-velocity, dd-fixed, dd-adaptive, nndk-adaptive");
+  cmd->add_option("--terminal", o->terminal, "Terminal constraint: none, zero-velocity, dd-fixed, dd-adaptive, nndk-adaptive, dd-envelope");
   cmd->add_option("--horizon-s", o->horizon_s, "Prediction horizon [s] (a multiple of 0.05)");
   cmd->add_option("--out", o->out, "Output folder (default: the scenario's outputs.dir)");
   cmd->add_option("--sumo-mode", o->sumo_mode, "embedded (libsumo) or traci (external sumo)")->capture_default_str();
