@@ -49,7 +49,9 @@ class NlpDerivatives : public ::testing::TestWithParam<Case> {
     config_.terminal = c.variant;
     VehicleParams plan_car = car_;
     plan_car.a_comb_max *= config_.planning_accel_fraction;
-    const auto terminal = mpc::make_terminal_set(terminal_name(c.variant), {&config_, car_, plan_car, network});
+    // Kept by the fixture: the NLP's data may point into it (dd-envelope's V(s)).
+    terminal_ = mpc::make_terminal_set(terminal_name(c.variant), {&config_, car_, plan_car, network});
+    mpc::TerminalSet* terminal = terminal_.get();
     nlp_ = new PathFollowingNlp(N_, 0.05, car_, w, terminal->constraint_pieces(), network);
     auto& data = nlp_->data();
     data.road = &road_;
@@ -138,6 +140,7 @@ class NlpDerivatives : public ::testing::TestWithParam<Case> {
   MpcConfig config_;
   VehicleParams car_;
   mpc_test::SineRoad road_;
+  std::unique_ptr<mpc::TerminalSet> terminal_;
   Ipopt::SmartPtr<PathFollowingNlp> nlp_;
   Ipopt::Index n_ = 0, m_ = 0, nnz_j_ = 0, nnz_h_ = 0;
   Ipopt::TNLP::IndexStyleEnum style_;
