@@ -16,6 +16,7 @@
 #include "mpc/lookahead.hpp"
 #include "mpc/nlp.hpp"
 #include "mpc/terminal_set.hpp"
+#include "ipopt_derivative_report.hpp"
 #include "mpc_test_support.hpp"
 #include "road/road.hpp"  // RoadOptions
 
@@ -237,24 +238,10 @@ TEST(EnvelopeTerminal, RowDerivativesMatchCentralDifferencesThroughTheAssembler)
 }
 
 TEST(EnvelopeTerminal, IpoptDerivativeCheckerReportsNoErrors) {
-  const std::string file = ::testing::TempDir() + "mpc_derivative_test_dd_envelope.txt";
-  std::remove(file.c_str());
-  MpcConfig config;
-  config.terminal = parse_terminal("dd-envelope");
-  config.horizon_s = 0.5;
-  config.ipopt_options.push_back({"derivative_test", "second-order"});
-  config.ipopt_options.push_back({"point_perturbation_radius", "0.1"});
-  config.ipopt_options.push_back({"output_file", file});
-  config.ipopt_options.push_back({"file_print_level", "5"});
-  MpcController controller(config, VehicleParams{});
-  const auto road = mpc_test::straight_then_bend(10.0, 10.0, 1.2, 100.0, 12.0);
-  controller.step({5.0, 0.2, 0.05, 6.0}, {0.0, 0.0}, road);
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  EXPECT_NE(text.str().find("Starting derivative checker for second derivatives"), std::string::npos);
-  EXPECT_NE(text.str().find("No errors detected by derivative checker"), std::string::npos)
-      << text.str().substr(0, 4000);
+  const std::string report = mpc_test::ipopt_derivative_report(
+      parse_terminal("dd-envelope"), mpc_test::straight_then_bend(10.0, 10.0, 1.2, 100.0, 12.0));
+  EXPECT_NE(report.find("Starting derivative checker for second derivatives"), std::string::npos);
+  EXPECT_NE(report.find("No errors detected by derivative checker"), std::string::npos) << report.substr(0, 4000);
 }
 
 struct StopRun {

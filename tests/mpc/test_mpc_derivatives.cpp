@@ -13,6 +13,7 @@
 #include "mpc/nlp.hpp"
 #include "mpc/stage_pieces.hpp"
 #include "mpc/terminal_set.hpp"
+#include "ipopt_derivative_report.hpp"
 #include "mpc_test_support.hpp"
 
 namespace advroad {
@@ -282,35 +283,10 @@ INSTANTIATE_TEST_SUITE_P(Variants, NlpDerivatives,
                            return name;
                          });
 
-// Runs one controller step with Ipopt's derivative checker and returns its report.
-std::string ipopt_derivative_report(TerminalVariant variant, std::shared_ptr<const SmoothTerminalFunction> network) {
-  const std::string file = ::testing::TempDir() + "mpc_derivative_test_" + terminal_name(variant) + ".txt";
-  std::remove(file.c_str());
-  MpcConfig config;
-  config.terminal = variant;
-  config.horizon_s = 0.5;  // N = 10: the checker's cost grows with n^2
-  config.ipopt_options.push_back({"derivative_test", "second-order"});
-  // Ipopt's checker uses forward differences of step 1e-8: at its default random point
-  // (every variable moved by up to 10) the objective is ~1e4 and round-off alone
-  // exceeds its 1e-4 tolerance on the gradient. A radius of 0.1 still gives a generic
-  // point with every variable perturbed.
-  config.ipopt_options.push_back({"point_perturbation_radius", "0.1"});
-  config.ipopt_options.push_back({"max_cpu_time", "100"});
-  config.ipopt_options.push_back({"output_file", file});
-  config.ipopt_options.push_back({"file_print_level", "5"});
-  VehicleParams car;
-  MpcController controller(config, car, network);
-  const auto road = mpc_test::straight_then_bend(15.0, 30.0, 1.2, 100.0, 12.0);
-  controller.step({5.0, 0.2, 0.05, 6.0}, {0.0, 0.0}, road);
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 TEST(IpoptDerivativeChecker, ReportsNoErrors) {
   for (TerminalVariant variant : {TerminalVariant::dd_adaptive, TerminalVariant::nndk_adaptive}) {
-    const std::string report = ipopt_derivative_report(variant, toy_network());
+    const std::string report = mpc_test::ipopt_derivative_report(
+        variant, mpc_test::straight_then_bend(15.0, 30.0, 1.2, 100.0, 12.0), toy_network());
     EXPECT_NE(report.find("Starting derivative checker for second derivatives"), std::string::npos)
         << terminal_name(variant) << ":\n" << report.substr(0, 2000);
     EXPECT_NE(report.find("No errors detected by derivative checker"), std::string::npos)

@@ -13,6 +13,7 @@
 #include "mpc/controller.hpp"
 #include "mpc/nlp.hpp"
 #include "mpc/terminal_set.hpp"
+#include "ipopt_derivative_report.hpp"
 #include "mpc_test_support.hpp"
 
 namespace advroad {
@@ -159,23 +160,9 @@ TEST(TerminalRecipe, PieceDerivativesMatchCentralDifferencesThroughTheAssembler)
 
 TEST(TerminalRecipe, IpoptDerivativeCheckerReportsNoErrors) {
   register_centre_disc();
-  const std::string file = ::testing::TempDir() + "mpc_derivative_test_centre_disc.txt";
-  std::remove(file.c_str());
-  MpcConfig config;
-  config.terminal = parse_terminal("centre-disc");
-  config.horizon_s = 0.5;
-  config.ipopt_options.push_back({"derivative_test", "second-order"});
-  config.ipopt_options.push_back({"point_perturbation_radius", "0.1"});
-  config.ipopt_options.push_back({"output_file", file});
-  config.ipopt_options.push_back({"file_print_level", "5"});
-  MpcController controller(config, VehicleParams{});
-  const auto road = mpc_test::straight_then_bend(15.0, 30.0, 1.2, 100.0, 12.0);
-  controller.step({5.0, 0.2, 0.05, 6.0}, {0.0, 0.0}, road);
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  EXPECT_NE(text.str().find("No errors detected by derivative checker"), std::string::npos)
-      << text.str().substr(0, 4000);
+  const std::string report = mpc_test::ipopt_derivative_report(
+      parse_terminal("centre-disc"), mpc_test::straight_then_bend(15.0, 30.0, 1.2, 100.0, 12.0));
+  EXPECT_NE(report.find("No errors detected by derivative checker"), std::string::npos) << report.substr(0, 4000);
 }
 
 // The controller drives with the new set: every plan ends inside the disc.
