@@ -2,13 +2,12 @@
 # default (src/mpc/mpc_config.hpp); a test checks that the two agree. Unknown keys
 # (and unknown Ipopt options) are errors.
 #
-# Measurements quoted below: this 2-core machine, shared with other builds and a
-# training job (expect +-20 % noise, CPU times), warm solves of tests/mpc/bench_mpc.cpp
-# (alternating R = 60 m / R = 30 m bends, limit 15 m/s, dd-adaptive) unless stated.
-# With everything below, median warm solve N = 40 / 180 / 280: 1.2 / 3.9 to 4.2 /
-# 5.6 to 5.7 ms wall on the idle machine (2026-12-15; MUMPS in the same minutes:
-# 2.1 to 2.8 / 8.6 to 12.3 / 17.3 to 17.9 ms), 3.0 / 3.6 / 3.7 Ipopt iterations on
-# average, no fallbacks.
+# The figures given below as reasons come from warm solves of tests/mpc/bench_mpc.cpp
+# (alternating R = 60 m / R = 30 m bends, limit 15 m/s, dd-adaptive) unless stated:
+# Ipopt iterations, which do not depend on the machine, and CPU times on 2 cores,
+# which do (about +-20 % between runs). Current solve times: docs/results.md, and
+# bench_mpc itself. Why each value was chosen, and what was tried instead:
+# docs/design/solver.md and docs/design/tried.md.
 mpc:
   horizon_s: 2.0          # prediction horizon [s]; N = horizon_s / ts (paper: 2, 9, 14 s)
   ts: 0.05                # sampling time [s] (SPEC: 0.05)
@@ -57,10 +56,10 @@ mpc:
   # max(sqrt(a_margin / |kappa(s_k)|), v_0 - b_r t_k), b_r = this fraction of a_max,
   # so that its plan brakes back inside the margin; without it the plan postpones its
   # braking to the horizon's end every step and the car holds the full a_max through
-  # a long bend. Measured, country road (2 s, dd-adaptive, idle, with and without in
-  # turns): Ipopt iterations per step 5.64 -> 4.64, mean solve 6.6 -> 5.5 to 5.85 ms,
-  # 0 fallbacks either way; a bend entered above the margin (tests/sim:
-  # FullAccelerationPlans...) 8.98 -> 8.62 m/s late in the bend.
+  # a long bend. Country road (2 s, dd-adaptive), without -> with: Ipopt iterations
+  # per step 5.64 -> 4.64, mean solve 6.6 -> 5.5 to 5.85 ms, 0 fallbacks either way;
+  # a bend entered above the margin (tests/sim: FullAccelerationPlans...) 8.98 ->
+  # 8.62 m/s late in the bend.
   recovery_brake_fraction: 0.2
 
   # Warm start (one step after a solve): the previous solution without its first stage,
@@ -152,7 +151,7 @@ mpc:
     # (linear_solver is mpc.linear_solver above.)
     # MUMPS (mpc.linear_solver mumps, and ldlt's fallback): no permuting / scaling
     # (the KKT matrix is well scaled; 13 -> 8 ms at N = 40), AMF ordering. ms per
-    # Ipopt iteration, city road, orderings run in turns (this machine's noise is +-10 %): N = 40 AMD 1.00 /
+    # Ipopt iteration, city road (differences under 10 % are noise): N = 40 AMD 1.00 /
     # 1.04, AMF 0.94 / 0.98, METIS 0.97 / 0.97, QAMD 1.04 / 1.06 (country road: AMD
     # 1.04 / 1.07, AMF 0.99 / 0.99); N = 180 AMD 3.33 / 3.16 / 3.24, AMF 2.86 / 3.38 /
     # 2.90, METIS 2.91; N = 280 AMD 5.23, AMF 4.22. (SCOTCH and PORD: 2x slower.)
@@ -176,10 +175,10 @@ mpc:
     # over all solves and reports Maximum_CpuTime_Exceeded after ~1 s in total.)
     mu_strategy: monotone
     # Warm start: primal and dual from the previous solution; the barrier starts small
-    # and the start is pushed only slightly off the bounds. Measured during tuning
-    # (N = 40, accelerating on a straight, iterations per solve): 3.5 with the dual
-    # warm start vs 7.9 without; mu_init 1e-4: 7.4, 1e-8: 4.9; pushes 1e-4: 5.9,
-    # 1e-9: 4.6; mu_strategy adaptive: 5.8 (monotone 4.4 at that stage).
+    # and the start is pushed only slightly off the bounds. Iterations per solve
+    # (N = 40, accelerating on a straight): 3.5 with the dual warm start vs 7.9
+    # without; mu_init 1e-4: 7.4, 1e-8: 4.9; pushes 1e-4: 5.9, 1e-9: 4.6;
+    # mu_strategy adaptive: 5.8 (monotone 4.4 in the same comparison).
     mu_init: 1e-6
     warm_start_bound_push: 1e-6
     warm_start_bound_frac: 1e-6
