@@ -12,12 +12,14 @@
 
 #include "model/error.hpp"
 #include "mpc/admissible.hpp"
+#include "mpc/candidate_check.hpp"
 #include "mpc/fallback_policy.hpp"
 #include "mpc/ipopt_session.hpp"
 #include "mpc/nlp.hpp"
 #include "mpc/nndk_terminal.hpp"
 #include "mpc/solve_attempts.hpp"
 #include "mpc/terminal_set.hpp"
+#include "mpc/terminal_zdd.hpp"
 #include "mpc/warm_start.hpp"
 
 namespace advroad {
@@ -76,6 +78,7 @@ struct MpcController::Impl {
   FaultInjection fault;
   std::string_view last_form = "none";
   std::vector<double> obstacles_s;
+  std::vector<double> candidate;  // the previous plan's candidate of this step (candidate_check.hpp)
 
   Impl(const MpcConfig& c, const VehicleParams& v, std::shared_ptr<const SmoothTerminalFunction> network)
       : config(c), car(v), plan_car(v) {
@@ -112,6 +115,9 @@ struct MpcController::Impl {
     result.kmax_used = terminal.kmax_used;
     result.v_bar = terminal.v_bar;
     result.terminal_relaxed = terminal.capped;
+    if (terminal.form == mpc::ZddTerminal::kForm || terminal.network)
+      result.kmax_gap = std::max(0.0, terminal.kmax_ahead - terminal.kmax_used);
+    check_candidate(measured, last_applied, road, terminal, result);
 
     const std::vector<mpc::SolveAttempt> attempts = solve_attempts(terminal, start, measured, road, step_index);
     std::chrono::steady_clock::time_point t0;
@@ -133,6 +139,24 @@ struct MpcController::Impl {
     fallback->apply(plan, measured, road, result);
     ++(result.fallback == Fallback::shifted_plan ? counters.shifted_plan : counters.failsafe);
     return result;
+  }
+
+  // The previous plan's candidate against this step's NLP with the terminal set chosen
+  // and the a_max that plan was solved with (it met that U(v)); the solves that follow
+  // fill the NLP's data again.
+  void check_candidate(const PathState<double>& measured, const Input<double>& last_applied, const RoadView& road,
+                       const TerminalChoice& terminal, MpcStepResult& result) {
+    if (!plan.valid) return;
+    mpc::build_candidate(plan, *fallback, layout, measured, road, plan.full_accel ? car : plan_car, config.ts, candidate);
+    fill_solve_data(measured, last_applied, road, terminal, plan.full_accel, &candidate);
+    const mpc::CandidateVerdict verdict = mpc::check_candidate(*nlp, candidate, mpc::kCandidateTolerance);
+    result.candidate_checked = true;
+    if (verdict.infeasible()) {
+      result.candidate_violated = verdict.group;
+      if (!verdict.detail.empty() && verdict.detail != verdict.group)
+        result.candidate_violated += ":" + std::string(verdict.detail);
+    }
+    result.candidate_violation = verdict.violation;
   }
 
   // The kmax policy of the terminal set reads the previous plan's terminal state.
@@ -235,14 +259,15 @@ struct MpcController::Impl {
 
   double brake_decel() const { return config.feasibility_brake_fraction * plan_car.a_comb_max; }
 
+  // The node-wise data (speed limits, lanes) at the s_k of `at` (null: the warm start).
   void fill_solve_data(const PathState<double>& measured, const Input<double>& last_applied, const RoadView& road,
-                       const TerminalChoice& terminal, bool full_accel = false) {
+                       const TerminalChoice& terminal, bool full_accel = false, const std::vector<double>* at = nullptr) {
     mpc::SolveData& data = nlp->data();
     data.accel_limit = full_accel ? car.a_comb_max : plan_car.a_comb_max;
     data.x0 = measured;
     data.u_prev = project_to_admissible(last_applied, measured.v, car);
     data.road = &road;
-    const std::vector<double>& x = nlp->start().x;
+    const std::vector<double>& x = at ? *at : nlp->start().x;
     for (int k = 0; k <= N() + 1; ++k) {
       const double s = k == 0 ? measured.s : x[layout.var(k, kS)];
       // Never below what braking at b from v_0 reaches: a limit drop inside the horizon

@@ -37,6 +37,17 @@ struct MpcStepResult {
   // fell back to Z_DD), and it needed the full a_max (the planning margin's retry).
   bool terminal_network = false;
   bool full_accel = false;
+  // kmax_ahead - kmax_used, at least 0, for the sets whose kmax bounds the adversary's
+  // curvature (Z_DD, the network); 0 for the others (their kmax_used is 0).
+  double kmax_gap = 0.0;
+  // Recursive feasibility (mpc/candidate_check.hpp): the previous plan's candidate for
+  // this step (checked: a plan existed), what it violates most ("" when feasible):
+  // its group, then ":" and the row's piece or the bounded variable where that says
+  // more, e.g. "road", "terminal:envelope-row", "terminal:mu", "speed:v"
+  // (CandidateVerdict), and its largest violation of a bound or row.
+  bool candidate_checked = false;
+  std::string candidate_violated;
+  double candidate_violation = 0.0;
 };
 
 // Running totals since construction or reset().

@@ -57,6 +57,8 @@ class PathFollowingNlp final : public Ipopt::TNLP {
   // Largest violation of bounds and of all constraints (road rows that Ipopt does not
   // see included) at x.
   double violation(const double* x);
+  // All rows (full layout, screened-out road rows included) at x, into g.
+  void full_constraints(const double* x, double* g);
 
   // Road-row screening. The four road rows of a node far from the lane edges are not
   // active at the solution; leaving them out of what Ipopt sees is exact as long as
@@ -123,8 +125,6 @@ class PathFollowingNlp final : public Ipopt::TNLP {
   void build_structure();
   void update_active_rows();
   PieceContext context() const;
-  // All rows (full layout), whatever Ipopt sees.
-  void full_constraints(const double* x, double* g);
   void full_jacobian(const double* x, double* values);
   void build_constant_hessian();
   void update_curvature(const double* x);
