@@ -46,10 +46,24 @@ Figure speed_figure(const std::vector<StepRecord>& rs, const std::string& title)
   ax.plot(column(rs, &StepRecord::s), column(rs, &StepRecord::speed_limit),
           {.color = colors::red, .line = LineStyle::dashed, .label = "speed limit"});
   ax.plot(column(rs, &StepRecord::s), column(rs, &StepRecord::v), {.color = colors::blue, .label = "speed v"});
+  // The steps the guarantee does not cover: a relaxed terminal set, a candidate that
+  // violates the step's constraints.
+  std::vector<double> relaxed_s, relaxed_v, broken_s, broken_v;
+  for (const StepRecord& r : rs) {
+    if (r.terminal_relaxed) relaxed_s.push_back(r.s), relaxed_v.push_back(r.v);
+    if (r.candidate != "none" && r.candidate != "ok") broken_s.push_back(r.s), broken_v.push_back(r.v);
+  }
+  if (!relaxed_s.empty())
+    ax.plot(relaxed_s, relaxed_v,
+            {.color = colors::orange, .line = LineStyle::none, .marker = Marker::triangle, .label = "terminal set relaxed"});
+  if (!broken_s.empty())
+    ax.plot(broken_s, broken_v,
+            {.color = colors::red, .line = LineStyle::none, .marker = Marker::cross, .marker_size = 5, .label = "candidate infeasible"});
   if (!rs.empty()) {
     double vmax = 0;
     for (const StepRecord& r : rs) vmax = std::max(vmax, r.v);
-    ax.note(fmt::format("top speed {:.2f} m/s", vmax) + fmt::format(", {:.0f} m driven", rs.back().s - rs.front().s));
+    ax.note(fmt::format("top speed {:.2f} m/s", vmax) + fmt::format(", {:.0f} m driven", rs.back().s - rs.front().s) +
+            fmt::format(", {} relaxed terminal steps, {} candidate-infeasible steps", relaxed_s.size(), broken_s.size()));
   }
   return fig;
 }

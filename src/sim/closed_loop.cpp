@@ -44,6 +44,11 @@ StepRecord ClosedLoop::step(const Road& road) {
   r.status = result.status == result.ipopt_status ? result.status : result.status + ":" + result.ipopt_status;
   r.fallback = result.fallback;
   r.full_accel = result.fallback == Fallback::none && result.full_accel;
+  r.terminal_relaxed = result.terminal_relaxed;
+  r.kmax_gap = result.kmax_gap;
+  r.candidate = !result.candidate_checked ? "none" : result.candidate_violated.empty() ? "ok" : result.candidate_violated;
+  r.candidate_violation = result.candidate_violation;
+  r.solver_failure = result.fallback != Fallback::none && result.candidate_violated.empty();
   const Pose2 centre = plant_.centre_pose();
   r.x = centre.x;
   r.y = centre.y;

@@ -30,6 +30,10 @@ RunMetrics compute_metrics(const std::vector<StepRecord>& records, bool complete
     if (r.fallback != Fallback::none) ++m.fallback_steps;
     if (r.fallback == Fallback::failsafe) ++m.failsafe_steps;
     if (r.full_accel) ++m.full_accel_steps;
+    m.terminal_relaxed_steps += r.terminal_relaxed != 0;
+    m.max_kmax_gap = std::max(m.max_kmax_gap, r.kmax_gap);
+    m.candidate_infeasible_steps += r.candidate != "none" && r.candidate != "ok";
+    m.solver_failure_steps += r.solver_failure != 0;
     sum_time += r.solve_time_s;
     sum_iter += r.iterations;
     times.push_back(r.solve_time_s);

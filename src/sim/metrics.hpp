@@ -23,6 +23,13 @@ struct RunMetrics {
   int fallback_steps = 0;       // steps whose solve was not accepted: a fallback applied (shifted plan or fail-safe)
   int failsafe_steps = 0;       // ... of which the fail-safe policy (no plan left)
   int full_accel_steps = 0;     // steps whose plan needed the full a_max (margin given up)
+  // What the guarantee depends on (StepRecord): relaxed terminal sets, the largest
+  // kmax_ahead - kmax_used, steps whose candidate violated a constraint, and fallback
+  // steps whose candidate did not (the solver's failures).
+  int terminal_relaxed_steps = 0;
+  double max_kmax_gap = 0.0;
+  int candidate_infeasible_steps = 0;
+  int solver_failure_steps = 0;
   double solve_time_mean_s = 0.0;
   double solve_time_p95_s = 0.0;
   double solve_time_max_s = 0.0;

@@ -21,11 +21,16 @@ struct Column {
   double StepRecord::*number = nullptr;
   int StepRecord::*integer = nullptr;
   std::string StepRecord::*text = nullptr;  // none of the three: the fallback
+  bool optional = false;                    // older logs lack it: the default stays
 };
 
 Column number(const char* name, const char* format, double StepRecord::*member) { return {name, format, member}; }
 Column integer(const char* name, int StepRecord::*member) { return {name, nullptr, nullptr, member}; }
 Column text(const char* name, std::string StepRecord::*member) { return {name, nullptr, nullptr, nullptr, member}; }
+Column added(Column c) {
+  c.optional = true;
+  return c;
+}
 
 const std::vector<Column>& columns() {
   static const std::vector<Column> all = {
@@ -53,6 +58,11 @@ const std::vector<Column>& columns() {
       number("y", "{:.4f}", &StepRecord::y),
       number("yaw", "{:.6f}", &StepRecord::yaw),
       text("lane_id", &StepRecord::lane_id),
+      added(integer("terminal_relaxed", &StepRecord::terminal_relaxed)),
+      added(number("kmax_gap", "{:.7g}", &StepRecord::kmax_gap)),
+      added(text("candidate", &StepRecord::candidate)),
+      added(number("candidate_violation", "{:.3g}", &StepRecord::candidate_violation)),
+      added(integer("solver_failure", &StepRecord::solver_failure)),
   };
   return all;
 }
@@ -94,11 +104,13 @@ std::vector<StepRecord> read_log_csv(const std::string& path) {
   if (!std::getline(in, line)) throw InputError(path + ": not an advroad log (no header)");
   const std::vector<std::string> header = split_fields(line);
   // The field of each column, found by its name in the header.
+  constexpr std::size_t kAbsent = static_cast<std::size_t>(-1);
   std::vector<std::size_t> field_of;
   for (const Column& c : columns()) {
     const auto it = std::find(header.begin(), header.end(), c.name);
-    if (it == header.end()) throw InputError(path + ": not an advroad log: its header has no column '" + c.name + "'");
-    field_of.push_back(static_cast<std::size_t>(it - header.begin()));
+    if (it == header.end() && !c.optional)
+      throw InputError(path + ": not an advroad log: its header has no column '" + c.name + "'");
+    field_of.push_back(it == header.end() ? kAbsent : static_cast<std::size_t>(it - header.begin()));
   }
   std::vector<StepRecord> records;
   int number = 1;
@@ -111,6 +123,7 @@ std::vector<StepRecord> read_log_csv(const std::string& path) {
                        std::to_string(f.size()));
     StepRecord r;
     for (std::size_t i = 0; i < columns().size(); ++i) {
+      if (field_of[i] == kAbsent) continue;
       try {
         read_field(columns()[i], f[field_of[i]], r);
       } catch (const std::logic_error&) {

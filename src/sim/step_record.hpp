@@ -24,6 +24,17 @@ struct StepRecord {
   int iterations = 0;
   std::string status;
   Fallback fallback = Fallback::none;
+  // What the guarantee depends on (MpcStepResult): the terminal set was relaxed (1/0);
+  // kmax_ahead - kmax_used of the sets with a kmax (>= 0); the previous plan's
+  // candidate for this step: "none" (no plan), "ok" (feasible) or what it violates
+  // (MpcStepResult::candidate_violated), with its largest violation; a solver failure
+  // (1/0): a fallback step whose candidate was not found infeasible (the NLP had a
+  // feasible point, or there was no plan to tell).
+  int terminal_relaxed = 0;
+  double kmax_gap = 0.0;
+  std::string candidate = "none";
+  double candidate_violation = 0.0;
+  int solver_failure = 0;
   // The plan applied was solved with the full a_max: the planning margin was given up
   // (MpcConfig::planning_accel_fraction). Not in log.csv.
   bool full_accel = false;
@@ -36,7 +47,8 @@ struct StepRecord {
 void write_log_csv(const std::string& path, const std::vector<StepRecord>& records);
 
 // Reads a log written by write_log_csv (for plots and comparisons); InputError
-// naming the file and line when it is not one.
+// naming the file and line when it is not one. A log written before the guarantee's
+// columns (terminal_relaxed .. solver_failure) reads with their defaults.
 std::vector<StepRecord> read_log_csv(const std::string& path);
 
 }  // namespace advroad

@@ -32,6 +32,10 @@ StressOutcome run_stress_case(const StressSetup& setup, const StressCase& c) {
   o.min_edge_margin_m = run.metrics.min_edge_margin_m;
   o.mean_speed_mps = run.metrics.sim_time_s > 0 ? run.metrics.distance_m / run.metrics.sim_time_s : 0.0;
   o.solve_time_mean_s = run.metrics.solve_time_mean_s;
+  o.terminal_relaxed_steps = run.metrics.terminal_relaxed_steps;
+  o.max_kmax_gap = run.metrics.max_kmax_gap;
+  o.candidate_infeasible_steps = run.metrics.candidate_infeasible_steps;
+  o.solver_failure_steps = run.metrics.solver_failure_steps;
   return o;
 }
 
@@ -45,7 +49,11 @@ nlohmann::json to_json(const StressOutcome& o) {
           {"failsafe_steps", o.failsafe_steps},
           {"min_edge_margin_m", o.min_edge_margin_m},
           {"mean_speed_mps", o.mean_speed_mps},
-          {"solve_time_mean_s", o.solve_time_mean_s}};
+          {"solve_time_mean_s", o.solve_time_mean_s},
+          {"terminal_relaxed_steps", o.terminal_relaxed_steps},
+          {"max_kmax_gap", o.max_kmax_gap},
+          {"candidate_infeasible_steps", o.candidate_infeasible_steps},
+          {"solver_failure_steps", o.solver_failure_steps}};
 }
 
 StressOutcome stress_outcome_from_json(const nlohmann::json& j) {
@@ -60,6 +68,10 @@ StressOutcome stress_outcome_from_json(const nlohmann::json& j) {
   o.min_edge_margin_m = j.at("min_edge_margin_m");
   o.mean_speed_mps = j.at("mean_speed_mps");
   o.solve_time_mean_s = j.at("solve_time_mean_s");
+  o.terminal_relaxed_steps = j.at("terminal_relaxed_steps");
+  o.max_kmax_gap = j.at("max_kmax_gap");
+  o.candidate_infeasible_steps = j.at("candidate_infeasible_steps");
+  o.solver_failure_steps = j.at("solver_failure_steps");
   return o;
 }
 
@@ -83,6 +95,10 @@ std::vector<StressSummary> summarise(const std::vector<StressOutcome>& outcomes)
     r.min_edge_margin_m = std::min(r.min_edge_margin_m, o.min_edge_margin_m);
     r.mean_speed_mps += o.mean_speed_mps;
     r.solve_time_mean_s += o.solve_time_mean_s;
+    r.terminal_relaxed_steps += o.terminal_relaxed_steps;
+    r.max_kmax_gap = std::max(r.max_kmax_gap, o.max_kmax_gap);
+    r.candidate_infeasible_steps += o.candidate_infeasible_steps;
+    r.solver_failure_steps += o.solver_failure_steps;
   }
   for (StressSummary& r : rows) {
     r.mean_speed_mps /= r.roads;
@@ -94,23 +110,27 @@ std::vector<StressSummary> summarise(const std::vector<StressOutcome>& outcomes)
 std::string stress_table_markdown(const std::vector<StressSummary>& rows) {
   std::ostringstream out;
   out << "| variant | roads | completed | roads with departures | departure steps | fallback steps | "
-         "fail-safe steps | min edge margin [m] | mean speed [m/s] | mean solve [ms] |\n";
-  out << "|---|---|---|---|---|---|---|---|---|---|\n";
+         "fail-safe steps | min edge margin [m] | mean speed [m/s] | mean solve [ms] | relaxed terminal steps | "
+         "max kmax gap [1/m] | candidate-infeasible steps | solver failures |\n";
+  out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const StressSummary& r : rows)
-    out << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {:.3f} | {:.2f} | {:.2f} |\n", r.variant, r.roads, r.completed,
-                       r.roads_with_departures, r.road_departures, r.fallback_steps, r.failsafe_steps, r.min_edge_margin_m,
-                       r.mean_speed_mps, 1e3 * r.solve_time_mean_s);
+    out << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {:.3f} | {:.2f} | {:.2f} | {} | {:.4f} | {} | {} |\n", r.variant,
+                       r.roads, r.completed, r.roads_with_departures, r.road_departures, r.fallback_steps, r.failsafe_steps,
+                       r.min_edge_margin_m, r.mean_speed_mps, 1e3 * r.solve_time_mean_s, r.terminal_relaxed_steps,
+                       r.max_kmax_gap, r.candidate_infeasible_steps, r.solver_failure_steps);
   return out.str();
 }
 
 std::string stress_table_csv(const std::vector<StressSummary>& rows) {
   std::ostringstream out;
   out << "variant,roads,completed,roads_with_departures,road_departures,fallback_steps,failsafe_steps,"
-         "min_edge_margin_m,mean_speed_mps,solve_time_mean_s\n";
+         "min_edge_margin_m,mean_speed_mps,solve_time_mean_s,terminal_relaxed_steps,max_kmax_gap,"
+         "candidate_infeasible_steps,solver_failure_steps\n";
   for (const StressSummary& r : rows)
     out << r.variant << ',' << r.roads << ',' << r.completed << ',' << r.roads_with_departures << ',' << r.road_departures << ','
         << r.fallback_steps << ',' << r.failsafe_steps << ',' << r.min_edge_margin_m << ','
-        << r.mean_speed_mps << ',' << r.solve_time_mean_s << '\n';
+        << r.mean_speed_mps << ',' << r.solve_time_mean_s << ',' << r.terminal_relaxed_steps << ',' << r.max_kmax_gap << ','
+        << r.candidate_infeasible_steps << ',' << r.solver_failure_steps << '\n';
   return out.str();
 }
 

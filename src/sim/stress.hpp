@@ -33,6 +33,11 @@ struct StressOutcome {
   double min_edge_margin_m = 0.0;
   double mean_speed_mps = 0.0;
   double solve_time_mean_s = 0.0;
+  // What the guarantee depends on (RunMetrics).
+  int terminal_relaxed_steps = 0;
+  double max_kmax_gap = 0.0;
+  int candidate_infeasible_steps = 0;
+  int solver_failure_steps = 0;
 };
 
 struct StressSetup {
@@ -57,6 +62,8 @@ struct StressSummary {
   int roads = 0, completed = 0, roads_with_departures = 0;
   int road_departures = 0, fallback_steps = 0, failsafe_steps = 0;
   double min_edge_margin_m = 0.0, mean_speed_mps = 0.0, solve_time_mean_s = 0.0;
+  int terminal_relaxed_steps = 0, candidate_infeasible_steps = 0, solver_failure_steps = 0;
+  double max_kmax_gap = 0.0;
 };
 std::vector<StressSummary> summarise(const std::vector<StressOutcome>& outcomes);
 

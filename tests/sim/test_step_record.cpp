@@ -27,6 +27,10 @@ StepRecord sample(double t) {
   r.status = "Solve_Succeeded";
   r.fallback = Fallback::shifted_plan;
   r.lane_id = "k1_0";
+  r.terminal_relaxed = 1;
+  r.kmax_gap = 0.0125;
+  r.candidate = "road";
+  r.candidate_violation = 0.0625;
   return r;
 }
 
@@ -58,7 +62,8 @@ TEST_F(LogCsv, RoundTripKeepsEveryColumn) {
   const std::string text = read_text(log);
   EXPECT_EQ(text.substr(0, text.find('\n')),
             "t,s,d,mu,v,delta,a,a_lat,a_long,kappa,kmax_used,kmax_ahead,speed_limit,lane_left,lane_right,edge_margin,"
-            "solve_time_s,iterations,status,fallback,x,y,yaw,lane_id");
+            "solve_time_s,iterations,status,fallback,x,y,yaw,lane_id,terminal_relaxed,kmax_gap,candidate,candidate_violation,"
+            "solver_failure");
   const std::vector<StepRecord> back = read_log_csv(log.string());
   ASSERT_EQ(back.size(), 2u);
   EXPECT_DOUBLE_EQ(back[1].t, 0.05);
@@ -68,6 +73,34 @@ TEST_F(LogCsv, RoundTripKeepsEveryColumn) {
   EXPECT_EQ(back[1].status, "Solve_Succeeded");
   EXPECT_EQ(back[1].fallback, Fallback::shifted_plan);
   EXPECT_EQ(back[1].lane_id, "k1_0");
+  EXPECT_EQ(back[1].terminal_relaxed, 1);
+  EXPECT_DOUBLE_EQ(back[1].kmax_gap, 0.0125);
+  EXPECT_EQ(back[1].candidate, "road");
+  EXPECT_DOUBLE_EQ(back[1].candidate_violation, 0.0625);
+  EXPECT_EQ(back[1].solver_failure, 0);
+}
+
+// A log written before the guarantee's columns existed still reads, with their
+// defaults (no relaxation, no candidate).
+TEST_F(LogCsv, AnOlderLogWithoutTheGuaranteeColumnsReads) {
+  const fs::path log = dir / "log.csv", old = dir / "old.csv";
+  write_log_csv(log.string(), {sample(0.0)});
+  std::ifstream in(log);
+  std::ofstream out(old);
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> f = split(line);
+    f.resize(24);  // up to lane_id
+    std::string joined;
+    for (const std::string& x : f) joined += (joined.empty() ? "" : ",") + x;
+    out << joined << '\n';
+  }
+  out.close();
+  const std::vector<StepRecord> back = read_log_csv(old.string());
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].lane_id, "k1_0");
+  EXPECT_EQ(back[0].terminal_relaxed, 0);
+  EXPECT_EQ(back[0].candidate, "none");
+  EXPECT_EQ(back[0].solver_failure, 0);
 }
 
 // The columns reversed and one added: the same records.
@@ -79,7 +112,7 @@ TEST_F(LogCsv, ColumnsAreFoundByName) {
   for (std::string line; std::getline(in, line);) {
     std::vector<std::string> f = split(line);
     std::reverse(f.begin(), f.end());
-    f.push_back(f.size() == 24 && f.back() == "t" ? "extra" : "1");
+    f.push_back(f.back() == "t" ? "extra" : "1");
     std::string joined;
     for (const std::string& x : f) joined += (joined.empty() ? "" : ",") + x;
     out << joined << '\n';

@@ -138,8 +138,9 @@ int run(const StressOptions& o) {
         }
         outcomes.push_back(stress_outcome_from_json(j));
         const StressOutcome& r = outcomes.back();
-        fmt::print(stderr, "[{}/{}] {:<14} road {:4}: {:<12} departures {}, fallbacks {}, fail-safe {}\n", end.finished, end.total,
-                   r.variant, r.road, r.completed ? "completed" : r.end, r.road_departures, r.fallback_steps, r.failsafe_steps);
+        fmt::print(stderr, "[{}/{}] {:<14} road {:4}: {:<12} departures {}, fallbacks {}, fail-safe {}, relaxed {}, candidate-infeasible {}\n",
+                   end.finished, end.total, r.variant, r.road, r.completed ? "completed" : r.end, r.road_departures, r.fallback_steps,
+                   r.failsafe_steps, r.terminal_relaxed_steps, r.candidate_infeasible_steps);
       });
   if (reported < cases.size())
     errors.push_back(std::to_string(cases.size() - reported) + " of " + std::to_string(cases.size()) + " runs did not report");
