@@ -332,6 +332,21 @@ TEST(RunPlots, SpeedPlotShowsSpeedAndLimit) {
   EXPECT_GE(ax.yrange().hi, 22.2);
 }
 
+// The steps outside the guarantee are marked on the speed profile: relaxed terminal
+// sets (orange triangles) and candidate-infeasible steps (red crosses).
+TEST(RunPlots, SpeedPlotMarksRelaxedAndCandidateInfeasibleSteps) {
+  std::vector<StepRecord> rs = synthetic_run();
+  rs[40].terminal_relaxed = 1;
+  rs[80].candidate = "terminal:envelope-row";
+  auto figs = run_figures(rs, VehicleParams{}, "");
+  Figure& speed = figs[0].second;
+  const cv::Mat& img = speed.render();
+  Axes& ax = speed.axes();
+  EXPECT_LE(color_distance(px(img, at(ax.to_pixel(rs[40].s, rs[40].v))), colors::orange), 60);
+  EXPECT_LE(color_distance(px(img, at(ax.to_pixel(rs[80].s, rs[80].v))), colors::red), 60);
+  EXPECT_LE(color_distance(px(img, at(ax.to_pixel(rs[60].s, rs[60].v))), colors::blue), 60);  // unmarked
+}
+
 TEST(RunPlots, WritesAllFilesWithTheirSizes) {
   const fs::path dir = scratch("run") / "plots";
   const auto paths = write_run_plots(synthetic_run(), VehicleParams{}, dir.string(), "synthetic");

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "model/error.hpp"
+#include "sim/metrics.hpp"
 #include "sim/step_record.hpp"
 
 namespace advroad {
@@ -139,6 +140,34 @@ TEST_F(LogCsv, AMissingColumnIsNamed) {
     EXPECT_NE(std::string(e.what()).find(log.string() + ": not an advroad log: its header has no column 'mu'"), std::string::npos)
         << e.what();
   }
+}
+
+// The guarantee's counts of a run: relaxed steps, the largest kmax gap, candidate-
+// infeasible steps and the solver's failures (fallbacks with a feasible candidate or
+// none), disjoint from the candidate-infeasible fallbacks.
+TEST(RunMetricsOfTheGuarantee, CountsEachStepOnce) {
+  std::vector<StepRecord> rs(6, sample(0.0));
+  for (StepRecord& r : rs) {
+    r.fallback = Fallback::none;
+    r.terminal_relaxed = 0;
+    r.kmax_gap = 0.0;
+    r.candidate = "ok";
+  }
+  rs[0].candidate = "none";
+  rs[1].terminal_relaxed = 1;
+  rs[1].kmax_gap = 0.02;
+  rs[2].kmax_gap = 0.005;
+  rs[3].candidate = "speed:v";                      // infeasible, solved
+  rs[4].candidate = "terminal:envelope-row";        // infeasible, fell back
+  rs[4].fallback = Fallback::shifted_plan;
+  rs[5].fallback = Fallback::shifted_plan;          // feasible candidate, fell back
+  rs[5].solver_failure = 1;
+  const RunMetrics m = compute_metrics(rs, true);
+  EXPECT_EQ(m.terminal_relaxed_steps, 1);
+  EXPECT_DOUBLE_EQ(m.max_kmax_gap, 0.02);
+  EXPECT_EQ(m.candidate_infeasible_steps, 2);
+  EXPECT_EQ(m.solver_failure_steps, 1);
+  EXPECT_EQ(m.fallback_steps, 2);
 }
 
 }  // namespace
