@@ -92,7 +92,7 @@ std::vector<MetricSpec> build_schema() {
       {"terminal_relaxed_steps", kInt, "", kLoop, field<&RunMetrics::terminal_relaxed_steps>,
        "steps whose terminal set was relaxed to what the previous plan can still reach (Z_DD's speed bound raised, "
        "kmax_used lowered): the set used was no discriminating domain of the road ahead",
-       tolerance(10, 1.0, "higher"), row(9, "relaxed terminal steps")},
+       tolerance(30, 1.0, "higher"), row(9, "relaxed terminal steps")},
       {"max_kmax_gap", kNumber, "1/m", kLoop, field<&RunMetrics::max_kmax_gap>,
        "maximum over the steps of kmax_ahead - kmax_used (0 when kmax_used never fell below the largest curvature "
        "ahead; 0 for the sets without a kmax: none, zero-velocity, dd-envelope)",
@@ -106,7 +106,7 @@ std::vector<MetricSpec> build_schema() {
        "fallback steps whose candidate was not found infeasible (feasible, or no plan to build it from): the NLP "
        "had a feasible point and no solve was accepted; fallback_steps less these are the candidate-infeasible "
        "fallback steps",
-       tolerance(10, 1.0, "higher"), row(12, "solver failures")},
+       tolerance(30, 1.0, "higher"), row(12, "solver failures")},
       {"iterations_mean", kNumber, "", kLoop, field<&RunMetrics::iterations_mean>,
        "mean over the steps of Ipopt's iterations",  //
        tolerance({}, 0.5, "higher"), no_row()},

@@ -12,7 +12,8 @@ foreach(net city country)
   add_test(NAME run.${net}.dd_adaptive.metrics
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${RUNS}/${net}-dd-adaptive/metrics.json
                    completed == true road_departures == 0 collisions == 0 teleports == 0 background_vehicles > 0
-                   background_max_speed_mps > 1)
+                   background_max_speed_mps > 1 terminal_relaxed_steps >= 0 max_kmax_gap >= 0
+                   candidate_infeasible_steps >= 0 solver_failure_steps >= 0)
   set_tests_properties(run.${net}.dd_adaptive PROPERTIES LABELS "sumo;integration" TIMEOUT 900)
   set_tests_properties(run.${net}.dd_adaptive.metrics PROPERTIES LABELS "sumo;integration" DEPENDS run.${net}.dd_adaptive)
 endforeach()
