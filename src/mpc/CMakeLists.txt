@@ -2,6 +2,7 @@ add_library(advroad_mpc
   mpc_config.cpp
   nlp.cpp
   stage_pieces.cpp
+  path_limit_piece.cpp
   terminal_pieces.cpp
   terminal_set.cpp
   terminal_basic.cpp

@@ -76,6 +76,7 @@ struct MpcController::Impl {
   FaultInjection fault;
   std::string_view last_form = "none";
   std::vector<double> obstacles_s;
+  mpc::PathLimit path_limit;
 
   Impl(const MpcConfig& c, const VehicleParams& v, std::shared_ptr<const SmoothTerminalFunction> network)
       : config(c), car(v), plan_car(v) {
@@ -184,7 +185,8 @@ struct MpcController::Impl {
     // A change of terminal form changes which variables are fixed (mu_{N+1} = 0 in
     // Z_DD), a change of the screened road rows the rows: then Ipopt must rebuild its
     // structure.
-    const bool rows_changed = nlp->screen_road_rows(start.x.data(), config.road_screening_margin);
+    bool rows_changed = nlp->screen_road_rows(start.x.data(), config.road_screening_margin);
+    if (nlp->screen_path_limit_rows()) rows_changed = true;
     const bool same_structure = attempt.may_reuse_structure && attempt.terminal.form == last_form && !rows_changed;
     if (first) {
       t0 = std::chrono::steady_clock::now();
@@ -242,6 +244,7 @@ struct MpcController::Impl {
     data.x0 = measured;
     data.u_prev = project_to_admissible(last_applied, measured.v, car);
     data.road = &road;
+    data.path_limit = path_limit;
     const std::vector<double>& x = nlp->start().x;
     for (int k = 0; k <= N() + 1; ++k) {
       const double s = k == 0 ? measured.s : x[layout.var(k, kS)];
@@ -297,6 +300,7 @@ MpcStepResult MpcController::step(const PathState<double>& measured, const Input
 
 void MpcController::reset() { impl_->reset(); }
 void MpcController::set_obstacles(std::vector<double> obstacles_s) { impl_->obstacles_s = std::move(obstacles_s); }
+void MpcController::set_path_limit(const mpc::PathLimit& limit) { impl_->path_limit = limit; }
 void MpcController::set_fault_injection(const FaultInjection& fault) { impl_->fault = fault; }
 const MpcCounters& MpcController::counters() const { return impl_->counters; }
 const MpcConfig& MpcController::config() const { return impl_->config; }

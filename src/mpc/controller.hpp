@@ -9,6 +9,7 @@
 #include "model/curvilinear.hpp"
 #include "model/vehicle.hpp"
 #include "mpc/mpc_config.hpp"
+#include "mpc/path_limit.hpp"
 #include "mpc/terminal_function.hpp"
 #include "road/road_view.hpp"
 
@@ -77,6 +78,9 @@ class MpcController {
   // Points on the road (arc length s) the car must be able to stop before, kept until
   // changed (SPEC 8.2; dd-envelope sets V = 0 there, the other sets ignore them).
   void set_obstacles(std::vector<double> obstacles_s);
+  // The traffic's limit on s at every node (SPEC 8.2: the worst-case leader, a stop
+  // line), for every terminal set; kept until changed. Default: none.
+  void set_path_limit(const mpc::PathLimit& limit);
   // Forgets the plan, the kmax history and the counters.
   void reset();
 

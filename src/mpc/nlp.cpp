@@ -6,6 +6,7 @@
 #include <map>
 #include <tuple>
 
+#include "mpc/path_limit_piece.hpp"
 #include "mpc/stage_pieces.hpp"
 #include "mpc/terminal_pieces.hpp"
 
@@ -47,6 +48,7 @@ PathFollowingNlp::PathFollowingNlp(int N, double ts, const VehicleParams& car, c
   scratch_jac_.resize(jac_rows_.size());
   build_constant_hessian();
   update_active_rows();
+  screen_path_limit_rows();
 }
 
 // ---------------------------------------------------------------------------------
@@ -307,6 +309,23 @@ bool PathFollowingNlp::set_group(const char* group, const Keep& keep) {
 int PathFollowingNlp::active_road_nodes() const {
   for (const Assembled& a : pieces_)
     if (std::string_view(a.piece->row_group()) == kRoadGroup)
+      return static_cast<int>(std::count(a.active.begin(), a.active.end(), 1));
+  return 0;
+}
+
+bool PathFollowingNlp::screen_path_limit_rows() {
+  const PathLimit& limit = data_.path_limit;
+  const bool any = limit.active();
+  const double a = accel_limit();
+  return set_group(kPathLimitGroup, [&](int k, char) {
+    const double t = (k + 1) * ts_;
+    return any && limit.at(t) < reachable_s(data_.x0.s, data_.x0.v, a, t);
+  });
+}
+
+int PathFollowingNlp::active_path_limit_nodes() const {
+  for (const Assembled& a : pieces_)
+    if (std::string_view(a.piece->row_group()) == kPathLimitGroup)
       return static_cast<int>(std::count(a.active.begin(), a.active.end(), 1));
   return 0;
 }

@@ -72,6 +72,12 @@ class PathFollowingNlp final : public Ipopt::TNLP {
   bool screen_road_rows(const double* x, double margin);
   int activate_violated_road_rows(const double* x, double min_margin);
   int active_road_nodes() const;
+  // Path-limit screening (the traffic's rows, path_limit_piece.hpp): keeps the rows of
+  // the nodes whose limit lies within reach from data().x0 (reachable_s); exact, as a
+  // row out of reach cannot be active. Without a limit no row is in the NLP. Returns
+  // whether the set changed.
+  bool screen_path_limit_rows();
+  int active_path_limit_nodes() const;
   // Smallest distance of a car corner to the lane edge at node (> 0: inside).
   double road_margin(const double* x, int node) const;
 

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "mpc/ocp.hpp"
+#include "mpc/path_limit.hpp"
 
 namespace advroad::mpc {
 
@@ -33,6 +34,8 @@ struct SolveData {
   // full limit only to recover (see MpcConfig::planning_accel_fraction).
   double accel_limit = 0.0;
   const RoadView* road = nullptr;
+  // The traffic's limit on s along the horizon (path_limit_piece.hpp; inactive: none).
+  PathLimit path_limit;
 
   // No terminal constraint (before TerminalSet::apply).
   void clear_terminal() {

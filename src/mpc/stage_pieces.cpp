@@ -1,5 +1,7 @@
 #include "mpc/stage_pieces.hpp"
 
+#include "mpc/path_limit_piece.hpp"
+
 #include <algorithm>
 
 namespace advroad::mpc {
@@ -277,6 +279,7 @@ std::vector<std::unique_ptr<OcpPiece>> path_following_stage_pieces() {
   pieces.push_back(std::make_unique<LongitudinalCost>());
   pieces.push_back(std::make_unique<InputRateCost>());
   pieces.push_back(std::make_unique<RoadRows>());
+  pieces.push_back(make_path_limit_piece());
   return pieces;
 }
 

@@ -11,6 +11,7 @@
 #include "model/vehicle.hpp"
 #include "mpc/controller.hpp"
 #include "mpc/nlp.hpp"
+#include "mpc/path_limit_piece.hpp"
 #include "mpc/stage_pieces.hpp"
 #include "mpc/terminal_set.hpp"
 #include "ipopt_derivative_report.hpp"
@@ -68,6 +69,11 @@ class NlpDerivatives : public ::testing::TestWithParam<Case> {
     choice.kmax = 0.03;
     choice.v_bar = 15;
     terminal->apply(choice, data);
+    // A braking leader ahead (and a stop line behind its stopping point): the
+    // path-limit rows of nodes within reach of x0 join the NLP.
+    data.x0 = {10.0, 0.1, 0.0, 8.0};
+    data.path_limit = {.leader_s = 11.5, .leader_v = 6.0, .leader_b = 8.0, .stop_s = 12.9};
+    nlp_->screen_path_limit_rows();
     nlp_->get_nlp_info(n_, m_, nnz_j_, nnz_h_, style_);
     jr_.resize(nnz_j_), jc_.resize(nnz_j_), hr_.resize(nnz_h_), hc_.resize(nnz_h_);
     nlp_->eval_jac_g(n_, nullptr, false, m_, nnz_j_, jr_.data(), jc_.data(), nullptr);
@@ -189,6 +195,26 @@ TEST_P(NlpDerivatives, MatchCentralDifferences) {
                      "hessian " + std::to_string(c) + "," + std::to_string(i));
     }
   }
+}
+
+// The path-limit rows: s_{k+1} <= limit(t_{k+1}) for the nodes the limit is within
+// reach of; none without a limit.
+TEST_P(NlpDerivatives, PathLimitRowsBoundTheNodesWithinReach) {
+  ASSERT_GT(nlp_->active_path_limit_nodes(), 0);
+  std::vector<double> x_l(n_), x_u(n_), g_l(nlp_->layout().num_rows()), g_u(nlp_->layout().num_rows());
+  nlp_->bounds(x_l.data(), x_u.data(), g_l.data(), g_u.data());
+  const mpc::PathLimit& limit = nlp_->data().path_limit;
+  int bounded = 0;
+  for (int row = 0; row < nlp_->layout().num_rows(); ++row) {
+    const auto owner = nlp_->row_owner(row);
+    if (std::string(nlp_->piece(owner.piece).row_group()) != mpc::kPathLimitGroup) continue;
+    EXPECT_DOUBLE_EQ(g_u[row], limit.at((owner.instance + 1) * 0.05));
+    bounded += nlp_->row_active(row);
+  }
+  EXPECT_EQ(bounded, nlp_->active_path_limit_nodes());
+  nlp_->data().path_limit = {};
+  EXPECT_TRUE(nlp_->screen_path_limit_rows());
+  EXPECT_EQ(nlp_->active_path_limit_nodes(), 0);
 }
 
 TEST_P(NlpDerivatives, RoadScreeningDropsAndRestoresRows) {
