@@ -10,12 +10,17 @@
 #include "road_feed.hpp"
 #include "run_config.hpp"
 #include "sumo_session.hpp"
+#include "traffic_rules.hpp"
+#include "traffic_view.hpp"
 
 namespace advroad {
 namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
+
+// [m] vehicles this far ahead are looked for even where less road is loaded.
+constexpr double kMinTrafficRangeM = 50.0;
 
 bool contains(const std::vector<std::string>& ids, const std::string& id) {
   return std::find(ids.begin(), ids.end(), id) != ids.end();
@@ -45,6 +50,7 @@ class CoSimulation {
     Plant plant(plant_params, Plant::state_from_centre_pose(ego.centre_pose(), sc_.ego.depart_speed, plant_params));
     Road road = feed.first_road();
     ClosedLoop loop(mpc, plant, car, config.ts);
+    TrafficView traffic(api_, feed.lanes(), sc_.ego.id);
 
     const auto wall_start = Clock::now();
     std::set<std::string> others_seen;
@@ -52,10 +58,12 @@ class CoSimulation {
     result_.outcome = RunOutcome::time_limit;
     while (loop.time() < sc_.end.time_limit_s - 1e-9) {
       feed.grow(road, loop.progress(), plant.speed());
-      if (loop.measure(road).s >= feed.end_s()) {
+      const double s = loop.measure(road).s;
+      if (s >= feed.end_s()) {
         result_.outcome = RunOutcome::completed;
         break;
       }
+      follow_traffic(traffic, road, mpc, car, s, plant.speed());
       StepRecord record = loop.step(road);
       record.lane_id = ego.lane();
       result_.run.records.push_back(record);
@@ -104,6 +112,23 @@ class CoSimulation {
     return true;
   }
 
+  // The traffic ahead as constraints of the next solve (SPEC 8.2), and its counts.
+  void follow_traffic(TrafficView& traffic, const Road& road, MpcController& mpc, const VehicleParams& car, double s,
+                      double speed) {
+    const double front = s + front_overhang(car);
+    const TrafficSnapshot seen = traffic.observe(road, front, std::max(road.length() - front, kMinTrafficRangeM));
+    const TrafficLimits limits = traffic_limits(seen, sc_.traffic, car, s, speed);
+    mpc.set_path_limit(limits.limit);
+    mpc.set_obstacles(limits.obstacles_s);
+    if (seen.leader) result_.min_gap_m = std::min(result_.min_gap_m.value_or(1e9), seen.leader->rear_s - front);
+    // SUMO lists a light until the front bumper passes its stop line: the crossing is
+    // seen against the previous step's light.
+    if (last_signal_ && last_signal_->red() && last_front_ < last_signal_->stop_line_s && front >= last_signal_->stop_line_s)
+      ++result_.red_light_entries;
+    last_signal_ = seen.signal;
+    last_front_ = front;
+  }
+
   bool end(RunOutcome outcome, const std::string& what) {
     result_.outcome = outcome;
     result_.message = what + " at t = " + std::to_string(api_.time()) + " s";
@@ -114,6 +139,8 @@ class CoSimulation {
   const RunSettings& settings_;
   sumo::SumoApi& api_;
   CoSimResult& result_;
+  std::optional<SignalView> last_signal_;
+  double last_front_ = 0.0;
 };
 
 }  // namespace

@@ -21,6 +21,8 @@ class RoadFeed {
   // Where the run is complete: s on the route (the route's end less the car's length
   // and 2 m, or the scenario's end point when earlier).
   double end_s() const { return end_s_; }
+  // The route's lanes the road is read from.
+  const sumo::RouteLanes& lanes() const { return lanes_; }
 
   // The first stretch: the look-ahead from rest, and at least two points.
   Road first_road();

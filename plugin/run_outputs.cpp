@@ -33,6 +33,8 @@ nlohmann::json cosim_metrics_json(const Scenario& sc, const CoSimResult& r) {
   put_metric(j, k::teleports, r.teleports);
   put_metric(j, k::background_vehicles, r.background_vehicles);
   put_metric(j, k::background_max_speed_mps, r.background_max_speed);
+  put_metric(j, "red_light_entries", r.red_light_entries);
+  if (r.min_gap_m) put_metric(j, "min_gap_m", *r.min_gap_m);
   put_metric(j, k::sumo_steps, r.sumo_steps);
   put_metric(j, k::real_time_factor, r.real_time_factor);
   put_metric(j, k::wall_time_s, r.wall_time_s);

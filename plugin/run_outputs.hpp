@@ -2,6 +2,7 @@
 // What a co-simulation run produces: its result, and the files of its output folder
 // (log.csv, metrics.json, and SUMO's fcd.xml, staged while SUMO runs).
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -20,6 +21,9 @@ struct CoSimResult {
   int teleports = 0;
   int background_vehicles = 0;     // distinct other vehicles seen
   double background_max_speed = 0.0;
+  // The traffic ahead of the ego (SPEC 8.2).
+  int red_light_entries = 0;       // stop lines crossed on red
+  std::optional<double> min_gap_m; // to the vehicle ahead on the path (none seen: empty)
   int sumo_steps = 0;
   double wall_time_s = 0.0;
   double real_time_factor = 0.0;   // simulated seconds per wall-clock second

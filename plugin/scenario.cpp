@@ -1,6 +1,7 @@
 #include "scenario.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 
 #include "model/config.hpp"
@@ -45,6 +46,33 @@ void require_file(const std::string& origin, const std::string& key, const std::
   }
 }
 
+void read_traffic(const YAML::Node& node, const std::string& path, Scenario::Traffic& traffic) {
+  using LeaderDecel = Scenario::Traffic::LeaderDecel;
+  std::string leader_decel;
+  FieldReader(node, path + ": traffic")
+      .text("leader_decel", leader_decel)
+      .number("comfort_decel", traffic.comfort_decel)
+      .number("standstill_gap_m", traffic.standstill_gap_m)
+      .reject_unknown();
+  if (leader_decel.empty() || leader_decel == "emergency") {
+    traffic.leader_decel = LeaderDecel::emergency;
+  } else if (leader_decel == "decel") {
+    traffic.leader_decel = LeaderDecel::decel;
+  } else {
+    char* end = nullptr;
+    const double value = std::strtod(leader_decel.c_str(), &end);
+    if (end == leader_decel.c_str() || *end != '\0' || !(value > 0) || !std::isfinite(value))
+      throw InputError(path + ": traffic.leader_decel must be 'emergency', 'decel' or a deceleration > 0 [m/s^2], not '" +
+                       leader_decel + "'");
+    traffic.leader_decel = LeaderDecel::fixed;
+    traffic.leader_decel_mps2 = value;
+  }
+  if (!(traffic.comfort_decel > 0) || !std::isfinite(traffic.comfort_decel))
+    throw InputError(path + ": traffic.comfort_decel must be a deceleration > 0 [m/s^2]");
+  if (!(traffic.standstill_gap_m >= 0) || !std::isfinite(traffic.standstill_gap_m))
+    throw InputError(path + ": traffic.standstill_gap_m must be a gap >= 0 [m]");
+}
+
 }  // namespace
 
 Scenario load_scenario(const std::string& path) {
@@ -53,7 +81,7 @@ Scenario load_scenario(const std::string& path) {
   sc.file = path;
   const fs::path base = fs::absolute(path).parent_path();
   FieldReader top(root, path);
-  top.text("name", sc.name).section("sumo").section("ego").section("controller").section("end").section("outputs").integer("seed", sc.seed);
+  top.text("name", sc.name).section("sumo").section("ego").section("controller").section("end").section("traffic").section("outputs").integer("seed", sc.seed);
   top.reject_unknown();
   if (sc.name.empty()) throw InputError(path + ": key 'name' is required");
 
@@ -117,6 +145,8 @@ Scenario load_scenario(const std::string& path) {
       .number("time_limit_s", sc.end.time_limit_s)
       .reject_unknown();
   if (!(sc.end.time_limit_s > 0)) throw InputError(path + ": end.time_limit_s must be > 0");
+
+  read_traffic(child(root, "traffic"), path, sc.traffic);
 
   FieldReader(child(root, "outputs"), path + ": outputs").text("dir", sc.outputs.dir).boolean("fcd", sc.outputs.fcd).reject_unknown();
   sc.outputs.dir = resolve(base, sc.outputs.dir);

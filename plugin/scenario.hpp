@@ -29,6 +29,11 @@
 //     edge: k7                        # stop when the ego reaches this edge ...
 //     pos: 100.0                      # ... this far along it; default: route end
 //     time_limit_s: 300.0
+//   traffic:                          # the ego among other vehicles (SPEC 8.2)
+//     leader_decel: emergency         # the leader's worst-case braking b_L: emergency |
+//                                     #   decel (its SUMO emergencyDecel / decel) | a number [m/s^2]
+//     comfort_decel: 3.0              # [m/s^2] a yellow light is a stop while the ego can stop at this
+//     standstill_gap_m: 3.0           # g_0: the gap kept to a stopped leader [m]
 //   outputs:
 //     dir: ../out/city                # run folder (--out overrides)
 //     fcd: true                       # SUMO FCD output fcd.xml for replay
@@ -69,6 +74,12 @@ struct Scenario {
     double pos = -1.0;  // < 0: end of the edge / route
     double time_limit_s = 300.0;
   } end;
+  struct Traffic {
+    enum class LeaderDecel { emergency, decel, fixed } leader_decel = LeaderDecel::emergency;
+    double leader_decel_mps2 = 0.0;  // LeaderDecel::fixed
+    double comfort_decel = 3.0;
+    double standstill_gap_m = 3.0;
+  } traffic;
   struct Outputs {
     std::string dir;
     bool fcd = true;

@@ -8,6 +8,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace advroad::sumo {
@@ -17,10 +18,22 @@ struct Point {
 };
 
 // A connection from a lane to a lane of another edge, through an internal
-// junction lane (empty when the lanes meet directly).
+// junction lane (empty when the lanes meet directly), and its state now (SUMO's
+// letters: M priority, m minor, s stop, w all-way stop, r/y/g/G a light's, ...).
 struct LaneLink {
   std::string to_lane;
   std::string via_lane;
+  char state = '?';
+};
+
+// The next traffic light ahead of a vehicle (Vehicle::getNextTLS): the state of the
+// vehicle's link there (SUMO's letters: r, y, g, G, ...) and the distance from its
+// front bumper to the stop line, along its lanes [m].
+struct NextSignal {
+  std::string tls_id;
+  int link_index = -1;
+  double distance = 0.0;
+  char state = '?';
 };
 
 // An error reported by SUMO (bad id, refused start, lost connection).
@@ -70,6 +83,18 @@ class SumoApi {
   virtual void set_previous_speed(const std::string& id, double speed, double acceleration) = 0;
   virtual void remove_vehicle(const std::string& id) = 0;
   virtual std::vector<std::string> colliding_ids() = 0;
+
+  // Traffic around the ego (traffic_view.hpp).
+  virtual std::vector<std::string> lane_vehicle_ids(const std::string& lane) = 0;
+  virtual double vehicle_lane_position(const std::string& id) = 0;  // front bumper along its lane [m]
+  virtual double vehicle_length(const std::string& id) = 0;
+  virtual double vehicle_decel(const std::string& id) = 0;            // the driver's usual braking [m/s^2]
+  virtual double vehicle_emergency_decel(const std::string& id) = 0;  // the most it brakes [m/s^2]
+  virtual std::vector<NextSignal> vehicle_next_signals(const std::string& id) = 0;
+  // SUMO's own leader (Vehicle::getLeader within `distance`): its id and the gap from
+  // the vehicle's front bumper plus its minGap to the leader's rear; id "" if none.
+  virtual std::pair<std::string, double> vehicle_leader(const std::string& id, double distance) = 0;
+  virtual double vehicle_min_gap(const std::string& id) = 0;
   virtual std::vector<std::string> teleporting_ids() = 0;
   virtual std::vector<std::string> arrived_ids() = 0;
 };

@@ -76,7 +76,7 @@ class ADVROAD_BACKEND_CLASS final : public SumoApi {
   std::vector<LaneLink> lane_links(const std::string& lane) override {
     return guarded(("links of lane " + lane).c_str(), [&] {
       std::vector<LaneLink> out;
-      for (const auto& c : api::Lane::getLinks(lane)) out.push_back({c.approachedLane, c.approachedInternal});
+      for (const auto& c : api::Lane::getLinks(lane)) out.push_back({c.approachedLane, c.approachedInternal, c.state.empty() ? '?' : c.state[0]});
       return out;
     });
   }
@@ -134,6 +134,34 @@ class ADVROAD_BACKEND_CLASS final : public SumoApi {
   }
   std::vector<std::string> colliding_ids() override {
     return guarded("collisions", [] { return api::Simulation::getCollidingVehiclesIDList(); });
+  }
+  std::vector<std::string> lane_vehicle_ids(const std::string& lane) override {
+    return guarded(("vehicles on lane " + lane).c_str(), [&] { return api::Lane::getLastStepVehicleIDs(lane); });
+  }
+  double vehicle_lane_position(const std::string& id) override {
+    return guarded(("lane position of " + id).c_str(), [&] { return api::Vehicle::getLanePosition(id); });
+  }
+  double vehicle_length(const std::string& id) override {
+    return guarded(("length of " + id).c_str(), [&] { return api::Vehicle::getLength(id); });
+  }
+  double vehicle_decel(const std::string& id) override {
+    return guarded(("decel of " + id).c_str(), [&] { return api::Vehicle::getDecel(id); });
+  }
+  double vehicle_emergency_decel(const std::string& id) override {
+    return guarded(("emergency decel of " + id).c_str(), [&] { return api::Vehicle::getEmergencyDecel(id); });
+  }
+  double vehicle_min_gap(const std::string& id) override {
+    return guarded(("min gap of " + id).c_str(), [&] { return api::Vehicle::getMinGap(id); });
+  }
+  std::vector<NextSignal> vehicle_next_signals(const std::string& id) override {
+    return guarded(("next traffic lights of " + id).c_str(), [&] {
+      std::vector<NextSignal> out;
+      for (const auto& t : api::Vehicle::getNextTLS(id)) out.push_back({t.id, t.tlIndex, t.dist, t.state});
+      return out;
+    });
+  }
+  std::pair<std::string, double> vehicle_leader(const std::string& id, double distance) override {
+    return guarded(("leader of " + id).c_str(), [&] { return api::Vehicle::getLeader(id, distance); });
   }
   std::vector<std::string> teleporting_ids() override {
     return guarded("teleports", [] { return api::Simulation::getStartingTeleportIDList(); });

@@ -119,6 +119,12 @@ std::vector<MetricSpec> build_schema() {
       {"background_max_speed_mps", kNumber, "m/s", kCosim, nullptr,
        "the fastest other vehicle's speed (sampled every 20 SUMO steps)",  //
        none(), no_row()},
+      {"red_light_entries", kInt, "", kCosim, nullptr,
+       "times the ego's front bumper crossed a stop line while its light was red",  //
+       none(), no_row()},
+      {"min_gap_m", kNumber, "m", kCosim, nullptr,
+       "smallest gap from the ego's front bumper to the rear of the vehicle ahead on its path (absent: none seen)",  //
+       none(), no_row()},
       {"sumo_steps", kInt, "", kCosim, nullptr, "SUMO simulation steps", none(), no_row()},
       {"wall_time_s", kNumber, "s", kCosim, nullptr, "wall-clock time of the co-simulation", none(), no_row()},
       {"scenario", kText, "", kIdentity, nullptr, "the scenario's name", none(), no_row()},

@@ -1,4 +1,4 @@
-advroad_add_test(test_plugin SOURCES test_route_lanes.cpp test_scenario.cpp test_cosim.cpp LIBS advroad_plugin)
+advroad_add_test(test_plugin SOURCES test_route_lanes.cpp test_scenario.cpp test_cosim.cpp test_traffic.cpp LIBS advroad_plugin)
 target_include_directories(test_plugin PRIVATE ${PROJECT_SOURCE_DIR}/plugin)
 
 # Integration: both scenarios headless with dd-adaptive at 2 s, through live SUMO

@@ -3,6 +3,7 @@
 // lane-geometry conversion), and a simple simulation (time, the ego's insertion,
 // moveToXY taken as given, removal, scripted background vehicles, collisions and
 // teleports) that run_scenario can be driven with.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -25,6 +26,7 @@ class FakeSumo final : public sumo::SumoApi {
     sumo::Point front;
     double angle_deg = 0.0, speed = 0.0;
     std::string lane;
+    double length = 4.52, decel = 4.5, emergency_decel = 9.0;
   };
   std::map<std::string, Lane> lanes;
   std::map<std::string, int> edges;  // edge id -> lane count
@@ -39,12 +41,23 @@ class FakeSumo final : public sumo::SumoApi {
   std::map<std::string, std::vector<std::string>> routes;
   std::map<int, std::vector<std::string>> colliding_at, teleporting_at;  // after step k (1-based)
   int moves = 0;                                      // move_to_xy calls
+  // Scripted per vehicle: the traffic lights ahead (the test keeps them current).
+  std::map<std::string, std::vector<sumo::NextSignal>> next_signals;
+
+  // Places a background vehicle with its front bumper `pos` along `lane` (now).
+  void place(const std::string& id, const std::string& lane, double pos, double speed) {
+    Vehicle v = at_position(lane, pos);
+    v.speed = speed;
+    vehicles[id] = v;
+  }
 
   void add_lane(const std::string& edge, int index, std::vector<sumo::Point> shape, double speed = 13.89) {
     lanes[edge + "_" + std::to_string(index)] = {std::move(shape), 3.0, speed, {}};
     if (edge[0] != ':') edges[edge] = std::max(edges[edge], index + 1);
   }
-  void link(const std::string& from, const std::string& to, const std::string& via = "") { lanes.at(from).links.push_back({to, via}); }
+  void link(const std::string& from, const std::string& to, const std::string& via = "", char state = 'M') {
+    lanes.at(from).links.push_back({to, via, state});
+  }
 
   sumo::Backend backend() const override { return sumo::Backend::libsumo; }
   void start(const std::vector<std::string>& args) override {
@@ -84,17 +97,8 @@ class FakeSumo final : public sumo::SumoApi {
   void add_vehicle(const std::string& id, const std::string& route, const std::string&, double depart_pos,
                    double depart_speed, int depart_lane) override {
     const std::string lane = sumo::lane_id(routes.at(route).front(), depart_lane);
-    const std::vector<sumo::Point>& shape = get(lane).shape;
-    Vehicle v{shape.front(), 0.0, depart_speed, lane};
-    double left = depart_pos;
-    for (std::size_t i = 1; i < shape.size(); ++i) {
-      const double dx = shape[i].x - shape[i - 1].x, dy = shape[i].y - shape[i - 1].y, l = std::hypot(dx, dy);
-      v.angle_deg = 90.0 - std::atan2(dy, dx) * 180.0 / std::numbers::pi;
-      const double f = std::min(1.0, left / l);
-      v.front = {shape[i - 1].x + f * dx, shape[i - 1].y + f * dy};
-      if (left <= l) break;
-      left -= l;
-    }
+    Vehicle v = at_position(lane, depart_pos);
+    v.speed = depart_speed;
     pending_[id] = v;
   }
   std::vector<std::string> vehicle_ids() override {
@@ -123,6 +127,36 @@ class FakeSumo final : public sumo::SumoApi {
   std::vector<std::string> teleporting_ids() override { return scripted(teleporting_at); }
   std::vector<std::string> arrived_ids() override { return {}; }
 
+  std::vector<std::string> lane_vehicle_ids(const std::string& lane) override {
+    std::vector<std::string> out;
+    for (const auto& [id, v] : vehicles)
+      if (v.lane == lane) out.push_back(id);
+    return out;
+  }
+  // The front bumper's foot on its lane's polyline.
+  double vehicle_lane_position(const std::string& id) override {
+    const Vehicle& v = vehicle(id);
+    const std::vector<sumo::Point>& shape = get(v.lane).shape;
+    double best = 1e300, best_pos = 0.0, along = 0.0;
+    for (std::size_t i = 1; i < shape.size(); ++i) {
+      const double dx = shape[i].x - shape[i - 1].x, dy = shape[i].y - shape[i - 1].y, l = std::hypot(dx, dy);
+      const double t = std::clamp(((v.front.x - shape[i - 1].x) * dx + (v.front.y - shape[i - 1].y) * dy) / (l * l), 0.0, 1.0);
+      const double dist = std::hypot(shape[i - 1].x + t * dx - v.front.x, shape[i - 1].y + t * dy - v.front.y);
+      if (dist < best) best = dist, best_pos = along + t * l;
+      along += l;
+    }
+    return best_pos;
+  }
+  double vehicle_length(const std::string& id) override { return vehicle(id).length; }
+  double vehicle_decel(const std::string& id) override { return vehicle(id).decel; }
+  double vehicle_emergency_decel(const std::string& id) override { return vehicle(id).emergency_decel; }
+  double vehicle_min_gap(const std::string& id) override { return vehicle(id), 2.5; }
+  std::vector<sumo::NextSignal> vehicle_next_signals(const std::string& id) override {
+    auto it = next_signals.find(id);
+    return it == next_signals.end() ? std::vector<sumo::NextSignal>{} : it->second;
+  }
+  std::pair<std::string, double> vehicle_leader(const std::string&, double) override { return {"", -1.0}; }
+
  private:
   const Lane& get(const std::string& lane) const {
     auto it = lanes.find(lane);
@@ -137,6 +171,21 @@ class FakeSumo final : public sumo::SumoApi {
   std::vector<std::string> scripted(const std::map<int, std::vector<std::string>>& at) const {
     auto it = at.find(steps);
     return it == at.end() ? std::vector<std::string>{} : it->second;
+  }
+  // A vehicle with its front bumper `pos` along `lane`, heading along it.
+  Vehicle at_position(const std::string& lane, double pos) const {
+    const std::vector<sumo::Point>& shape = get(lane).shape;
+    Vehicle v{shape.front(), 0.0, 0.0, lane};
+    double left = pos;
+    for (std::size_t i = 1; i < shape.size(); ++i) {
+      const double dx = shape[i].x - shape[i - 1].x, dy = shape[i].y - shape[i - 1].y, l = std::hypot(dx, dy);
+      v.angle_deg = 90.0 - std::atan2(dy, dx) * 180.0 / std::numbers::pi;
+      const double f = std::min(1.0, left / l);
+      v.front = {shape[i - 1].x + f * dx, shape[i - 1].y + f * dy};
+      if (left <= l) break;
+      left -= l;
+    }
+    return v;
   }
   std::map<std::string, Vehicle> pending_;
 };

@@ -83,3 +83,27 @@ TEST_F(ScenarioFiles, MalformedFilesNameTheProblem) {
   EXPECT_NE(error_of(text.replace(text.find("terminal: none"), 14, "terminall: none")).find("did you mean 'terminal'"), std::string::npos);
   EXPECT_NE(error_of(std::string(kValid) + "seed: many\n").find("seed"), std::string::npos);
 }
+
+TEST_F(ScenarioFiles, TrafficSection) {
+  using LeaderDecel = Scenario::Traffic::LeaderDecel;
+  Scenario sc = load_scenario(write(kValid));
+  EXPECT_EQ(sc.traffic.leader_decel, LeaderDecel::emergency);
+  EXPECT_DOUBLE_EQ(sc.traffic.comfort_decel, 3.0);
+  EXPECT_DOUBLE_EQ(sc.traffic.standstill_gap_m, 3.0);
+  sc = load_scenario(write(std::string(kValid) + "traffic:\n  leader_decel: decel\n  standstill_gap_m: 2\n"));
+  EXPECT_EQ(sc.traffic.leader_decel, LeaderDecel::decel);
+  EXPECT_DOUBLE_EQ(sc.traffic.standstill_gap_m, 2.0);
+  sc = load_scenario(write(std::string(kValid) + "traffic:\n  leader_decel: 6.5\n"));
+  EXPECT_EQ(sc.traffic.leader_decel, LeaderDecel::fixed);
+  EXPECT_DOUBLE_EQ(sc.traffic.leader_decel_mps2, 6.5);
+
+  EXPECT_NE(error_of(std::string(kValid) + "traffic:\n  leader_decel: hard\n").find("traffic.leader_decel must be"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(kValid) + "traffic:\n  leader_decel: -2\n").find("traffic.leader_decel must be"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(kValid) + "traffic:\n  comfort_decel: 0\n").find("traffic.comfort_decel"), std::string::npos);
+  EXPECT_NE(error_of(std::string(kValid) + "traffic:\n  standstill_gap_m: -1\n").find("traffic.standstill_gap_m"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(kValid) + "traffic:\n  leader_decell: 3\n").find("did you mean 'leader_decel'"),
+            std::string::npos);
+}

@@ -1,0 +1,113 @@
+#include "traffic_view.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace advroad {
+namespace {
+
+// [m] a stop line reported within this distance of a lane's end on the path is put
+// at that end: SUMO measures along lane lengths, the path along lane shapes.
+constexpr double kStopLineSnapM = 3.0;
+// [m] a projected rear bumper farther than this from the lane estimate is a foot on
+// another branch of the road (which may pass near itself): the estimate is kept.
+constexpr double kFootCaptureM = 10.0;
+// [m] a vehicle whose rear centre lies this far beyond the lane edge is not on the
+// lane (SUMO lists it there; a scripted or sublane position beside it).
+constexpr double kBesideLaneM = 1.0;
+
+}  // namespace
+
+TrafficView::TrafficView(sumo::SumoApi& api, const sumo::RouteLanes& lanes, std::string ego_id)
+    : api_(api), lanes_(lanes), ego_(std::move(ego_id)) {
+  double s = 0.0;
+  for (const sumo::LaneSpan& span : lanes_.lanes()) {
+    lane_start_.push_back(s);
+    const double length = api_.lane_length(span.lane);
+    lane_scale_.push_back(length > 0 ? span.length / length : 1.0);
+    s += span.length;
+  }
+  lane_start_.push_back(s);
+}
+
+TrafficSnapshot TrafficView::observe(const Road& road, double front_s, double range) {
+  TrafficSnapshot snapshot;
+  snapshot.leader = find_leader(road, front_s, range);
+  snapshot.signal = next_signal(front_s);
+  snapshot.link_state = next_link_state(front_s);
+  return snapshot;
+}
+
+// The link from the last edge lane at or before the front bumper to the route's next
+// edge lane (through the junction's internal lanes).
+char TrafficView::next_link_state(double front_s) {
+  const std::vector<sumo::LaneSpan>& spans = lanes_.lanes();
+  std::size_t from = spans.size();
+  for (std::size_t i = 0; i < spans.size() && lane_start_[i] <= front_s; ++i)
+    if (!spans[i].edge.empty()) from = i;
+  if (from == spans.size()) return '?';
+  std::size_t to = from + 1;
+  while (to < spans.size() && spans[to].edge.empty()) ++to;
+  if (to == spans.size()) return '?';
+  for (const sumo::LaneLink& link : api_.lane_links(spans[from].lane))
+    if (link.to_lane == spans[to].lane) return link.state;
+  return '?';
+}
+
+// The route's lanes overlapping [front_s, front_s + range] (and the one behind, whose
+// vehicles may reach over the ego's front), nearest rear bumper ahead of the front.
+std::optional<LeaderView> TrafficView::find_leader(const Road& road, double front_s, double range) {
+  const std::vector<sumo::LaneSpan>& spans = lanes_.lanes();
+  std::optional<LeaderView> best;
+  for (std::size_t i = 0; i < spans.size(); ++i) {
+    if (lane_start_[i + 1] < front_s - 10.0) continue;
+    if (lane_start_[i] > front_s + range || (best && lane_start_[i] > best->rear_s)) break;
+    for (const std::string& id : api_.lane_vehicle_ids(spans[i].lane)) {
+      if (id == ego_) continue;
+      const double front_hint = lane_start_[i] + api_.vehicle_lane_position(id) * lane_scale_[i];
+      if (front_hint <= front_s) continue;  // behind the ego (or beside it)
+      const double length = api_.vehicle_length(id);
+      if (best && front_hint - length > best->rear_s + 5.0) continue;
+      const std::optional<double> rear = rear_on_path(road, id, length, front_hint - length);
+      if (!rear || *rear > front_s + range || (best && *rear >= best->rear_s)) continue;
+      best = LeaderView{id, *rear, api_.vehicle_speed(id), length, 0.0, 0.0};
+    }
+  }
+  if (best) {
+    best->decel = api_.vehicle_decel(best->id);
+    best->emergency_decel = api_.vehicle_emergency_decel(best->id);
+  }
+  return best;
+}
+
+// The rear bumper projected onto the road where the road is loaded (exact in path
+// coordinates), else the lane estimate; none when it lies beside the lane.
+std::optional<double> TrafficView::rear_on_path(const Road& road, const std::string& id, double length,
+                                                double hint) const {
+  if (hint < road.start() || hint > road.length()) return hint;
+  const sumo::Point front = api_.vehicle_front(id);
+  const double yaw = (90.0 - api_.vehicle_angle_deg(id)) * std::numbers::pi / 180.0;
+  const double x = front.x - length * std::cos(yaw), y = front.y - length * std::sin(yaw);
+  const FrenetPose foot = road.project(x, y, yaw, hint);
+  if (std::abs(foot.s - hint) > kFootCaptureM) return hint;  // a foot on another branch of the road
+  const LaneWidths lane = road.widths(foot.s);
+  if (foot.d > lane.left + kBesideLaneM || -foot.d > lane.right + kBesideLaneM) return std::nullopt;
+  return foot.s;
+}
+
+std::optional<SignalView> TrafficView::next_signal(double front_s) {
+  const std::vector<sumo::NextSignal> signals = api_.vehicle_next_signals(ego_);
+  if (signals.empty()) return std::nullopt;
+  const sumo::NextSignal& next = signals.front();
+  double stop_line = front_s + next.distance;
+  // A stop line is the end of a lane before a junction's internal lane.
+  const std::vector<sumo::LaneSpan>& spans = lanes_.lanes();
+  for (std::size_t i = 0; i + 1 < spans.size(); ++i)
+    if (spans[i + 1].edge.empty() && !spans[i].edge.empty() && std::abs(lane_start_[i + 1] - stop_line) < kStopLineSnapM) {
+      stop_line = lane_start_[i + 1];
+      break;
+    }
+  return SignalView{next.tls_id, next.state, stop_line};
+}
+
+}  // namespace advroad
