@@ -62,7 +62,7 @@ outputs:
   add_test(NAME run.foreign_net.cross.metrics
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${RUNS}/foreign-cross/metrics.json
                    completed == true road_departures == 0 distance_m > 300)
-  # Its light re-timed (red for the ego's right turn for the first 30 s): the ego
+  # Its light re-timed (red for the ego's right turn for the first 45 s): the ego
   # arrives on red, stops at the line and turns on green (dd-envelope).
   file(WRITE ${RUNS}/foreign-cross-red.yaml
 "name: sumo-game-cross-red
@@ -82,7 +82,7 @@ outputs:
   add_test(NAME run.traffic.cross_red COMMAND $<TARGET_FILE:advroad> run ${RUNS}/foreign-cross-red.yaml --out ${RUNS}/foreign-cross-red)
   add_test(NAME run.traffic.cross_red.metrics
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${RUNS}/foreign-cross-red/metrics.json
-                   completed == true red_light_entries == 0 collisions == 0 road_departures == 0 sim_time_s > 30)
+                   completed == true red_light_entries == 0 collisions == 0 road_departures == 0 sim_time_s > 50)
   set_tests_properties(run.traffic.cross_red PROPERTIES LABELS "sumo;integration;traffic" TIMEOUT 600)
   set_tests_properties(run.traffic.cross_red.metrics PROPERTIES LABELS "sumo;integration;traffic" DEPENDS run.traffic.cross_red)
   # The same run through TraCI: an external sumo process instead of libsumo.
