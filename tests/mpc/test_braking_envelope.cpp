@@ -185,7 +185,7 @@ TEST(EnvelopeTerminal, RowDerivativesMatchCentralDifferencesThroughTheAssembler)
   Ipopt::Index n, m, nj, nh;
   Ipopt::TNLP::IndexStyleEnum style;
   nlp->get_nlp_info(n, m, nj, nh, style);
-  const auto owner = nlp->row_owner(m - 1);
+  const auto owner = nlp->row_owner(nlp->layout().num_rows() - 1);  // the full layout's last row (m: the rows Ipopt sees)
   ASSERT_GE(owner.piece, 0);
   EXPECT_STREQ(nlp->piece(owner.piece).name(), "envelope-row");
 

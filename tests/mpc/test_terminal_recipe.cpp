@@ -107,7 +107,7 @@ TEST(TerminalRecipe, PieceDerivativesMatchCentralDifferencesThroughTheAssembler)
   Ipopt::TNLP::IndexStyleEnum style;
   nlp->get_nlp_info(n, m, nj, nh, style);
   // The new row is the last row, owned by the new piece.
-  const auto owner = nlp->row_owner(m - 1);
+  const auto owner = nlp->row_owner(nlp->layout().num_rows() - 1);  // the full layout's last row (m: the rows Ipopt sees)
   ASSERT_GE(owner.piece, 0);
   EXPECT_STREQ(nlp->piece(owner.piece).name(), "centre-disc");
 
