@@ -48,9 +48,17 @@ std::array<AdSecond<NV>, NV> seed_second_order(const std::array<double, NV>& at)
   return x;
 }
 
+// The drivers below are flattened: everything the differentiated function calls (the
+// AutoDiffScalar operators, the model's templated functions) is inlined into them.
+// AutoDiff is only cheap once its expression templates are inlined, and GCC's inliner
+// stops at its growth limits in translation units with many instantiations, leaving
+// small operators out of line (measured with callgrind on bench_mpc at N = 40: the
+// trapezoid Hessian 356 -> 167 M instructions, eval_h 489 -> 210 M). Inlining does not
+// change the arithmetic (no fast-math, no contraction), so the values are bit-identical.
+
 // Value and gradient of a scalar function.
 template <int NV, typename F>
-double value_and_gradient(const F& f, const std::array<double, NV>& at, Gradient<NV>& gradient) {
+[[gnu::flatten]] double value_and_gradient(const F& f, const std::array<double, NV>& at, Gradient<NV>& gradient) {
   const AdFirst<NV> y = f(seed_first_order<NV>(at));
   gradient = y.derivatives();
   return y.value();
@@ -58,8 +66,8 @@ double value_and_gradient(const F& f, const std::array<double, NV>& at, Gradient
 
 // Values and Jacobian (NY x NV) of a vector function.
 template <int NV, int NY, typename F>
-void value_and_jacobian(const F& f, const std::array<double, NV>& at, std::array<double, NY>& value,
-                        Eigen::Matrix<double, NY, NV>& jacobian) {
+[[gnu::flatten]] void value_and_jacobian(const F& f, const std::array<double, NV>& at,
+                                         std::array<double, NY>& value, Eigen::Matrix<double, NY, NV>& jacobian) {
   const std::array<AdFirst<NV>, NY> y = f(seed_first_order<NV>(at));
   for (int r = 0; r < NY; ++r) {
     value[r] = y[r].value();
@@ -69,7 +77,7 @@ void value_and_jacobian(const F& f, const std::array<double, NV>& at, std::array
 
 // Full (symmetric) Hessian of a scalar function.
 template <int NV, typename F>
-void hessian(const F& f, const std::array<double, NV>& at, HessianMatrix<NV>& result) {
+[[gnu::flatten]] void hessian(const F& f, const std::array<double, NV>& at, HessianMatrix<NV>& result) {
   const AdSecond<NV> y = f(seed_second_order<NV>(at));
   for (int i = 0; i < NV; ++i)
     for (int j = 0; j < NV; ++j) result(i, j) = y.derivatives()(i).derivatives()(j);
