@@ -90,8 +90,8 @@ void PathFollowingNlp::build_structure() {
     a.hess_entries = static_cast<int>(p.hessian_entries().size());
     a.first_row.assign(a.instances, 0);
     a.active.assign(*p.row_group() ? a.instances : 0, 1);
-    scratch = std::max<std::size_t>({scratch, static_cast<std::size_t>(a.jac_entries),
-                                     static_cast<std::size_t>(a.vars)});
+    scratch = std::max<std::size_t>(
+        {scratch, static_cast<std::size_t>(a.instances) * static_cast<std::size_t>(std::max(a.jac_entries, a.vars))});
     PieceContext ctx;
     ctx.layout = &L;
     a.var_index.clear();
@@ -102,6 +102,7 @@ void PathFollowingNlp::build_structure() {
       }
   }
   scratch_piece_.assign(scratch, 0.0);
+  scratch_costs_.assign(pieces_.size() * L.num_nodes(), 0.0);
 
   // Rows and Jacobian entries, stage by stage in the pieces' order, then the terminal
   // pieces'.
@@ -383,16 +384,20 @@ bool PathFollowingNlp::get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Nu
 
 bool PathFollowingNlp::eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number& obj_value) {
   const PieceContext ctx = context();
+  // Each piece's costs (one row of scratch_costs_ per piece), then summed node by node.
+  const int nodes = layout_.num_nodes();
+  for (std::size_t p = 0; p < pieces_.size(); ++p)
+    if (pieces_[p].has_cost) pieces_[p].piece->all_costs(ctx, x, scratch_costs_.data() + p * nodes);
   double f = 0.0;
   for (int k = 0; k <= layout_.N; ++k) {
     double stage = 0.0;
-    for (const Assembled& a : pieces_)
-      if (a.stage && a.has_cost) stage += a.piece->cost(ctx, k, x);
+    for (std::size_t p = 0; p < pieces_.size(); ++p)
+      if (pieces_[p].stage && pieces_[p].has_cost) stage += scratch_costs_[p * nodes + k];
     f += stage;
   }
   double terminal = 0.0;
-  for (const Assembled& a : pieces_)
-    if (!a.stage && a.has_cost) terminal += a.piece->cost(ctx, 0, x);
+  for (std::size_t p = 0; p < pieces_.size(); ++p)
+    if (!pieces_[p].stage && pieces_[p].has_cost) terminal += scratch_costs_[p * nodes];
   f += terminal;
   obj_value = f;
   return std::isfinite(f);
@@ -404,12 +409,11 @@ bool PathFollowingNlp::eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool,
   double* g = scratch_piece_.data();
   for (const Assembled& a : pieces_) {
     if (!a.has_cost) continue;
-    for (int i = 0; i < a.instances; ++i) {
-      a.piece->cost_gradient(ctx, i, x, g);
-      for (int v = 0; v < a.vars; ++v) {
-        const int index = a.var_index[i * a.vars + v];
-        if (index >= 0) grad_f[index] += g[v];
-      }
+    a.piece->all_cost_gradients(ctx, x, a.vars, g);
+    const int n = a.instances * a.vars;
+    for (int e = 0; e < n; ++e) {
+      const int index = a.var_index[e];
+      if (index >= 0) grad_f[index] += g[e];
     }
   }
   return true;
@@ -425,8 +429,7 @@ void PathFollowingNlp::full_constraints(const double* x, double* g) {
   update_curvature(x);
   const PieceContext ctx = context();
   for (const Assembled& a : pieces_)
-    if (a.rows > 0)
-      for (int i = 0; i < a.instances; ++i) a.piece->residuals(ctx, i, x, g + a.first_row[i]);
+    if (a.rows > 0) a.piece->all_residuals(ctx, x, a.first_row.data(), g);
 }
 
 bool PathFollowingNlp::eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Index,
@@ -449,12 +452,10 @@ void PathFollowingNlp::full_jacobian(const double* x, double* values) {
   double* local = scratch_piece_.data();
   for (const Assembled& a : pieces_) {
     if (a.rows == 0) continue;
-    for (int i = 0; i < a.instances; ++i) {
-      a.piece->jacobian(ctx, i, x, local);
-      const int* index = a.jac_index.data() + i * a.jac_entries;
-      for (int e = 0; e < a.jac_entries; ++e)
-        if (index[e] >= 0) values[index[e]] = local[e];
-    }
+    a.piece->all_jacobians(ctx, x, a.jac_entries, local);
+    const int n = a.instances * a.jac_entries;
+    for (int e = 0; e < n; ++e)
+      if (a.jac_index[e] >= 0) values[a.jac_index[e]] = local[e];
   }
 }
 

@@ -152,7 +152,8 @@ class PathFollowingNlp final : public Ipopt::TNLP {
   std::vector<double> node_s_;
   bool curvature_valid_ = false;
   std::vector<double> scratch_xl_, scratch_xu_, scratch_gl_, scratch_gu_, scratch_g_, scratch_lambda_, scratch_jac_;
-  std::vector<double> scratch_piece_;  // one instance's Jacobian values or cost gradient
+  std::vector<double> scratch_piece_;  // one piece's Jacobian values or cost gradients, all instances
+  std::vector<double> scratch_costs_;  // per piece, its instances' costs
   // The rows Ipopt sees (full-layout indices, in order) and the inverse map; the
   // Jacobian entries it sees.
   std::vector<int> active_rows_, full_to_active_, active_jac_;

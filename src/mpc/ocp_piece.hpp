@@ -96,6 +96,22 @@ class OcpPiece {
   virtual void cost_gradient(const PieceContext&, int /*instance*/, const double* /*x*/, double* /*grad*/) const {}
   virtual void residuals(const PieceContext&, int /*instance*/, const double* /*x*/, double* /*g*/) const {}
   virtual void jacobian(const PieceContext&, int /*instance*/, const double* /*x*/, double* /*values*/) const {}
+  // The same for all instances at once, as the assembler calls them (one virtual call
+  // per piece and evaluation instead of one per instance): `costs` gets one value per
+  // instance, `gradients` variables() and `values` jacobian_entries() per instance,
+  // instance after instance; the residuals of instance i go to g + first_row[i].
+  virtual void all_costs(const PieceContext& ctx, const double* x, double* costs) const {
+    for (int i = 0, n = ctx.layout->instances(kind()); i < n; ++i) costs[i] = cost(ctx, i, x);
+  }
+  virtual void all_cost_gradients(const PieceContext& ctx, const double* x, int vars, double* gradients) const {
+    for (int i = 0, n = ctx.layout->instances(kind()); i < n; ++i) cost_gradient(ctx, i, x, gradients + i * vars);
+  }
+  virtual void all_residuals(const PieceContext& ctx, const double* x, const int* first_row, double* g) const {
+    for (int i = 0, n = ctx.layout->instances(kind()); i < n; ++i) residuals(ctx, i, x, g + first_row[i]);
+  }
+  virtual void all_jacobians(const PieceContext& ctx, const double* x, int entries, double* values) const {
+    for (int i = 0, n = ctx.layout->instances(kind()); i < n; ++i) jacobian(ctx, i, x, values + i * entries);
+  }
   // Adds obj_factor * cost + lambda^T rows to the Hessian, for every instance with
   // active[instance] (null: all).
   virtual void add_hessian(const PieceContext& ctx, const double* x, double obj_factor, const RowMultipliers& lambda,
@@ -181,6 +197,23 @@ class SmoothPiece : public OcpPiece {
       for (int q = 0; q < NR; ++q)
         for (int i = 0; i < NV; ++i) values[q * NV + i] = J(q, i);
     }
+  }
+
+  // The batched forms call the functions above directly (not virtually), so that they
+  // are inlined into the loop over the instances.
+  void all_costs(const PieceContext& ctx, const double* x, double* costs) const override {
+    for (int i = 0, n = ctx.layout->instances(kind()); i < n; ++i) costs[i] = SmoothPiece::cost(ctx, i, x);
+  }
+  void all_cost_gradients(const PieceContext& ctx, const double* x, int, double* gradients) const override {
+    for (int i = 0, n = ctx.layout->instances(kind()); i < n; ++i)
+      SmoothPiece::cost_gradient(ctx, i, x, gradients + i * NV);
+  }
+  void all_residuals(const PieceContext& ctx, const double* x, const int* first_row, double* g) const override {
+    for (int i = 0, n = ctx.layout->instances(kind()); i < n; ++i) SmoothPiece::residuals(ctx, i, x, g + first_row[i]);
+  }
+  void all_jacobians(const PieceContext& ctx, const double* x, int, double* values) const override {
+    for (int i = 0, n = ctx.layout->instances(kind()); i < n; ++i)
+      SmoothPiece::jacobian(ctx, i, x, values + i * NR * NV);
   }
 
   // Hessian of obj_factor * cost + sum_r lambda_r g_r over the NV variables.
