@@ -122,8 +122,17 @@ std::vector<int> elimination_order(int n, const int* row_start, const int* col_i
     pattern.resizeNonZeros(static_cast<Eigen::Index>(rows.size()));
     std::copy(col_start.begin(), col_start.end(), pattern.outerIndexPtr());
     std::copy(rows.begin(), rows.end(), pattern.innerIndexPtr());
+    // Eigen's AMD through its public interface, on a self-adjoint view of the full
+    // pattern (Upper | Lower): Eigen 3.4 turns that view into a matrix by copying each
+    // column as it is, so AMD sees the rows of each column in the order built above. Any other route reorders
+    // them (AMDOrdering on the plain matrix forms A + A^T, which sorts the rows; a view
+    // of one triangle puts the column's own rows first), and AMD's tie-breaks follow
+    // the row order: in a country dd-adaptive run at 2 s sorted rows changed 4,905 of
+    // 4,958 orderings and the upper-triangle view 2,342, moving the closed loop (min
+    // edge margin 0.456 -> 0.297 and 0.361 m, 2 s fallbacks 5 -> 0 and 14). This view
+    // gives the same orderings (tests/mpc/test_sparse_ldlt.cpp checks it).
     Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> amd;
-    Eigen::internal::minimum_degree_ordering(pattern, amd);  // what Eigen's AMDOrdering calls
+    Eigen::AMDOrdering<int>()(pattern.selfadjointView<Eigen::Upper | Eigen::Lower>(), amd);
     // As Eigen's own Cholesky uses it: the inverse gives each node its position.
     const Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> position_of = amd.inverse();
     for (int a = 0; a < m; ++a) {

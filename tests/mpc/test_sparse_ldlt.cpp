@@ -1,10 +1,14 @@
 // The sparse LDL^T behind the controller's Ipopt solves (src/mpc/sparse_ldlt.hpp):
 // solutions against dense Eigen, inertia against the eigenvalues, KKT matrices whose
-// zero diagonal needs the delayed ordering, degenerate input.
+// zero diagonal needs the delayed ordering, degenerate input; the public AMD call
+// against the one it replaced.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <Eigen/OrderingMethods>
+#include <Eigen/SparseCore>
 
+#include <algorithm>
 #include <cmath>
 #include <initializer_list>
 #include <random>
@@ -279,6 +283,45 @@ TEST(SparseLdlt, RandomKktLikeMatricesGiveTheirInertiaOrSayTheyPerturbed) {
     EXPECT_LT((a * x - b).norm(), 1e-14 * condition * (a.norm() * x.norm() + b.norm())) << "trial " << trial;
   }
   EXPECT_GT(exact, 100);  // most trials are checked in full
+}
+
+// sparse_ldlt.cpp orders through AMDOrdering on an Upper | Lower view because that view
+// hands AMD the pattern exactly as built (rows of a column unsorted). The closed loop's
+// fallbacks depend on AMD's tie-breaks, so the orders must be those of the direct call
+// (Eigen::internal::minimum_degree_ordering, used before): a reference here only.
+TEST(SparseLdlt, PublicAmdCallOrdersUnsortedPatternsLikeTheInternalOne) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 300; ++trial) {
+    const int m = 20 + static_cast<int>(rng() % 200);
+    std::vector<std::vector<int>> columns(m);
+    for (int i = 0; i < m; ++i) columns[i].push_back(i);
+    for (int i = 0; i < m; ++i)
+      for (int k = 0; k < 4; ++k) {
+        const int j = std::min(m - 1, i + 1 + static_cast<int>(rng() % 12));
+        if (j == i || std::find(columns[i].begin(), columns[i].end(), j) != columns[i].end()) continue;
+        columns[i].push_back(j);
+        columns[j].push_back(i);
+      }
+    for (auto& c : columns) std::shuffle(c.begin(), c.end(), rng);
+    auto pattern = [&] {
+      Eigen::SparseMatrix<double, Eigen::ColMajor, int> p(m, m);
+      std::vector<int> starts{0}, rows;
+      for (const auto& c : columns) {
+        rows.insert(rows.end(), c.begin(), c.end());
+        starts.push_back(static_cast<int>(rows.size()));
+      }
+      p.resizeNonZeros(static_cast<Eigen::Index>(rows.size()));
+      std::copy(starts.begin(), starts.end(), p.outerIndexPtr());
+      std::copy(rows.begin(), rows.end(), p.innerIndexPtr());
+      std::fill_n(p.valuePtr(), rows.size(), 1.0);
+      return p;
+    };
+    auto direct = pattern(), viewed = pattern();
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> reference, order;
+    Eigen::internal::minimum_degree_ordering(direct, reference);
+    Eigen::AMDOrdering<int>()(viewed.selfadjointView<Eigen::Upper | Eigen::Lower>(), order);
+    ASSERT_TRUE(order.indices() == reference.indices()) << "trial " << trial;
+  }
 }
 
 }  // namespace
