@@ -217,6 +217,8 @@ std::shared_ptr<const Dataset> build_dataset(const KernelSet& kernels, const NnF
   meta.kmax_max = kmax_hi;
   const KernelSpec& first = kernels.training.front().spec;
   meta.lane = first.lane;
+  meta.d_min = first.d.value(0);
+  meta.d_max = first.d.value(first.d.n - 1);
   meta.car = first.car;
   meta.game = game_name(first.game);
   meta.kernel_ts = first.ts;

@@ -29,6 +29,17 @@ double min_speed_limit(const RoadView& road, const LookaheadWindow& window, doub
   return lowest;
 }
 
+LaneWidths narrowest_lane(const RoadView& road, const LookaheadWindow& window, double step) {
+  LaneWidths narrowest = road.widths(window.begin);
+  for (double s = window.begin + step;; s += step) {
+    const LaneWidths w = road.widths(std::min(s, window.end));
+    narrowest.left = std::min(narrowest.left, w.left);
+    narrowest.right = std::min(narrowest.right, w.right);
+    if (s >= window.end) break;
+  }
+  return narrowest;
+}
+
 double KmaxFilter::update(double kmax_ahead) {
   if (!has_previous_) {
     has_previous_ = true;

@@ -26,6 +26,10 @@ LookaheadWindow kmax_lookahead_cold(double s0, double v0, double horizon_s, doub
 // (limits are piecewise constant; a zone shorter than `step` may be missed).
 double min_speed_limit(const RoadView& road, const LookaheadWindow& window, double step);
 
+// The smallest half-widths on each side over the window, sampled every `step` metres
+// and at its end: the lane the backup manoeuvre after the horizon keeps to.
+LaneWidths narrowest_lane(const RoadView& road, const LookaheadWindow& window, double step);
+
 // kmax_t from the true maximum ahead; see KmaxSmoothing for the two rules. update()
 // returns the value for the NLP: the smoothed one, held while it decays by less than
 // decay_quantum (never below the smoothed value, so no less conservative).

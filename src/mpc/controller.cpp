@@ -112,6 +112,7 @@ struct MpcController::Impl {
     result.kmax_used = terminal.kmax_used;
     result.v_bar = terminal.v_bar;
     result.terminal_relaxed = terminal.capped;
+    result.terminal_fallback_reason = terminal.network_fallback;
 
     const std::vector<mpc::SolveAttempt> attempts = solve_attempts(terminal, start, measured, road, step_index);
     std::chrono::steady_clock::time_point t0;
@@ -226,6 +227,7 @@ struct MpcController::Impl {
     plan.valid = true;
     result.solved = true;
     result.terminal_network = terminal.network;
+    result.terminal_fallback_reason = terminal.network_fallback;
     result.status = result.ipopt_status;
     ++counters.solved;
     const int b = layout.var(0, 0);

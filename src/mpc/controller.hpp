@@ -37,6 +37,9 @@ struct MpcStepResult {
   // fell back to Z_DD), and it needed the full a_max (the planning margin's retry).
   bool terminal_network = false;
   bool full_accel = false;
+  // nndk-adaptive: why the step's terminal set was Z_DD instead of the network (that of
+  // the accepted solve; of the terminal set's first choice when no solve was accepted).
+  NetworkFallback terminal_fallback_reason = NetworkFallback::none;
 };
 
 // Running totals since construction or reset().

@@ -1,5 +1,7 @@
 #include "mpc/nndk_terminal.hpp"
 
+#include <algorithm>
+
 #include "mpc/autodiff.hpp"
 
 namespace advroad {
@@ -34,9 +36,42 @@ std::shared_ptr<const SmoothTerminalFunction> load_nndk_terminal(const std::stri
   return load_nndk_network(model_path);
 }
 
-std::optional<double> nndk_kmax(double kmax, double kmax_min, double kmax_max) {
-  if (!(kmax <= kmax_max)) return std::nullopt;
-  return std::max(kmax, kmax_min);
+NetworkUse nndk_network_use(const SmoothTerminalFunction& network, double kmax, const LaneWidths& lane_ahead,
+                            double car_half_width, bool relaxed) {
+  // A lane equal to the trained one computes its band with other roundings.
+  constexpr double kLaneTolerance = 1e-9;
+  NetworkUse use;
+  if (!(kmax <= network.kmax_max())) {
+    use.fallback = NetworkFallback::kmax_above_range;
+  } else if (lane_ahead.left - car_half_width < network.d_max() - kLaneTolerance ||
+             -(lane_ahead.right - car_half_width) > network.d_min() + kLaneTolerance) {
+    use.fallback = NetworkFallback::narrower_lane;
+  } else if (relaxed) {
+    use.fallback = NetworkFallback::relaxed;
+  } else {
+    use.kmax = std::max(kmax, network.kmax_min());
+    use.d_lower = network.d_min();
+    use.d_upper = network.d_max();
+  }
+  return use;
+}
+
+const char* network_fallback_name(NetworkFallback reason) {
+  switch (reason) {
+    case NetworkFallback::none: return "none";
+    case NetworkFallback::kmax_above_range: return "kmax-above-range";
+    case NetworkFallback::narrower_lane: return "narrower-lane";
+    case NetworkFallback::relaxed: return "relaxed";
+    case NetworkFallback::solve_failed: return "solve-failed";
+  }
+  return "none";
+}
+
+NetworkFallback parse_network_fallback(std::string_view name) {
+  for (NetworkFallback r : {NetworkFallback::kmax_above_range, NetworkFallback::narrower_lane, NetworkFallback::relaxed,
+                            NetworkFallback::solve_failed})
+    if (name == network_fallback_name(r)) return r;
+  return NetworkFallback::none;
 }
 
 }  // namespace advroad

@@ -8,17 +8,23 @@
 // derivative jumps there; the Hessian of the branch x > 0 is returned). ReLU networks
 // are refused.
 //
-// kmax: the network is trained on [kmax_min, kmax_max] (0.001 to 0.1 1/m for the paper
-// set) and extrapolates outside it. The caller decides (nndk_kmax() below):
+// Where the network applies (nndk_network_use() below, the rule the controller runs):
 //  - kmax < kmax_min: raise it to kmax_min. Conservative: a larger kmax gives a
 //    smaller safe set.
 //  - kmax > kmax_max: do not use the network (clamping down would claim states safe
-//    for a road curvier than trained on); fall back to Z_DD.
+//    for a road curvier than trained on); Z_DD.
+//  - the trained lane: the training kernels were computed for one lane (d in
+//    [d_min, d_max], +-0.3415 m for the paper set). A wider lane has a larger
+//    constraint set and so a kernel that contains the trained one: the network's set
+//    with d_{N+1} kept inside [d_min, d_max] stays inside the wider lane's kernel, and
+//    the network is never evaluated outside the lane it learnt. A lane ahead that is
+//    narrower on either side (its Z_DD band does not contain [d_min, d_max]) may not
+//    contain the trained kernel: Z_DD.
 // evaluate() itself uses the kmax it is given, unclamped.
 #include <memory>
-#include <optional>
 #include <string>
 
+#include "model/road_constraint.hpp"
 #include "mpc/terminal_function.hpp"
 #include "safeset/nn_kernel.hpp"
 
@@ -35,6 +41,8 @@ class NndkTerminal final : public SmoothTerminalFunction {
   double cutoff() const override { return network_.cutoff(); }
   double kmax_min() const override { return network_.kmax_min(); }
   double kmax_max() const override { return network_.kmax_max(); }
+  double d_min() const override { return network_.d_min(); }
+  double d_max() const override { return network_.d_max(); }
 
  private:
   NnKernel network_;
@@ -46,8 +54,16 @@ std::shared_ptr<const SmoothTerminalFunction> load_nndk_terminal(const std::stri
 // The same, typed, for callers that want the trained kmax range and cut-off.
 std::shared_ptr<const NndkTerminal> load_nndk_network(const std::string& model_path);
 
-// The kmax to evaluate the network with for an adaptive kmax: max(kmax, kmax_min) when
-// kmax <= kmax_max, nothing above (use Z_DD).
-std::optional<double> nndk_kmax(double kmax, double kmax_min, double kmax_max);
+// Whether a solve may use the network's set, and with which kmax and bounds on d_{N+1}.
+struct NetworkUse {
+  NetworkFallback fallback = NetworkFallback::none;  // none: use the network
+  double kmax = 0.0;                    // max(kmax, kmax_min), when used
+  double d_lower = 0.0, d_upper = 0.0;  // d_{N+1} in the trained lane, when used
+};
+// kmax: the terminal set's curvature (Algorithm 1's, possibly relaxed); lane_ahead:
+// the narrowest lane over its look-ahead window; relaxed: the set was relaxed (Z_DD's
+// speed bound then). Reasons are checked in the order kmax, lane, relaxation.
+NetworkUse nndk_network_use(const SmoothTerminalFunction& network, double kmax, const LaneWidths& lane_ahead,
+                            double car_half_width, bool relaxed);
 
 }  // namespace advroad

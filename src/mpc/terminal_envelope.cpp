@@ -78,7 +78,7 @@ class EnvelopeTerminal final : public TerminalSet {
         ctx.has_plan ? kmax_lookahead(ctx.plan_s, ctx.plan_v, a_plan, factor)
                      : kmax_lookahead_cold(ctx.measured.s, ctx.measured.v, config.horizon_s, a_plan,
                                            setup_.car.v_cap, factor);
-    narrowest_ = narrowest_lane(road, window.begin, window.end, config.speed_limit_sample_step);
+    narrowest_ = narrowest_lane(road, window, config.speed_limit_sample_step);
     const double half_width = setup_.car.half_width();
     const double d_max = std::max(0.0, std::max(narrowest_.left, narrowest_.right) - half_width);
 
@@ -120,18 +120,6 @@ class EnvelopeTerminal final : public TerminalSet {
   }
 
  private:
-  // The smallest half-widths on each side over [s0, s1], sampled every `step`.
-  static LaneWidths narrowest_lane(const RoadView& road, double s0, double s1, double step) {
-    LaneWidths narrowest = road.widths(s0);
-    for (double s = s0 + step;; s += step) {
-      const LaneWidths w = road.widths(std::min(s, s1));
-      narrowest.left = std::min(narrowest.left, w.left);
-      narrowest.right = std::min(narrowest.right, w.right);
-      if (s >= s1) break;
-    }
-    return narrowest;
-  }
-
   TerminalSetup setup_;
   BrakingEnvelope envelope_;
   LaneWidths narrowest_{0.0, 0.0};

@@ -5,6 +5,7 @@
 // elsewhere, the MPC only needs this interface.
 #include <array>
 #include <memory>
+#include <string_view>
 #include <utility>
 
 #include "mpc/autodiff.hpp"
@@ -26,7 +27,25 @@ class SmoothTerminalFunction {
   virtual double kmax_min() const { return 0.001; }
   virtual double kmax_max() const { return 0.1; }
   virtual double cutoff() const { return 0.25; }
+  // The trained lane: the range of d the function was fitted on (the network's
+  // training grid); outside it the function extrapolates. By default the paper's.
+  virtual double d_min() const { return -0.3415; }
+  virtual double d_max() const { return 0.3415; }
 };
+
+// Why a step of nndk-adaptive used Z_DD instead of the network (MpcStepResult,
+// log.csv's network_fallback). none: the network was used, or the variant has none.
+enum class NetworkFallback {
+  none,
+  kmax_above_range,  // kmax above the model's kmax range (clamping it down is unsound)
+  narrower_lane,     // a lane ahead narrower than the trained one
+  relaxed,           // the terminal set was relaxed (a Z_DD speed bound)
+  solve_failed,      // the network's solve failed; the Z_DD retry was accepted
+};
+// "none", "kmax-above-range", "narrower-lane", "relaxed", "solve-failed".
+const char* network_fallback_name(NetworkFallback reason);
+// The reason of a name above; none for any other text.
+NetworkFallback parse_network_fallback(std::string_view name);
 
 // Wraps a generic callable f(std::array<T,3> z, double kmax) -> T (T double or AutoDiff)
 // and provides exact derivatives with AutoDiff. Handy for networks whose forward pass

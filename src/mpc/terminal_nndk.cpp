@@ -1,8 +1,12 @@
 // nndk-adaptive (SPEC section 5): the network's set h_nn(x_{N+1}; kmax) >= cutoff with
-// Z_DD's speed cap, Z_DD itself where the network does not apply. The network's kmax
-// range and cut-off come from its model file.
+// Z_DD's speed cap and d_{N+1} inside the trained lane; Z_DD where the network does not
+// apply (nndk_network_use: kmax above the model's range, a lane ahead narrower than the
+// trained one, a relaxed set), with the band of the narrowest lane ahead, as
+// dd-envelope's Z_DD part. The network's kmax range, lane and cut-off come from its
+// model file.
 #include <algorithm>
 
+#include "mpc/nndk_terminal.hpp"
 #include "mpc/terminal_pieces.hpp"
 #include "mpc/terminal_zdd.hpp"
 
@@ -21,25 +25,34 @@ class NndkAdaptiveTerminal final : public ZddTerminal {
     return pieces;
   }
 
-  // Raising kmax to the network's range is conservative; above it, Z_DD. A relaxed
-  // terminal set (see relax_terminal_speed) is always Z_DD: the relaxation is a Z_DD
-  // speed bound.
+  // Z_DD's policy (Algorithm 1, relaxation), then the network where it applies. A
+  // relaxed terminal set is always Z_DD: the relaxation is a Z_DD speed bound.
   TerminalChoice choose(const TerminalContext& ctx) override {
     TerminalChoice c = zdd_choice(ctx);
-    const SmoothTerminalFunction& net = *setup().network;
-    if (c.kmax_used <= net.kmax_max() && !c.capped) {
+    lane_ahead_ = narrowest_lane(*ctx.road, window(), setup().config->speed_limit_sample_step);
+    const NetworkUse use = nndk_network_use(*setup().network, c.kmax_used, lane_ahead_, setup().car.half_width(), c.capped);
+    c.network_fallback = use.fallback;
+    if (use.fallback == NetworkFallback::none) {
       c.form = kNetworkForm;
       c.network = true;
-      c.kmax = std::max(c.kmax_used, net.kmax_min());
+      c.kmax = use.kmax;
     }
     return c;
   }
 
   void apply(const TerminalChoice& choice, SolveData& data) const override {
-    if (!choice.network) return apply_zdd(choice, data);
+    const double half_width = setup().car.half_width();
+    if (!choice.network) {
+      apply_zdd(choice, data);
+      data.terminal_lower[kD] = std::max(data.terminal_lower[kD], std::min(0.0, -(lane_ahead_.right - half_width)));
+      data.terminal_upper[kD] = std::min(data.terminal_upper[kD], std::max(0.0, lane_ahead_.left - half_width));
+      return;
+    }
     data.network_on = true;
     data.network_kmax = choice.kmax;
     data.nn_cutoff = setup().network->cutoff();
+    data.terminal_lower[kD] = setup().network->d_min();
+    data.terminal_upper[kD] = setup().network->d_max();
     data.terminal_upper[kV] = std::max(0.0, choice.v_bar);  // the kernel's speed cap, as in Z_DD
   }
 
@@ -47,16 +60,20 @@ class NndkAdaptiveTerminal final : public ZddTerminal {
     return choice.network ? TerminalSet::speed_bound(choice, d, lane) : ZddTerminal::speed_bound(choice, d, lane);
   }
 
-  // The network's set may be out of reach where Z_DD is not (it is no discriminating
-  // domain for this lane, or the kmax rose): the same step again with Z_DD.
+  // The network's set may be out of reach where Z_DD is not (the kmax rose): the same
+  // step again with Z_DD.
   std::optional<TerminalChoice> retry(const TerminalChoice& failed) const override {
     if (!failed.network) return std::nullopt;
     TerminalChoice zdd = failed;
     zdd.form = kForm;
     zdd.network = false;
+    zdd.network_fallback = NetworkFallback::solve_failed;
     zdd.kmax = zdd.kmax_used;
     return zdd;
   }
+
+ private:
+  LaneWidths lane_ahead_{0.0, 0.0};  // the narrowest lane over the last choice's window
 };
 
 }  // namespace

@@ -31,6 +31,8 @@ struct TerminalChoice {
   double kmax_ahead = 0.0, kmax_used = 0.0, v_bar = 0.0;
   bool capped = false;   // kmax or v_bar relaxed to what the horizon can reach
   bool network = false;  // the form is the network's set (MpcStepResult::terminal_network)
+  // nndk-adaptive with network == false: why Z_DD (MpcStepResult::terminal_fallback_reason).
+  NetworkFallback network_fallback = NetworkFallback::none;
 };
 
 // What a kmax policy reads.

@@ -24,10 +24,10 @@ TerminalChoice ZddTerminal::zdd_choice(const TerminalContext& ctx) {
   TerminalChoice c;
   c.v_bar = setup_.car.v_cap;
   // Algorithm 1's window, from the previous solution's terminal state.
-  const LookaheadWindow window =
-      ctx.has_plan ? kmax_lookahead(ctx.plan_s, ctx.plan_v, a_plan, config.adaptive_kmax.stop_distance_factor)
-                   : kmax_lookahead_cold(ctx.measured.s, ctx.measured.v, config.horizon_s, a_plan,
-                                         setup_.car.v_cap, config.adaptive_kmax.stop_distance_factor);
+  window_ = ctx.has_plan ? kmax_lookahead(ctx.plan_s, ctx.plan_v, a_plan, config.adaptive_kmax.stop_distance_factor)
+                         : kmax_lookahead_cold(ctx.measured.s, ctx.measured.v, config.horizon_s, a_plan,
+                                               setup_.car.v_cap, config.adaptive_kmax.stop_distance_factor);
+  const LookaheadWindow& window = window_;
   if (whole_road_) {
     c.kmax_ahead = c.kmax_used = road.max_abs_curvature(0.0, road.length());
   } else {

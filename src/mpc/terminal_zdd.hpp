@@ -28,6 +28,8 @@ class ZddTerminal : public TerminalSet {
   TerminalChoice zdd_choice(const TerminalContext& ctx);
   void apply_zdd(const TerminalChoice& choice, SolveData& data) const;
   const TerminalSetup& setup() const { return setup_; }
+  // Algorithm 1's window of the last zdd_choice.
+  const LookaheadWindow& window() const { return window_; }
 
  private:
   void relax_terminal_speed(TerminalChoice& c, const TerminalContext& ctx) const;
@@ -35,6 +37,7 @@ class ZddTerminal : public TerminalSet {
   TerminalSetup setup_;
   bool whole_road_;
   KmaxFilter kmax_filter_;
+  LookaheadWindow window_;
 };
 
 }  // namespace advroad::mpc

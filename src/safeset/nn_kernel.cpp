@@ -169,6 +169,8 @@ void validate(const NnModel& m, const std::string& origin) {
   }
   if (!(m.cutoff > 0 && m.cutoff < 1)) fail("cutoff must be in (0, 1)");
   if (!(m.kmax_min > 0 && m.kmax_max > m.kmax_min) || !std::isfinite(m.kmax_max)) fail("kmax_range must satisfy 0 < min < max");
+  if (!(m.d_min < 0 && m.d_max > 0) || !std::isfinite(m.d_min) || !std::isfinite(m.d_max))
+    fail("d_range (the trained lane) must satisfy min < 0 < max");
   if (!(m.lane.left > 0 && m.lane.right > 0)) fail("lane half-widths must be positive");
   if (!(m.kernel_ts > 0)) fail("kernel ts must be positive");
 }
@@ -227,6 +229,10 @@ NnModel read_nn_model(const std::string& path) {
   if (range.size() != 2) r.fail("kmax_range", "must be [min, max]");
   m.kmax_min = range[0];
   m.kmax_max = range[1];
+  const std::vector<double> lane_d = r.numbers(r.at(j, "d_range", ""), "d_range");
+  if (lane_d.size() != 2) r.fail("d_range", "must be [min, max] (the trained lane's d range)");
+  m.d_min = lane_d[0];
+  m.d_max = lane_d[1];
 
   const json& kernels = r.at(j, "kernels", "");
   const json& lane = r.at(kernels, "lane_half_width", "kernels");
@@ -303,6 +309,7 @@ void write_nn_model(const NnModel& m, const std::string& path, int digits) {
                                  {"max", m.input_max}};
   head["cutoff"] = m.cutoff;
   head["kmax_range"] = {m.kmax_min, m.kmax_max};
+  head["d_range"] = {m.d_min, m.d_max};
   head["kernels"] = {{"lane_half_width", {{"left", m.lane.left}, {"right", m.lane.right}}},
                      {"game", m.game},
                      {"ts", m.kernel_ts},

@@ -78,6 +78,11 @@ struct NnModel {
   double cutoff = 0.25;   // safe iff h_nn >= cutoff
   double kmax_min = 0.0;  // kmax range of the training kernels [1/m]
   double kmax_max = 0.0;
+  // The trained lane: the range of d over the training kernels' grid [m] (the lane
+  // half-width less the car's, +-0.3415 m for the paper set). Outside it the network
+  // extrapolates; the MPC keeps the network's terminal d inside it (mpc/nndk_terminal).
+  double d_min = 0.0;
+  double d_max = 0.0;
   // What the training kernels were computed for.
   LaneWidths lane;  // half-widths (1.25 m each side for the paper set)
   VehicleParams car;
@@ -93,7 +98,8 @@ struct NnModel {
 };
 
 // Checks shapes (4 inputs, chained layers, 1 output, at least one hidden layer),
-// finite values, min < max, cutoff in (0, 1), 0 < kmax_min < kmax_max. Throws
+// finite values, min < max, cutoff in (0, 1), 0 < kmax_min < kmax_max,
+// d_min < 0 < d_max. Throws
 // InputError "origin: what is wrong".
 void validate(const NnModel& model, const std::string& origin);
 
@@ -191,6 +197,8 @@ class NnKernel {
   double cutoff() const { return model_.cutoff; }
   double kmax_min() const { return model_.kmax_min; }
   double kmax_max() const { return model_.kmax_max; }
+  double d_min() const { return model_.d_min; }
+  double d_max() const { return model_.d_max; }
   // Throws InputError naming `origin` when the activation is not smooth enough for
   // the NLP (ReLU).
   void require_smooth(const std::string& origin) const;

@@ -43,6 +43,7 @@ StepRecord ClosedLoop::step(const Road& road) {
   r.iterations = result.iterations;
   r.status = result.status == result.ipopt_status ? result.status : result.status + ":" + result.ipopt_status;
   r.fallback = result.fallback;
+  r.network_fallback = network_fallback_name(result.terminal_fallback_reason);
   r.full_accel = result.fallback == Fallback::none && result.full_accel;
   const Pose2 centre = plant_.centre_pose();
   r.x = centre.x;

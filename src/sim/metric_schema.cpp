@@ -107,6 +107,11 @@ std::vector<MetricSpec> build_schema() {
       {"full_accel_steps", kInt, "", kLoop, field<&RunMetrics::full_accel_steps>,
        "steps whose applied plan needed the full a_max (the planning margin given up)",  //
        none(), no_row()},
+      {"network_fallback_steps", kInt, "", kLoop, field<&RunMetrics::network_fallback_steps>,
+       "nndk-adaptive: steps whose accepted solve used Z_DD instead of the network (kmax above the model's range, "
+       "a lane ahead narrower than the trained one, a relaxed set, or a failed network solve; the reason per step in "
+       "log.csv's network_fallback); 0 for the other variants",
+       shown(), no_row()},
       {"outcome", kText, "", kCosim, nullptr,
        "how the run ended: completed, road_departure, collision, teleport, ego_removed, time_limit or error",  //
        none(), no_row()},

@@ -30,6 +30,8 @@ RunMetrics compute_metrics(const std::vector<StepRecord>& records, bool complete
     if (r.fallback != Fallback::none) ++m.fallback_steps;
     if (r.fallback == Fallback::failsafe) ++m.failsafe_steps;
     if (r.full_accel) ++m.full_accel_steps;
+    if (r.fallback == Fallback::none && r.network_fallback != network_fallback_name(NetworkFallback::none))
+      ++m.network_fallback_steps;
     sum_time += r.solve_time_s;
     sum_iter += r.iterations;
     times.push_back(r.solve_time_s);

@@ -23,6 +23,7 @@ struct RunMetrics {
   int fallback_steps = 0;       // steps whose solve was not accepted: a fallback applied (shifted plan or fail-safe)
   int failsafe_steps = 0;       // ... of which the fail-safe policy (no plan left)
   int full_accel_steps = 0;     // steps whose plan needed the full a_max (margin given up)
+  int network_fallback_steps = 0;  // nndk-adaptive: accepted solves with Z_DD instead of the network
   double solve_time_mean_s = 0.0;
   double solve_time_p95_s = 0.0;
   double solve_time_max_s = 0.0;

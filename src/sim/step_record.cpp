@@ -49,6 +49,7 @@ const std::vector<Column>& columns() {
       integer("iterations", &StepRecord::iterations),
       text("status", &StepRecord::status),
       {"fallback"},
+      text("network_fallback", &StepRecord::network_fallback),
       number("x", "{:.4f}", &StepRecord::x),
       number("y", "{:.4f}", &StepRecord::y),
       number("yaw", "{:.6f}", &StepRecord::yaw),

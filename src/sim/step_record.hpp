@@ -24,6 +24,8 @@ struct StepRecord {
   int iterations = 0;
   std::string status;
   Fallback fallback = Fallback::none;
+  // nndk-adaptive: why the terminal set was Z_DD, not the network (network_fallback_name).
+  std::string network_fallback = network_fallback_name(NetworkFallback::none);
   // The plan applied was solved with the full a_max: the planning margin was given up
   // (MpcConfig::planning_accel_fraction). Not in log.csv.
   bool full_accel = false;

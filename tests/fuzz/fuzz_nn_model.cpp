@@ -32,7 +32,7 @@ bool same_model(const NnModel& a, const NnModel& b) {
   }
   return a.activation == b.activation && a.features.speed == b.features.speed && a.features.kmax == b.features.kmax &&
          a.input_min == b.input_min && a.input_max == b.input_max && a.cutoff == b.cutoff && a.kmax_min == b.kmax_min &&
-         a.kmax_max == b.kmax_max && a.lane.left == b.lane.left && a.lane.right == b.lane.right && a.game == b.game &&
+         a.kmax_max == b.kmax_max && a.d_min == b.d_min && a.d_max == b.d_max && a.lane.left == b.lane.left && a.lane.right == b.lane.right && a.game == b.game &&
          a.kernel_ts == b.kernel_ts && a.training_grid == b.training_grid && a.training_json == b.training_json && same_car(a.car, b.car);
 }
 

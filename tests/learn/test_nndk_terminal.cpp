@@ -29,6 +29,8 @@ NnModel small_model(NnActivation act) {
   m.input_max = {0.3415, 0.2, 35.26, 0.1};
   m.kmax_min = 0.001;
   m.kmax_max = 0.1;
+  m.d_min = -0.3415;
+  m.d_max = 0.3415;
   m.training_grid = {101, 81, 135};
   return m;
 }
@@ -86,16 +88,50 @@ TEST(NndkTerminal, ReluAndBadFilesAreRefused) {
   EXPECT_THROW(load_nndk_terminal(::testing::TempDir() + "advroad_nndk_absent.json"), InputError);
 }
 
+// nndk_network_use is the rule the controller runs (terminal_nndk.cpp).
 TEST(NndkTerminal, KmaxRuleRaisesSmallValuesAndRefusesLargeOnes) {
-  EXPECT_EQ(nndk_kmax(0.0, 0.001, 0.1), 0.001);     // straight road: raised (conservative)
-  EXPECT_EQ(nndk_kmax(0.0005, 0.001, 0.1), 0.001);
-  EXPECT_EQ(nndk_kmax(0.02, 0.001, 0.1), 0.02);
-  EXPECT_EQ(nndk_kmax(0.1, 0.001, 0.1), 0.1);
-  EXPECT_FALSE(nndk_kmax(0.11, 0.001, 0.1).has_value());  // beyond training: Z_DD
   const auto net = load_nndk_network(write_model(small_model(NnActivation::elu), "range.json"));
   EXPECT_EQ(net->kmax_min(), 0.001);
   EXPECT_EQ(net->kmax_max(), 0.1);
   EXPECT_EQ(net->cutoff(), 0.25);
+  const double hw = VehicleParams{}.half_width();  // 0.9085 m
+  const LaneWidths trained{1.25, 1.25};
+  auto kmax_of = [&](double kmax) { return nndk_network_use(*net, kmax, trained, hw, false); };
+  EXPECT_EQ(kmax_of(0.0).kmax, 0.001);  // straight road: raised (conservative)
+  EXPECT_EQ(kmax_of(0.0005).kmax, 0.001);
+  EXPECT_EQ(kmax_of(0.02).kmax, 0.02);
+  EXPECT_EQ(kmax_of(0.1).kmax, 0.1);
+  EXPECT_EQ(kmax_of(0.1).fallback, NetworkFallback::none);
+  EXPECT_EQ(kmax_of(0.11).fallback, NetworkFallback::kmax_above_range);  // beyond training: Z_DD
+  EXPECT_EQ(nndk_network_use(*net, 0.02, trained, hw, true).fallback, NetworkFallback::relaxed);
+}
+
+// The trained lane: the network's d_{N+1} is kept inside it in a lane as wide or wider
+// (the bundled lanes' 1.5 m half-width allow d up to +-0.59 m); a lane narrower on
+// either side is Z_DD.
+TEST(NndkTerminal, TrainedLaneBoundsDAndRefusesNarrowerLanes) {
+  const auto net = load_nndk_network(write_model(small_model(NnActivation::elu), "lane.json"));
+  EXPECT_EQ(net->d_min(), -0.3415);
+  EXPECT_EQ(net->d_max(), 0.3415);
+  const double hw = VehicleParams{}.half_width();
+  for (const LaneWidths lane : {LaneWidths{1.25, 1.25}, LaneWidths{1.5, 1.5}, LaneWidths{1.25, 2.0}}) {
+    const NetworkUse use = nndk_network_use(*net, 0.02, lane, hw, false);
+    EXPECT_EQ(use.fallback, NetworkFallback::none) << lane.left << " " << lane.right;
+    EXPECT_EQ(use.d_lower, -0.3415);
+    EXPECT_EQ(use.d_upper, 0.3415);
+  }
+  for (const LaneWidths lane : {LaneWidths{1.2, 1.5}, LaneWidths{1.5, 1.2}, LaneWidths{1.1, 1.1}})
+    EXPECT_EQ(nndk_network_use(*net, 0.02, lane, hw, false).fallback, NetworkFallback::narrower_lane)
+        << lane.left << " " << lane.right;
+  // kmax is checked first.
+  EXPECT_EQ(nndk_network_use(*net, 0.2, LaneWidths{1.1, 1.1}, hw, false).fallback, NetworkFallback::kmax_above_range);
+}
+
+TEST(NndkTerminal, FallbackNamesRoundTrip) {
+  for (NetworkFallback r : {NetworkFallback::none, NetworkFallback::kmax_above_range, NetworkFallback::narrower_lane,
+                            NetworkFallback::relaxed, NetworkFallback::solve_failed})
+    EXPECT_EQ(parse_network_fallback(network_fallback_name(r)), r);
+  EXPECT_EQ(parse_network_fallback("what"), NetworkFallback::none);
 }
 
 TEST(NndkTerminal, CommittedModelIsUsable) {

@@ -21,6 +21,8 @@ NnModel export_model(Mlp& net) {
   m.input_max = kMax;
   m.kmax_min = kMin[3];
   m.kmax_max = kMax[3];
+  m.d_min = kMin[0];
+  m.d_max = kMax[0];
   m.training_grid = {101, 81, 135};
   return m;
 }

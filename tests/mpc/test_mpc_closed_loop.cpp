@@ -289,6 +289,9 @@ TEST(MpcClosedLoop, NndkUsesTheNetworkAndFallsBackToZddAboveItsRange) {
     if (r.terminal_network) {
       EXPECT_LE(r.kmax_used, 0.1);
       EXPECT_FALSE(r.terminal_relaxed);
+      EXPECT_EQ(r.terminal_fallback_reason, NetworkFallback::none);
+      // The lane (1.75 m) is wider than the trained one: d_{N+1} stays inside the latter.
+      EXPECT_LE(std::abs(t.d), network->d_max() + 1e-6);
       ++network_steps;
       // The network's speed axis is scaled to the planning margin's a_max (nlp.cpp).
       const double f = r.full_accel ? 1.0 : controller.config().planning_accel_fraction;
@@ -296,6 +299,7 @@ TEST(MpcClosedLoop, NndkUsesTheNetworkAndFallsBackToZddAboveItsRange) {
                 0.25 - 1e-6);
     } else {
       ++zdd_steps;
+      EXPECT_NE(r.terminal_fallback_reason, NetworkFallback::none);
       const DiscriminatingDomain zdd{car, road.widths(t.s), r.kmax_used, r.v_bar};
       EXPECT_TRUE(zdd.contains({t.d, t.mu, t.v}, 1e-6));
     }

@@ -76,6 +76,8 @@ int main(int argc, char** argv) {
   m.input_max = {s.d.end, s.mu.end, s.v.end, 0.1};
   m.kmax_min = 0.001;
   m.kmax_max = 0.1;
+  m.d_min = -0.3415;
+  m.d_max = 0.3415;
   m.training_grid = {21, 17, 15};
   write_nn_model(m, (dir / "net.json").string());
   std::printf("fixtures in %s\n", dir.c_str());

@@ -41,6 +41,8 @@ NnModel random_model(NnActivation act, int width, int depth, unsigned seed) {
   m.input_max = {0.3415, 0.2, 35.26, 0.1};
   m.kmax_min = 0.001;
   m.kmax_max = 0.1;
+  m.d_min = -0.3415;
+  m.d_max = 0.3415;
   m.training_grid = {101, 81, 135};
   return m;
 }
@@ -235,6 +237,9 @@ TEST(NnKernel, CommittedModelLoadsAndHasExactDerivatives) {
   EXPECT_DOUBLE_EQ(k.kmax_min(), 0.001);
   EXPECT_DOUBLE_EQ(k.kmax_max(), 0.1);
   EXPECT_DOUBLE_EQ(k.model().lane.left, 1.25);
+  // The trained lane: the training grid's d axis, the lane less the car's half-width.
+  EXPECT_DOUBLE_EQ(k.d_max(), k.model().lane.left - k.model().car.half_width());
+  EXPECT_DOUBLE_EQ(k.d_min(), -(k.model().lane.right - k.model().car.half_width()));
   k.require_smooth(kCommitted);
   check_derivatives(k, 40, 7);
   // Plausibility: the lane centre at a crawl is safe, far above the kernel's top speed is not.
@@ -334,6 +339,24 @@ TEST(NnKernelFile, MissingKey) {
   expect_input_error(write_text("nomin.json", t2), "'input_normalisation.min' is missing");
   const std::string t3 = replace_once(good_text(), "\"wheelbase\":", "\"wheel_base\":");
   expect_input_error(write_text("nowb.json", t3), "'kernels.vehicle.wheelbase' is missing");
+  // The trained range: kmax and the lane (d).
+  const std::string t4 = replace_once(good_text(), "\"kmax_range\":", "\"kmax_rang\":");
+  expect_input_error(write_text("nokmax.json", t4), "'kmax_range' is missing");
+  const std::string t5 = replace_once(good_text(), "\"d_range\":", "\"lane\":");
+  expect_input_error(write_text("nod.json", t5), "'d_range' is missing");
+}
+
+TEST(NnKernelFile, TrainedLaneRoundTripsAndIsChecked) {
+  NnModel m = random_model(NnActivation::elu, 3, 1, 5);
+  m.d_min = -0.25;
+  m.d_max = 0.3;
+  const std::string path = temp_file("lane.json");
+  write_nn_model(m, path);
+  const NnKernel net = NnKernel::load(path);
+  EXPECT_EQ(net.d_min(), -0.25);
+  EXPECT_EQ(net.d_max(), 0.3);
+  m.d_min = 0.1;  // the lane's centre line outside its own range
+  EXPECT_THROW(validate(m, "m"), InputError);
 }
 
 TEST(NnKernelFile, NotFoundAndNotJson) {

@@ -145,6 +145,47 @@ TEST(ClosedLoop, FullAccelerationPlansBrakeBackInsideThePlanningMargin) {
   EXPECT_GT(without.metrics.full_accel_steps, run.metrics.full_accel_steps);
 }
 
+// nndk-adaptive on a road whose lane narrows (half-width 1.5 m, then 60 m at 1.15 m,
+// narrower than the network's trained lane of 1.25 m): while the narrow stretch is in
+// Algorithm 1's window the step uses Z_DD with reason narrower-lane, in log.csv's
+// column and counted in metrics.json; elsewhere the network, with d_{N+1} inside the
+// trained lane.
+TEST(ClosedLoop, NndkUsesZddWhereTheLaneIsNarrowerThanTrainedAndCountsIt) {
+  const std::string model = std::string(ADVROAD_SOURCE_DIR) + "/models/nndk_elu_3x16.json";
+  constexpr double kNarrowBegin = 250.0, kNarrowEnd = 310.0;
+  const RoadPiece pieces[] = {RoadPiece::straight(kNarrowBegin, kLimit, {1.5, 1.5}),
+                              RoadPiece::straight(kNarrowEnd - kNarrowBegin, kLimit, {1.15, 1.15}),
+                              RoadPiece::straight(250, kLimit, {1.5, 1.5})};
+  const Road road = Road::from_pieces({0, 0, 0}, pieces);
+  MpcConfig config = load_mpc_config(default_mpc_file());
+  config.terminal = TerminalVariant::nndk_adaptive;
+  config.horizon_s = 2.0;
+  config.nndk.network_file = model;
+  ClosedLoopOptions options;
+  options.time_limit_s = 90.0;
+  const RunResult run = run_on(road, config, options);
+  int narrower = 0, network = 0, other = 0;
+  for (const StepRecord& r : run.records) {
+    if (r.fallback != Fallback::none) continue;
+    if (r.network_fallback == "narrower-lane") {
+      ++narrower;
+      EXPECT_LT(r.s, kNarrowEnd) << "t " << r.t;  // the window starts at the plan's end, ahead of the car
+    } else if (r.network_fallback == "none") {
+      ++network;
+    } else {
+      ++other;
+    }
+  }
+  std::printf("nndk-adaptive, narrowing lane: %d network steps, %d Z_DD (narrower lane), %d Z_DD (other), %d fallbacks\n",
+              network, narrower, other, run.metrics.fallback_steps);
+  EXPECT_TRUE(run.metrics.completed);
+  EXPECT_EQ(run.metrics.road_departures, 0);
+  EXPECT_GT(narrower, 20);
+  EXPECT_GT(network, 100);
+  EXPECT_EQ(run.metrics.network_fallback_steps, narrower + other);
+  EXPECT_EQ(to_json(run.metrics).at("network_fallback_steps"), narrower + other);
+}
+
 // Ipopt made to fail (iteration limit 0) for 60 steps on the straight before the
 // sharp bend: the controller drives its last plan shifted for N = 40 steps, then the
 // fail-safe policy for 20; afterwards it solves again and still takes the bend. The

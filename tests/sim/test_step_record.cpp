@@ -26,6 +26,7 @@ StepRecord sample(double t) {
   r.iterations = 7;
   r.status = "Solve_Succeeded";
   r.fallback = Fallback::shifted_plan;
+  r.network_fallback = "narrower-lane";
   r.lane_id = "k1_0";
   return r;
 }
@@ -58,7 +59,7 @@ TEST_F(LogCsv, RoundTripKeepsEveryColumn) {
   const std::string text = read_text(log);
   EXPECT_EQ(text.substr(0, text.find('\n')),
             "t,s,d,mu,v,delta,a,a_lat,a_long,kappa,kmax_used,kmax_ahead,speed_limit,lane_left,lane_right,edge_margin,"
-            "solve_time_s,iterations,status,fallback,x,y,yaw,lane_id");
+            "solve_time_s,iterations,status,fallback,network_fallback,x,y,yaw,lane_id");
   const std::vector<StepRecord> back = read_log_csv(log.string());
   ASSERT_EQ(back.size(), 2u);
   EXPECT_DOUBLE_EQ(back[1].t, 0.05);
@@ -67,6 +68,7 @@ TEST_F(LogCsv, RoundTripKeepsEveryColumn) {
   EXPECT_EQ(back[1].iterations, 7);
   EXPECT_EQ(back[1].status, "Solve_Succeeded");
   EXPECT_EQ(back[1].fallback, Fallback::shifted_plan);
+  EXPECT_EQ(back[1].network_fallback, "narrower-lane");
   EXPECT_EQ(back[1].lane_id, "k1_0");
 }
 
@@ -79,7 +81,7 @@ TEST_F(LogCsv, ColumnsAreFoundByName) {
   for (std::string line; std::getline(in, line);) {
     std::vector<std::string> f = split(line);
     std::reverse(f.begin(), f.end());
-    f.push_back(f.size() == 24 && f.back() == "t" ? "extra" : "1");
+    f.push_back(f.size() == 25 && f.back() == "t" ? "extra" : "1");
     std::string joined;
     for (const std::string& x : f) joined += (joined.empty() ? "" : ",") + x;
     out << joined << '\n';
