@@ -85,6 +85,12 @@ bad_input(nn_wrong_layer_shapes     2 "nn_wrong_shape\\.json: .*layers\\[1\\]\\.
           COMMAND ${ADVROAD} stress --roads 1 --variants nndk-adaptive --network ${BAD}/nn_wrong_shape.json --out out)
 bad_input(nn_wrong_layer_shapes_plot 2 "nn_wrong_shape\\.json: .*layers\\[1\\]\\.weights has 12 columns, expected 16"
           COMMAND ${ADVROAD} plot nn ${BAD}/nn_wrong_shape.json --kernel ${BAD_KERNELS}/good.bin --out out.png)
+bad_input(nn_without_kmax_range     2 "nn_no_kmax_range\\.json: 'kmax_range' is missing"
+          COMMAND ${ADVROAD} stress --roads 1 --variants nndk-adaptive --network ${BAD}/nn_no_kmax_range.json --out out)
+bad_input(nn_without_d_range        2 "nn_no_d_range\\.json: 'd_range' is missing"
+          COMMAND ${ADVROAD} stress --roads 1 --variants nndk-adaptive --network ${BAD}/nn_no_d_range.json --out out)
+bad_input(nn_certify_without_range  2 "nn_no_kmax_range\\.json: 'kmax_range' is missing"
+          COMMAND ${ADVROAD} nn-certify ${BAD}/nn_no_kmax_range.json --out out)
 bad_input(nndk_without_network      2 "nndk-adaptive needs --network FILE"
           COMMAND ${ADVROAD} stress --roads 1 --variants nndk-adaptive --out out)
 bad_input(unwritable_output_run     2 "out/run: output folder cannot be created: .*/out is not a folder"

@@ -6,11 +6,23 @@
 #include <cstdio>
 #include <exception>
 #include <fstream>
+#include <sstream>
 #include <system_error>
 
 #include "model/error.hpp"
 
 namespace advroad::cli {
+
+std::array<int, 3> parse_grid(const std::string& text) {
+  std::array<int, 3> n{};
+  char c1 = 0, c2 = 0;
+  std::istringstream in(text);
+  if (!(in >> n[0] >> c1 >> n[1] >> c2 >> n[2]) || c1 != ',' || c2 != ',' || (!in.eof() && in.peek() != EOF))
+    throw InputError("--grid '" + text + "' must be ND,NMU,NV (three integers)");
+  for (int i = 0; i < 3; ++i)
+    if (n[i] < 2) throw InputError("--grid '" + text + "': every axis needs at least 2 points");
+  return n;
+}
 
 bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) != 0; }
 

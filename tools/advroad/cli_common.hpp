@@ -2,6 +2,7 @@
 // Shared conventions of the advroad subcommands: exit codes and error reporting.
 #include <CLI/CLI.hpp>
 
+#include <array>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -25,6 +26,7 @@ void add_stress_command(CLI::App& app, Action& action);
 void add_compare_command(CLI::App& app, Action& action);
 void add_check_command(CLI::App& app, Action& action);
 void add_schema_command(CLI::App& app, Action& action);
+void add_nn_certify_command(CLI::App& app, Action& action);
 // advroad-train (links libtorch): its options go on the program's own app.
 void configure_train_command(CLI::App& app, Action& action);
 
@@ -36,6 +38,9 @@ int parse_and_run(CLI::App& app, const Action& action, int argc, char** argv, co
 // job does not fail at its end; InputError naming the folder when it cannot be.
 // Call it once every input is known to be good (bad input leaves nothing behind).
 void prepare_output_folder(const std::filesystem::path& dir);
+
+// --grid ND,NMU,NV: three integers, each at least 2; InputError naming the text.
+std::array<int, 3> parse_grid(const std::string& text);
 
 // Whether stderr is a terminal (live progress lines) or a log (plain lines).
 bool stderr_is_terminal();

@@ -27,17 +27,6 @@ struct KernelOptions {
   bool check = false;
 };
 
-std::array<int, 3> parse_grid(const std::string& text) {
-  std::array<int, 3> n{};
-  char c1 = 0, c2 = 0;
-  std::istringstream in(text);
-  if (!(in >> n[0] >> c1 >> n[1] >> c2 >> n[2]) || c1 != ',' || c2 != ',' || (!in.eof() && in.peek() != EOF))
-    throw InputError("--grid '" + text + "' must be ND,NMU,NV (three integers)");
-  for (int i = 0; i < 3; ++i)
-    if (n[i] < 2) throw InputError("--grid '" + text + "': every axis needs at least 2 points");
-  return n;
-}
-
 KernelSpec make_spec(const KernelOptions& o, double kappa_max, std::array<int, 3> n) {
   const VehicleParams car = load_vehicle(o.vehicle_file);
   if (!std::isfinite(o.half_width)) throw InputError("--half-width must be a finite number of metres, got " + std::to_string(o.half_width));

@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
   add_compare_command(app, action);
   add_check_command(app, action);
   add_schema_command(app, action);
+  add_nn_certify_command(app, action);
   // Listed for --help only; the call itself is forwarded above.
   app.add_subcommand("train", "Train the neural-network discriminating kernel with libtorch (runs advroad-train; see advroad train --help)");
   return parse_and_run(app, action, argc, argv, "advroad");
