@@ -28,5 +28,5 @@ plot_case(run_labels 0 "lab_lateral.png" ${ADVROAD} plot run run_a run_b --label
 plot_case(run_detail_default_label 0 "det_dd-adaptive___2_s/solve_time.png" ${ADVROAD} plot run run_a --out det --detail)
 plot_case(run_labels_mismatch 2 "--labels has 1 labels for 2 runs" ${ADVROAD} plot run run_a run_b --labels x --out cmp)
 plot_case(run_missing_dir 2 "nope: run folder not found" ${ADVROAD} plot run nope --out cmp)
-plot_case(run_malformed_log 2 "bad_log/log.csv:202: expected 24 fields" ${ADVROAD} plot run bad_log --out cmp)
+plot_case(run_malformed_log 2 "bad_log/log.csv:202: expected [0-9]+ fields, got 3" ${ADVROAD} plot run bad_log --out cmp)
 plot_case(run_unwritable 2 "does not exist" ${ADVROAD} plot run run_a --out /nonexistent-folder/cmp)
