@@ -119,6 +119,7 @@ struct MpcController::Impl {
     if (terminal.form == mpc::ZddTerminal::kForm || terminal.network)
       result.kmax_gap = std::max(0.0, terminal.kmax_ahead - terminal.kmax_used);
     check_candidate(measured, last_applied, road, terminal, result);
+    result.terminal_fallback_reason = terminal.network_fallback;
 
     const std::vector<mpc::SolveAttempt> attempts = solve_attempts(terminal, start, measured, road, step_index);
     std::chrono::steady_clock::time_point t0;
@@ -252,6 +253,7 @@ struct MpcController::Impl {
     plan.valid = true;
     result.solved = true;
     result.terminal_network = terminal.network;
+    result.terminal_fallback_reason = terminal.network_fallback;
     result.status = result.ipopt_status;
     ++counters.solved;
     const int b = layout.var(0, 0);

@@ -49,6 +49,9 @@ struct MpcStepResult {
   bool candidate_checked = false;
   std::string candidate_violated;
   double candidate_violation = 0.0;
+  // nndk-adaptive: why the step's terminal set was Z_DD instead of the network (that of
+  // the accepted solve; of the terminal set's first choice when no solve was accepted).
+  NetworkFallback terminal_fallback_reason = NetworkFallback::none;
 };
 
 // Running totals since construction or reset().

@@ -34,6 +34,8 @@ RunMetrics compute_metrics(const std::vector<StepRecord>& records, bool complete
     m.max_kmax_gap = std::max(m.max_kmax_gap, r.kmax_gap);
     m.candidate_infeasible_steps += r.candidate != "none" && r.candidate != "ok";
     m.solver_failure_steps += r.solver_failure != 0;
+    if (r.fallback == Fallback::none && r.network_fallback != network_fallback_name(NetworkFallback::none))
+      ++m.network_fallback_steps;
     sum_time += r.solve_time_s;
     sum_iter += r.iterations;
     times.push_back(r.solve_time_s);

@@ -30,6 +30,7 @@ struct RunMetrics {
   double max_kmax_gap = 0.0;
   int candidate_infeasible_steps = 0;
   int solver_failure_steps = 0;
+  int network_fallback_steps = 0;  // nndk-adaptive: accepted solves with Z_DD instead of the network
   double solve_time_mean_s = 0.0;
   double solve_time_p95_s = 0.0;
   double solve_time_max_s = 0.0;

@@ -63,6 +63,7 @@ const std::vector<Column>& columns() {
       added(text("candidate", &StepRecord::candidate)),
       added(number("candidate_violation", "{:.3g}", &StepRecord::candidate_violation)),
       added(integer("solver_failure", &StepRecord::solver_failure)),
+      added(text("network_fallback", &StepRecord::network_fallback)),
   };
   return all;
 }

@@ -27,6 +27,7 @@ StepRecord sample(double t) {
   r.iterations = 7;
   r.status = "Solve_Succeeded";
   r.fallback = Fallback::shifted_plan;
+  r.network_fallback = "narrower-lane";
   r.lane_id = "k1_0";
   r.terminal_relaxed = 1;
   r.kmax_gap = 0.0125;
@@ -64,7 +65,7 @@ TEST_F(LogCsv, RoundTripKeepsEveryColumn) {
   EXPECT_EQ(text.substr(0, text.find('\n')),
             "t,s,d,mu,v,delta,a,a_lat,a_long,kappa,kmax_used,kmax_ahead,speed_limit,lane_left,lane_right,edge_margin,"
             "solve_time_s,iterations,status,fallback,x,y,yaw,lane_id,terminal_relaxed,kmax_gap,candidate,candidate_violation,"
-            "solver_failure");
+            "solver_failure,network_fallback");
   const std::vector<StepRecord> back = read_log_csv(log.string());
   ASSERT_EQ(back.size(), 2u);
   EXPECT_DOUBLE_EQ(back[1].t, 0.05);
@@ -73,6 +74,7 @@ TEST_F(LogCsv, RoundTripKeepsEveryColumn) {
   EXPECT_EQ(back[1].iterations, 7);
   EXPECT_EQ(back[1].status, "Solve_Succeeded");
   EXPECT_EQ(back[1].fallback, Fallback::shifted_plan);
+  EXPECT_EQ(back[1].network_fallback, "narrower-lane");
   EXPECT_EQ(back[1].lane_id, "k1_0");
   EXPECT_EQ(back[1].terminal_relaxed, 1);
   EXPECT_DOUBLE_EQ(back[1].kmax_gap, 0.0125);
