@@ -1,6 +1,7 @@
 add_library(advroad_mpc
   mpc_config.cpp
   nlp.cpp
+  nlp_screening.cpp
   stage_pieces.cpp
   path_limit_piece.cpp
   terminal_pieces.cpp
