@@ -44,8 +44,9 @@ class CoSimulation {
 
     SumoSession session(api_, sumo_command(sc_, settings_.gui, settings_.seed.value_or(sc_.seed), sumo_out_dir), sc_.file,
                         sumo_out_dir);
-    RoadFeed feed(api_, sc_, car, config);
-    EgoBridge ego(api_, sc_.ego, car);
+    const EgoVehicle vehicle = prepare_ego_vehicle(api_, sc_, car);
+    RoadFeed feed(api_, sc_, vehicle, car, config);
+    EgoBridge ego(api_, sc_.ego, vehicle, car);
     result_.sumo_steps += ego.insert(sc_.file);
     Plant plant(plant_params, Plant::state_from_centre_pose(ego.centre_pose(), sc_.ego.depart_speed, plant_params));
     Road road = feed.first_road();

@@ -9,7 +9,6 @@
 namespace advroad {
 namespace {
 
-constexpr const char* kEgoType = "advroad_ego";
 constexpr const char* kEgoRoute = "advroad_ego_route";
 // Insertion happens in the next step, later if the spot is occupied: 10 s at 0.05 s.
 constexpr int kInsertionSteps = 200;
@@ -28,10 +27,8 @@ SumoPlacement sumo_from_centre(const Pose2& c, double length) {
 }
 
 int EgoBridge::insert(const std::string& scenario_file) {
-  api_.copy_type("DEFAULT_VEHTYPE", kEgoType);
-  api_.set_type_size(kEgoType, car_.length, car_.width);
-  api_.add_route(kEgoRoute, ego_.route);
-  api_.add_vehicle(ego_.id, kEgoRoute, kEgoType, ego_.depart_pos, ego_.depart_speed, ego_.lane);
+  api_.add_route(kEgoRoute, vehicle_.route);
+  api_.add_vehicle(ego_.id, kEgoRoute, vehicle_.type, ego_.depart_pos, ego_.depart_speed, ego_.lane);
   for (int step = 1; step <= kInsertionSteps; ++step) {
     api_.step();
     const std::vector<std::string> ids = api_.vehicle_ids();
@@ -41,7 +38,7 @@ int EgoBridge::insert(const std::string& scenario_file) {
       return step;
     }
   }
-  throw InputError(scenario_file + ": SUMO did not insert the ego within 10 s (is the start of edge '" + ego_.route.front() +
+  throw InputError(scenario_file + ": SUMO did not insert the ego within 10 s (is the start of edge '" + vehicle_.route.front() +
                    "' blocked?)");
 }
 

@@ -4,7 +4,9 @@
 // degrees from north, clockwise; the plant by its centre with a heading in radians
 // from x, counter-clockwise.
 #include <string>
+#include <utility>
 
+#include "ego_vehicle.hpp"
 #include "model/vehicle.hpp"
 #include "road/pose.hpp"
 #include "scenario.hpp"
@@ -24,9 +26,10 @@ SumoPlacement sumo_from_centre(const Pose2& centre, double length);
 
 class EgoBridge {
  public:
-  EgoBridge(sumo::SumoApi& api, const Scenario::Ego& ego, const VehicleParams& car) : api_(api), ego_(ego), car_(car) {}
+  EgoBridge(sumo::SumoApi& api, const Scenario::Ego& ego, EgoVehicle vehicle, const VehicleParams& car)
+      : api_(api), ego_(ego), vehicle_(std::move(vehicle)), car_(car) {}
 
-  // Adds the ego (with the car's size) on its route and steps SUMO until it is in;
+  // Adds the ego (its vType and route: ego_vehicle.hpp) and steps SUMO until it is in;
   // returns the steps taken. SUMO's driver is switched off: the controller decides.
   // InputError naming `scenario_file` when SUMO has not inserted it within 200 steps.
   int insert(const std::string& scenario_file);
@@ -43,6 +46,7 @@ class EgoBridge {
  private:
   sumo::SumoApi& api_;
   const Scenario::Ego& ego_;
+  EgoVehicle vehicle_;
   VehicleParams car_;
 };
 

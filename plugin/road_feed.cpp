@@ -14,9 +14,9 @@ constexpr double kReadAheadM = 200.0;   // read this much more than needed, so r
 constexpr double kKeepBehindM = 200.0;  // road kept behind the ego
 constexpr double kFirstReadStepM = 50.0;
 
-sumo::RouteLanes checked_lanes(sumo::SumoApi& api, const Scenario& sc, const VehicleParams& car) {
+sumo::RouteLanes checked_lanes(sumo::SumoApi& api, const Scenario& sc, const EgoVehicle& ego, const VehicleParams& car) {
   try {
-    sumo::RouteLanes lanes(api, sc.ego.route, sc.ego.lane);
+    sumo::RouteLanes lanes(api, ego.route, sc.ego.lane, ego.vclass);
     for (const sumo::LaneSpan& span : lanes.lanes()) {
       const double width = api.lane_width(span.lane);
       if (!(width > car.width))
@@ -25,7 +25,8 @@ sumo::RouteLanes checked_lanes(sumo::SumoApi& api, const Scenario& sc, const Veh
     }
     return lanes;
   } catch (const InputError& e) {
-    throw InputError(sc.file + ": ego.route in " + sc.sumo.net + ": " + e.what());
+    const std::string key = sc.ego.route.empty() ? "ego.from/ego.to" : "ego.route";
+    throw InputError(sc.file + ": " + key + " in " + sc.sumo.net + ": " + e.what());
   }
 }
 
@@ -39,8 +40,9 @@ double route_end_s(const sumo::RouteLanes& lanes, const Scenario& sc, const Vehi
 
 }  // namespace
 
-RoadFeed::RoadFeed(sumo::SumoApi& api, const Scenario& sc, const VehicleParams& car, const MpcConfig& config)
-    : lanes_(checked_lanes(api, sc, car)),
+RoadFeed::RoadFeed(sumo::SumoApi& api, const Scenario& sc, const EgoVehicle& ego, const VehicleParams& car,
+                   const MpcConfig& config)
+    : lanes_(checked_lanes(api, sc, ego, car)),
       end_s_(route_end_s(lanes_, sc, car)),
       horizon_s_(config.horizon_s),
       a_max_(car.a_comb_max * config.planning_accel_fraction),

@@ -2,6 +2,7 @@
 // The road ahead of the ego, read from SUMO lane by lane as the ego drives: the
 // controller's Road always holds at least the look-ahead it needs
 // (mpc/lookahead.hpp), and forgets what lies far behind.
+#include "ego_vehicle.hpp"
 #include "model/vehicle.hpp"
 #include "mpc/mpc_config.hpp"
 #include "road/road.hpp"
@@ -13,10 +14,11 @@ namespace advroad {
 
 class RoadFeed {
  public:
-  // The scenario's route in SUMO's network, each lane wide enough for the car, and
-  // its end (end.edge / end.pos) on the route; InputError naming the scenario file
-  // and the edge or lane otherwise.
-  RoadFeed(sumo::SumoApi& api, const Scenario& scenario, const VehicleParams& car, const MpcConfig& config);
+  // The ego's route in SUMO's network, each lane allowing the ego's class and wide
+  // enough for the car, and its end (end.edge / end.pos) on the route; InputError
+  // naming the scenario file and the edge or lane otherwise.
+  RoadFeed(sumo::SumoApi& api, const Scenario& scenario, const EgoVehicle& ego, const VehicleParams& car,
+           const MpcConfig& config);
 
   // Where the run is complete: s on the route (the route's end less the car's length
   // and 2 m, or the scenario's end point when earlier).

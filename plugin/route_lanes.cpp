@@ -4,6 +4,9 @@
 #include <cmath>
 #include <set>
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include "model/error.hpp"
 
 namespace advroad::sumo {
@@ -16,8 +19,73 @@ double polyline_length(const std::vector<Point>& points) {
   return length;
 }
 
-RouteLanes::RouteLanes(SumoApi& sumo, std::vector<std::string> route_edges, int start_lane) : sumo_(sumo) {
+namespace {
+
+bool contains(const std::vector<std::string>& names, const std::string& name) {
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+bool on_edge(const std::string& lane, const std::string& edge) {
+  return lane.rfind(edge + "_", 0) == 0 && lane.size() > edge.size() + 1 && lane.find('_', edge.size() + 1) == std::string::npos;
+}
+
+}  // namespace
+
+bool lane_allows(SumoApi& sumo, const std::string& lane, const std::string& vclass) {
+  if (vclass == "ignoring") return true;
+  const std::vector<std::string> allowed = sumo.lane_allowed(lane);
+  if (!allowed.empty()) return contains(allowed, vclass);
+  return !contains(sumo.lane_disallowed(lane), vclass);  // SUMO lists nothing as allowed for a lane open to all
+}
+
+std::string lane_permissions(SumoApi& sumo, const std::string& lane) {
+  const std::vector<std::string> allowed = sumo.lane_allowed(lane), disallowed = sumo.lane_disallowed(lane);
+  if (allowed.empty()) return disallowed.empty() ? "every class" : "no class";
+  if (allowed.size() <= disallowed.size()) return fmt::format("only {}", fmt::join(allowed, " "));
+  return fmt::format("all but {}", fmt::join(disallowed, " "));
+}
+
+RouteLanes::RouteLanes(SumoApi& sumo, std::vector<std::string> route_edges, int start_lane, std::string vclass)
+    : sumo_(sumo), vclass_(std::move(vclass)) {
   plan(route_edges, start_lane);
+}
+
+void RouteLanes::check_start_lane(const std::string& edge, int start_lane) {
+  const int lanes_on_first = sumo_.edge_lane_count(edge);
+  if (start_lane < 0 || start_lane >= lanes_on_first)
+    throw InputError("ego lane " + std::to_string(start_lane) + " does not exist on edge '" + edge + "' (it has " +
+                     std::to_string(lanes_on_first) + ")");
+  const std::string lane = lane_id(edge, start_lane);
+  if (allows(lane)) return;
+  std::vector<int> others;
+  for (int i = 0; i < lanes_on_first; ++i)
+    if (allows(lane_id(edge, i))) others.push_back(i);
+  throw InputError(fmt::format("the ego's lane '{}' (edge '{}', ego.lane {}) does not allow vehicle class '{}', it allows {}; {}",
+                               lane, edge, start_lane, vclass_, lane_permissions(sumo_, lane),
+                               others.empty() ? fmt::format("no lane of edge '{}' does", edge)
+                                              : fmt::format("ego.lane {} does", fmt::join(others, " or "))));
+}
+
+LaneLink RouteLanes::connection(const std::string& lane, const std::string& from_edge, const std::string& edge) {
+  // Prefer a connection from the current lane; a real network may need another
+  // lane of the same edge (a lane change the ego does not do), which is an error.
+  std::vector<LaneLink> to_edge;
+  for (const LaneLink& l : sumo_.lane_links(lane))
+    if (on_edge(l.to_lane, edge)) to_edge.push_back(l);
+  if (to_edge.empty())
+    throw InputError("ego route is not connected: no connection from lane '" + lane + "' (edge '" + from_edge + "') to edge '" +
+                     edge + "'");
+  for (const LaneLink& l : to_edge)
+    if (allows(l.to_lane) && (l.via_lane.empty() || allows(l.via_lane))) return l;
+  const LaneLink& first = to_edge.front();
+  throw refused(lane, from_edge, edge, allows(first.to_lane) ? first.via_lane : first.to_lane);
+}
+
+InputError RouteLanes::refused(const std::string& lane, const std::string& from_edge, const std::string& edge,
+                               const std::string& refusing) {
+  return InputError(fmt::format("ego route cannot be driven by vehicle class '{}': from lane '{}' (edge '{}') to edge '{}' "
+                                "it passes lane '{}', which allows {}",
+                                vclass_, lane, from_edge, edge, refusing, lane_permissions(sumo_, refusing)));
 }
 
 void RouteLanes::plan(const std::vector<std::string>& route, int start_lane) {
@@ -26,30 +94,19 @@ void RouteLanes::plan(const std::vector<std::string>& route, int start_lane) {
   const std::set<std::string> known(ids.begin(), ids.end());
   for (const std::string& edge : route)
     if (!known.count(edge)) throw InputError("ego route: edge '" + edge + "' is not in the network");
-  const int lanes_on_first = sumo_.edge_lane_count(route.front());
-  if (start_lane < 0 || start_lane >= lanes_on_first)
-    throw InputError("ego lane " + std::to_string(start_lane) + " does not exist on edge '" + route.front() + "' (it has " +
-                     std::to_string(lanes_on_first) + ")");
+  check_start_lane(route.front(), start_lane);
   std::string lane = lane_id(route.front(), start_lane);
   lanes_.push_back({lane, route.front(), 0.0});
   for (std::size_t i = 1; i < route.size(); ++i) {
-    // Prefer a connection from the current lane; a real network may need another
-    // lane of the same edge (a lane change the ego does not do), which is an error.
-    const std::vector<LaneLink> links = sumo_.lane_links(lane);
-    const auto link = std::find_if(links.begin(), links.end(), [&](const LaneLink& l) {
-      return l.to_lane.rfind(route[i] + "_", 0) == 0 && l.to_lane.size() > route[i].size() + 1 &&
-             l.to_lane.find('_', route[i].size() + 1) == std::string::npos;
-    });
-    if (link == links.end())
-      throw InputError("ego route is not connected: no connection from lane '" + lane + "' (edge '" + route[i - 1] +
-                       "') to edge '" + route[i] + "'");
+    const LaneLink link = connection(lane, route[i - 1], route[i]);
     // Internal lanes may be split (a junction with an internal stop point): follow
     // them until the route's next edge. A split lane links either to the target
     // through the next internal lane, or to that internal lane directly.
-    const std::string target = link->to_lane;
-    std::string via = link->via_lane;
+    const std::string target = link.to_lane;
+    std::string via = link.via_lane;
     for (int hops = 0; !via.empty() && via != target; ++hops) {
       if (hops > 16) throw InputError("ego route: the internal lanes after '" + lane + "' do not reach '" + target + "'");
+      if (!allows(via)) throw refused(lane, route[i - 1], route[i], via);
       lanes_.push_back({via, "", 0.0});
       std::string onward;
       for (const LaneLink& l : sumo_.lane_links(via)) {
@@ -61,7 +118,7 @@ void RouteLanes::plan(const std::vector<std::string>& route, int start_lane) {
       }
       via = onward;
     }
-    lane = link->to_lane;
+    lane = target;
     lanes_.push_back({lane, route[i], 0.0});
   }
   for (LaneSpan& span : lanes_) {

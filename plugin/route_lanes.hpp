@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "model/error.hpp"
 #include "road/path_point.hpp"
 #include "sumo_api.hpp"
 
@@ -18,11 +19,17 @@ struct LaneSpan {
   double length = 0.0;  // polyline length of the lane's shape
 };
 
+// Whether `lane` allows vehicle class `vclass` (SUMO's "ignoring" goes everywhere).
+bool lane_allows(SumoApi& sumo, const std::string& lane, const std::string& vclass);
+// The classes a lane allows, for messages: "only bus taxi" or "all but pedestrian".
+std::string lane_permissions(SumoApi& sumo, const std::string& lane);
+
 class RouteLanes {
  public:
   // Checks that every edge exists and the route is connected from `start_lane`
-  // (the lane index on the first edge); InputError naming the edges otherwise.
-  RouteLanes(SumoApi& sumo, std::vector<std::string> route_edges, int start_lane);
+  // (the lane index on the first edge) through lanes that allow vehicle class
+  // `vclass` ("": any); InputError naming the edge and lane where it breaks.
+  RouteLanes(SumoApi& sumo, std::vector<std::string> route_edges, int start_lane, std::string vclass = "");
 
   // Points of the lanes after those already read, until `distance` metres of
   // lane geometry have been read in total (or the route ends).
@@ -38,7 +45,14 @@ class RouteLanes {
 
  private:
   void plan(const std::vector<std::string>& route_edges, int start_lane);
+  void check_start_lane(const std::string& edge, int start_lane);
+  // The connection from `lane` to a lane of `edge` (the first one whose lanes allow
+  // the class); InputError when there is none.
+  LaneLink connection(const std::string& lane, const std::string& from_edge, const std::string& edge);
+  InputError refused(const std::string& lane, const std::string& from_edge, const std::string& edge, const std::string& refusing);
+  bool allows(const std::string& lane) { return vclass_.empty() || lane_allows(sumo_, lane, vclass_); }
   SumoApi& sumo_;
+  std::string vclass_;
   std::vector<LaneSpan> lanes_;
   std::size_t next_ = 0;
   double length_read_ = 0.0;

@@ -1,5 +1,6 @@
 #include "scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -73,7 +74,38 @@ void read_traffic(const YAML::Node& node, const std::string& path, Scenario::Tra
     throw InputError(path + ": traffic.standstill_gap_m must be a gap >= 0 [m]");
 }
 
+// The ego's route (given, or origin and destination for SUMO's router) and vehicle
+// (a class, or a vType): each pair of alternatives exclusive.
+void read_ego_route_and_vehicle(const YAML::Node& ego, const std::string& path, Scenario::Ego& out) {
+  out.route = string_list(child(ego, "route"), path, "ego.route");
+  out.via = string_list(child(ego, "via"), path, "ego.via");
+  const bool routed = !out.from.empty() || !out.to.empty() || !out.via.empty();
+  if (!out.route.empty() && routed)
+    throw InputError(path + ": ego.route and ego.from/ego.to/ego.via exclude each other: give the edges (ego.route) or "
+                     "the origin and destination for SUMO's router (ego.from, ego.to)");
+  if (out.route.empty() && !routed)
+    throw InputError(path + ": key 'ego.route' is required (a list of edge ids), or ego.from and ego.to");
+  if (routed && out.from.empty()) throw InputError(path + ": ego.from is required with ego.to and ego.via (the edge the ego starts on)");
+  if (routed && out.to.empty()) throw InputError(path + ": ego.to is required with ego.from (the edge the ego drives to)");
+  const bool has_vclass = child(ego, "vclass").IsDefined();
+  if (has_vclass && !out.type.empty())
+    throw InputError(path + ": ego.vclass and ego.type exclude each other: the vType's own vClass applies");
+  const std::vector<std::string>& classes = sumo_vehicle_classes();
+  if (std::find(classes.begin(), classes.end(), out.vclass) == classes.end())
+    throw InputError(path + ": ego.vclass: unknown SUMO vehicle class '" + out.vclass + "' (did you mean '" +
+                     closest_name(out.vclass, classes) + "'?)");
+}
+
 }  // namespace
+
+const std::vector<std::string>& sumo_vehicle_classes() {
+  static const std::vector<std::string> names{
+      "ignoring",  "private",   "emergency", "authority",  "army",       "vip",      "pedestrian", "passenger", "hov",
+      "taxi",      "bus",       "coach",     "delivery",   "truck",      "trailer",  "motorcycle", "moped",     "bicycle",
+      "evehicle",  "tram",      "rail_urban", "rail",      "rail_electric", "rail_fast", "ship",    "container", "cable_car",
+      "subway",    "aircraft",  "wheelchair", "scooter",   "drone",      "custom1",  "custom2"};
+  return names;
+}
 
 Scenario load_scenario(const std::string& path) {
   const YAML::Node root = load_yaml_file(path);
@@ -107,14 +139,18 @@ Scenario load_scenario(const std::string& path) {
   FieldReader(ego, path + ": ego")
       .text("id", sc.ego.id)
       .section("route")
+      .text("from", sc.ego.from)
+      .text("to", sc.ego.to)
+      .section("via")
+      .text("vclass", sc.ego.vclass)
+      .text("type", sc.ego.type)
       .integer("lane", sc.ego.lane)
       .number("depart_pos", sc.ego.depart_pos)
       .number("depart_speed", sc.ego.depart_speed)
       .text("vehicle", sc.ego.vehicle_file)
       .text("plant", sc.ego.plant_file)
       .reject_unknown();
-  sc.ego.route = string_list(child(ego, "route"), path, "ego.route");
-  if (sc.ego.route.empty()) throw InputError(path + ": key 'ego.route' is required (a list of edge ids)");
+  read_ego_route_and_vehicle(ego, path, sc.ego);
   if (sc.ego.depart_pos < 0) throw InputError(path + ": ego.depart_pos must be >= 0");
   if (sc.ego.depart_speed < 0) throw InputError(path + ": ego.depart_speed must be >= 0");
   sc.ego.vehicle_file = sc.ego.vehicle_file.empty() ? default_vehicle_file() : resolve(base, sc.ego.vehicle_file);

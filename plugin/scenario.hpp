@@ -12,7 +12,12 @@
 //     args: []                        # extra sumo arguments
 //   ego:
 //     id: ego
-//     route: [k0, k1, k2]             # required, edge ids in order
+//     route: [k0, k1, k2]             # edge ids in order; or:
+//     from: k0                        # ... routed by SUMO for the ego's class,
+//     to: k7                          #     from `from` to `to` ...
+//     via: [k3]                       #     ... through these edges in order (optional)
+//     vclass: passenger               # SUMO vehicle class; or:
+//     type: my_car                    # a vType of the route/additional files (its size = vehicle)
 //     lane: 0                         # lane index on the first edge
 //     depart_pos: 5.0                 # [m] on the first edge (rear-bumper offset)
 //     depart_speed: 0.0               # [m/s]
@@ -55,7 +60,11 @@ struct Scenario {
   } sumo;
   struct Ego {
     std::string id = "ego";
-    std::vector<std::string> route;
+    std::vector<std::string> route;  // empty when routed: from, via, to
+    std::string from, to;
+    std::vector<std::string> via;
+    std::string vclass = "passenger";  // of the copy of DEFAULT_VEHTYPE; unused with `type`
+    std::string type;                  // a vType SUMO has loaded; "": that copy
     int lane = 0;
     double depart_pos = 5.0;
     double depart_speed = 0.0;
@@ -90,5 +99,8 @@ struct Scenario {
 // Parses and validates; InputError naming the file, key (with the closest valid
 // key for a typo), line, or missing file.
 Scenario load_scenario(const std::string& path);
+
+// SUMO's vehicle class names (SUMOVehicleClass.cpp, without the deprecated ones).
+const std::vector<std::string>& sumo_vehicle_classes();
 
 }  // namespace advroad

@@ -64,11 +64,24 @@ class SumoApi {
   virtual double lane_max_speed(const std::string& lane) = 0;
   virtual double lane_length(const std::string& lane) = 0;
   virtual std::vector<LaneLink> lane_links(const std::string& lane) = 0;
+  // The vehicle classes a lane allows and disallows (Lane::getAllowed /
+  // getDisallowed; SUMO versions differ in what they list for a lane open to all,
+  // so read both: lane_allows in route_lanes.hpp).
+  virtual std::vector<std::string> lane_allowed(const std::string& lane) = 0;
+  virtual std::vector<std::string> lane_disallowed(const std::string& lane) = 0;
+  // SUMO's router (Simulation::findRoute) for vehicle type `type`: the edges from
+  // `from` to `to`, empty when there is no route for the type's class.
+  virtual std::vector<std::string> find_route(const std::string& from, const std::string& to, const std::string& type) = 0;
 
   // Vehicles and types.
   virtual void add_route(const std::string& id, const std::vector<std::string>& edges) = 0;
   virtual void copy_type(const std::string& from, const std::string& to) = 0;
   virtual void set_type_size(const std::string& type, double length, double width) = 0;
+  virtual std::vector<std::string> type_ids() = 0;  // the vTypes loaded (route and additional files, defaults)
+  virtual double type_length(const std::string& type) = 0;
+  virtual double type_width(const std::string& type) = 0;
+  virtual std::string type_vclass(const std::string& type) = 0;
+  virtual void set_type_vclass(const std::string& type, const std::string& vclass) = 0;
   virtual void add_vehicle(const std::string& id, const std::string& route, const std::string& type, double depart_pos,
                            double depart_speed, int depart_lane) = 0;
   virtual std::vector<std::string> vehicle_ids() = 0;

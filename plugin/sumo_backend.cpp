@@ -81,6 +81,16 @@ class ADVROAD_BACKEND_CLASS final : public SumoApi {
     });
   }
 
+  std::vector<std::string> lane_allowed(const std::string& lane) override {
+    return guarded(("allowed classes of lane " + lane).c_str(), [&] { return api::Lane::getAllowed(lane); });
+  }
+  std::vector<std::string> lane_disallowed(const std::string& lane) override {
+    return guarded(("disallowed classes of lane " + lane).c_str(), [&] { return api::Lane::getDisallowed(lane); });
+  }
+  std::vector<std::string> find_route(const std::string& from, const std::string& to, const std::string& type) override {
+    return guarded(("routing from " + from + " to " + to).c_str(), [&] { return api::Simulation::findRoute(from, to, type).edges; });
+  }
+
   void add_route(const std::string& id, const std::vector<std::string>& edges) override {
     guarded(("adding route " + id).c_str(), [&] { api::Route::add(id, edges); });
   }
@@ -92,6 +102,19 @@ class ADVROAD_BACKEND_CLASS final : public SumoApi {
       api::VehicleType::setLength(type, length);
       api::VehicleType::setWidth(type, width);
     });
+  }
+  std::vector<std::string> type_ids() override { return guarded("vehicle types", [] { return api::VehicleType::getIDList(); }); }
+  double type_length(const std::string& type) override {
+    return guarded(("length of vehicle type " + type).c_str(), [&] { return api::VehicleType::getLength(type); });
+  }
+  double type_width(const std::string& type) override {
+    return guarded(("width of vehicle type " + type).c_str(), [&] { return api::VehicleType::getWidth(type); });
+  }
+  std::string type_vclass(const std::string& type) override {
+    return guarded(("class of vehicle type " + type).c_str(), [&] { return api::VehicleType::getVehicleClass(type); });
+  }
+  void set_type_vclass(const std::string& type, const std::string& vclass) override {
+    guarded(("class of vehicle type " + type).c_str(), [&] { api::VehicleType::setVehicleClass(type, vclass); });
   }
   void add_vehicle(const std::string& id, const std::string& route, const std::string& type, double depart_pos,
                    double depart_speed, int depart_lane) override {

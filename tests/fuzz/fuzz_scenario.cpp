@@ -32,7 +32,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (const std::string& f : sc.sumo.routes) fuzz::check(std::filesystem::exists(f), "accepted a missing route file");
   for (const std::string& f : sc.sumo.additional) fuzz::check(std::filesystem::exists(f), "accepted a missing additional file");
   fuzz::check(sc.sumo.step_length > 0 && std::isfinite(sc.sumo.step_length), "accepted step_length <= 0");
-  fuzz::check(!sc.ego.route.empty(), "accepted an empty ego.route");
+  fuzz::check(!sc.ego.route.empty() || (!sc.ego.from.empty() && !sc.ego.to.empty()), "accepted neither ego.route nor ego.from and ego.to");
+  fuzz::check(sc.ego.route.empty() || (sc.ego.from.empty() && sc.ego.to.empty() && sc.ego.via.empty()), "accepted ego.route with ego.from/to/via");
   fuzz::check(sc.ego.depart_pos >= 0 && std::isfinite(sc.ego.depart_pos), "accepted depart_pos < 0");
   fuzz::check(sc.ego.depart_speed >= 0 && std::isfinite(sc.ego.depart_speed), "accepted depart_speed < 0");
   fuzz::check(std::filesystem::exists(sc.ego.vehicle_file), "accepted a missing vehicle file");

@@ -1,4 +1,4 @@
-advroad_add_test(test_plugin SOURCES test_route_lanes.cpp test_scenario.cpp test_cosim.cpp test_traffic.cpp LIBS advroad_plugin)
+advroad_add_test(test_plugin SOURCES test_route_lanes.cpp test_scenario.cpp test_cosim.cpp test_traffic.cpp test_ego_vehicle.cpp LIBS advroad_plugin)
 target_include_directories(test_plugin PRIVATE ${PROJECT_SOURCE_DIR}/plugin)
 
 # Integration: both scenarios headless with dd-adaptive at 2 s, through live SUMO
@@ -93,3 +93,129 @@ outputs:
   set_tests_properties(run.foreign_net.cross PROPERTIES LABELS "sumo;integration" TIMEOUT 600)
   set_tests_properties(run.foreign_net.cross.metrics PROPERTIES LABELS "sumo;integration" DEPENDS run.foreign_net.cross)
 endif()
+
+# The ego's vehicle class, vType and routing (issue #18).
+set(EXPECT_BAD ${PROJECT_SOURCE_DIR}/tests/reliability/expect_bad_input.sh)
+set(ROUTING ${RUNS}/routing)
+# routing_scenario(NAME NET EGO-LINE... [END END-LINE...]): a scenario NAME.yaml in the
+# build tree on network NET (with the routing folder's vTypes), the ego's and the
+# end's keys given line by line.
+function(routing_scenario name net)
+  cmake_parse_arguments(R "" "" "END" ${ARGN})
+  if(NOT R_END MATCHES "time_limit_s")
+    list(APPEND R_END "time_limit_s: 120")
+  endif()
+  string(REPLACE ";" "\n  " ego "${R_UNPARSED_ARGUMENTS}")
+  string(REPLACE ";" "\n  " end "${R_END}")
+  file(WRITE ${ROUTING}/${name}.yaml
+"name: ${name}
+sumo:
+  net: ${net}
+  routes: [${CMAKE_CURRENT_SOURCE_DIR}/routing/buslane.types.xml]
+ego:
+  ${ego}
+end:
+  ${end}
+outputs:
+  fcd: false
+")
+endfunction()
+# routing_bad(NAME PATTERN): advroad run on NAME.yaml exits 2 with a one-line message
+# matching PATTERN and writes nothing.
+function(routing_bad name pattern)
+  add_test(NAME bad_input.routing.${name}
+           COMMAND ${EXPECT_BAD} ${ROUTING}/bad/${name} 2 "${pattern}" -- $<TARGET_FILE:advroad> run ${ROUTING}/${name}.yaml --out out)
+  set_tests_properties(bad_input.routing.${name} PROPERTIES LABELS "sumo;bad_input;routing" ${ARGN})
+endfunction()
+
+# SUMO's own grid6 game network, routed by SUMO from its left feeder road to its
+# right one (the route duarouter finds, docs/networks.md), driven to the grid.
+set(GRID6 "${ADVROAD_SUMO_HOME}/tools/game/grid6/grid6.net.xml")
+if(EXISTS "${GRID6}")
+  routing_scenario(grid6-routed ${GRID6} "from: left_in" "to: right_out" END "edge: 0/0to1/0")
+  add_test(NAME run.routing.grid6_from_to COMMAND $<TARGET_FILE:advroad> run ${ROUTING}/grid6-routed.yaml --out ${ROUTING}/grid6-routed)
+  add_test(NAME run.routing.grid6_from_to.checks
+           COMMAND sh -c "${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${ROUTING}/grid6-routed/metrics.json completed == true road_departures == 0 distance_m > 200 && grep -q ',gneE16_0' ${ROUTING}/grid6-routed/log.csv && grep -q ',0/0to1/0_0' ${ROUTING}/grid6-routed/log.csv")
+  set_tests_properties(run.routing.grid6_from_to PROPERTIES LABELS "sumo;integration;routing" TIMEOUT 600)
+  set_tests_properties(run.routing.grid6_from_to.checks PROPERTIES LABELS "sumo;integration;routing" DEPENDS run.routing.grid6_from_to)
+  routing_scenario(grid6-no-route ${GRID6} "from: left0to0/0" "to: 2/1toright1")
+  routing_bad(grid6-no-route "grid6-no-route\\.yaml: ego\\.from/ego\\.to in .*grid6\\.net\\.xml: SUMO's router finds no route for vehicle class 'passenger' from edge 'left0to0/0' to edge '2/1toright1'")
+  routing_scenario(grid6-unknown-edge ${GRID6} "from: left_inn" "to: right_out")
+  routing_bad(grid6-unknown-edge "grid6-unknown-edge\\.yaml: ego\\.from: edge 'left_inn' is not in the network .*grid6\\.net\\.xml \\(did you mean 'left_in'\\?\\)")
+endif()
+
+# SUMO's spreewaldring racing circuit (an OpenStreetMap import) allows only `vip` on
+# its lanes: a vip ego departs and drives (a short run: its coarse geometry keeps the
+# car slow, docs/networks.md); a passenger car is refused at its first lane, and
+# SUMO's router finds it no route.
+set(SPREEWALD "${ADVROAD_SUMO_HOME}/tools/game/racing/spreewaldring.net.xml")
+if(EXISTS "${SPREEWALD}")
+  routing_scenario(spreewald-vip ${SPREEWALD} "vclass: vip" "from: 165986119#0" "to: 165986119#3" END "edge: 165986119#0" "pos: 10" "time_limit_s: 40")
+  add_test(NAME run.routing.spreewald_vip COMMAND $<TARGET_FILE:advroad> run ${ROUTING}/spreewald-vip.yaml --out ${ROUTING}/spreewald-vip)
+  add_test(NAME run.routing.spreewald_vip.checks
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${ROUTING}/spreewald-vip/metrics.json
+                   completed == true road_departures == 0 collisions == 0 distance_m > 5)
+  set_tests_properties(run.routing.spreewald_vip PROPERTIES LABELS "sumo;integration;routing" TIMEOUT 600)
+  set_tests_properties(run.routing.spreewald_vip.checks PROPERTIES LABELS "sumo;integration;routing" DEPENDS run.routing.spreewald_vip)
+  routing_scenario(spreewald-passenger ${SPREEWALD} "route: [165986119#0, 165986119#1]")
+  routing_bad(spreewald-passenger "spreewald-passenger\\.yaml: ego\\.route in .*spreewaldring\\.net\\.xml: the ego's lane '165986119#0_0' \\(edge '165986119#0', ego\\.lane 0\\) does not allow vehicle class 'passenger', it allows only vip; no lane of edge '165986119#0' does")
+  routing_scenario(spreewald-passenger-routed ${SPREEWALD} "from: 165986119#0" "to: 165986119#3")
+  routing_bad(spreewald-passenger-routed "spreewald-passenger-routed\\.yaml: ego\\.from/ego\\.to in .*: SUMO's router finds no route for vehicle class 'passenger' from edge '165986119#0' to edge '165986119#3'")
+endif()
+
+# A road with a bus lane onto a busway (routing/buslane.*), built by netconvert here:
+# a bus departs on the bus lane and drives it; a passenger car is refused where its
+# route breaks.
+find_program(ADVROAD_NETCONVERT netconvert)
+if(ADVROAD_NETCONVERT)
+  set(BUSNET ${ROUTING}/buslane.net.xml)
+  set(SRC ${CMAKE_CURRENT_SOURCE_DIR}/routing/buslane)
+  add_test(NAME routing.netconvert_buslane
+           COMMAND ${CMAKE_COMMAND} -E env SUMO_HOME=${ADVROAD_SUMO_HOME} ${ADVROAD_NETCONVERT} --node-files ${SRC}.nod.xml
+                   --edge-files ${SRC}.edg.xml --connection-files ${SRC}.con.xml --no-turnarounds true --output-file ${BUSNET})
+  set_tests_properties(routing.netconvert_buslane PROPERTIES LABELS "sumo;routing" FIXTURES_SETUP buslane_net)
+  set(ROUTE "route: [road_in, busway, road_out]")
+  foreach(case bus-lane bus-type)
+    if(case STREQUAL bus-lane)
+      routing_scenario(${case} ${BUSNET} "vclass: bus" "${ROUTE}" "lane: 1")
+    else()  # the vType of the routes file, routed by SUMO
+      routing_scenario(${case} ${BUSNET} "type: ego_bus" "from: road_in" "to: road_out" "lane: 1")
+    endif()
+    add_test(NAME run.routing.${case} COMMAND $<TARGET_FILE:advroad> run ${ROUTING}/${case}.yaml --out ${ROUTING}/${case})
+    add_test(NAME run.routing.${case}.checks
+             COMMAND sh -c "${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${ROUTING}/${case}/metrics.json completed == true road_departures == 0 distance_m > 550 && grep -q ',busway_0' ${ROUTING}/${case}/log.csv")
+    set_tests_properties(run.routing.${case} PROPERTIES LABELS "sumo;integration;routing" TIMEOUT 600 FIXTURES_REQUIRED buslane_net)
+    set_tests_properties(run.routing.${case}.checks PROPERTIES LABELS "sumo;integration;routing" DEPENDS run.routing.${case})
+  endforeach()
+  # The vType, the lanes' classes and the router through TraCI (an external sumo).
+  add_test(NAME run.routing.bus-type.traci
+           COMMAND $<TARGET_FILE:advroad> run ${ROUTING}/bus-type.yaml --sumo-mode traci --out ${ROUTING}/bus-type-traci)
+  add_test(NAME run.routing.bus-type.traci.checks
+           COMMAND sh -c "${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${ROUTING}/bus-type-traci/metrics.json completed == true distance_m > 550 && grep -q ',busway_0' ${ROUTING}/bus-type-traci/log.csv")
+  set_tests_properties(run.routing.bus-type.traci PROPERTIES LABELS "sumo;integration;routing;traci" TIMEOUT 600
+                       FIXTURES_REQUIRED buslane_net)
+  set_tests_properties(run.routing.bus-type.traci.checks PROPERTIES LABELS "sumo;integration;routing;traci"
+                       DEPENDS run.routing.bus-type.traci)
+  set(NEEDS_NET FIXTURES_REQUIRED buslane_net)
+  routing_scenario(car-on-busway ${BUSNET} "${ROUTE}")
+  routing_bad(car-on-busway "car-on-busway\\.yaml: ego\\.route in .*buslane\\.net\\.xml: ego route cannot be driven by vehicle class 'passenger': from lane 'road_in_0' \\(edge 'road_in'\\) to edge 'busway' it passes lane 'busway_0', which allows only bus" ${NEEDS_NET})
+  routing_scenario(car-in-bus-lane ${BUSNET} "${ROUTE}" "lane: 1")
+  routing_bad(car-in-bus-lane "car-in-bus-lane\\.yaml: ego\\.route in .*: the ego's lane 'road_in_1' \\(edge 'road_in', ego\\.lane 1\\) does not allow vehicle class 'passenger', it allows only bus; ego\\.lane 0 does" ${NEEDS_NET})
+  routing_scenario(car-routed ${BUSNET} "from: road_in" "to: road_out")
+  routing_bad(car-routed "car-routed\\.yaml: ego\\.from/ego\\.to in .*buslane\\.net\\.xml: SUMO's router finds no route for vehicle class 'passenger' from edge 'road_in' to edge 'road_out'" ${NEEDS_NET})
+  routing_scenario(type-of-other-size ${BUSNET} "type: city_bus" "${ROUTE}")
+  routing_bad(type-of-other-size "type-of-other-size\\.yaml: ego\\.type 'city_bus' is 12\\.000 m long and 2\\.550 m wide, the car of .*vehicle\\.yaml is 4\\.520 m long and 1\\.817 m wide" ${NEEDS_NET})
+  routing_scenario(type-unknown ${BUSNET} "type: ego_buss" "${ROUTE}")
+  routing_bad(type-unknown "type-unknown\\.yaml: ego\\.type 'ego_buss' is not a vType of the scenario's SUMO files \\(did you mean 'ego_bus'\\?\\)" ${NEEDS_NET})
+endif()
+
+# Keys read before SUMO starts (the network need not exist as a network).
+set(ANYNET ${PROJECT_SOURCE_DIR}/sumo_nets/city.edg.xml)
+routing_scenario(vclass-typo ${ANYNET} "vclass: buss" "route: [k0]")
+routing_bad(vclass-typo "vclass-typo\\.yaml: ego\\.vclass: unknown SUMO vehicle class 'buss' \\(did you mean 'bus'\\?\\)")
+routing_scenario(route-and-from ${ANYNET} "route: [k0]" "from: k0" "to: k7")
+routing_bad(route-and-from "route-and-from\\.yaml: ego\\.route and ego\\.from/ego\\.to/ego\\.via exclude each other")
+routing_scenario(from-without-to ${ANYNET} "from: k0")
+routing_bad(from-without-to "from-without-to\\.yaml: ego\\.to is required with ego\\.from")
+routing_scenario(vclass-and-type ${ANYNET} "vclass: bus" "type: ego_bus" "route: [k0]")
+routing_bad(vclass-and-type "vclass-and-type\\.yaml: ego\\.vclass and ego\\.type exclude each other")

@@ -21,6 +21,11 @@ class FakeSumo final : public sumo::SumoApi {
     std::vector<sumo::Point> shape;
     double width = 3.0, speed = 13.89;
     std::vector<sumo::LaneLink> links;
+    std::vector<std::string> allowed, disallowed;  // both empty: open to every class
+  };
+  struct Type {
+    double length = 5.0, width = 1.8;
+    std::string vclass = "passenger";
   };
   struct Vehicle {
     sumo::Point front;
@@ -30,6 +35,8 @@ class FakeSumo final : public sumo::SumoApi {
   };
   std::map<std::string, Lane> lanes;
   std::map<std::string, int> edges;  // edge id -> lane count
+  std::map<std::string, Type> types{{"DEFAULT_VEHTYPE", {}}};
+  std::map<std::string, std::string> vehicle_types;  // vehicle id -> its type, as added
 
   // The simulation.
   double step_length = 0.05;
@@ -52,7 +59,7 @@ class FakeSumo final : public sumo::SumoApi {
   }
 
   void add_lane(const std::string& edge, int index, std::vector<sumo::Point> shape, double speed = 13.89) {
-    lanes[edge + "_" + std::to_string(index)] = {std::move(shape), 3.0, speed, {}};
+    lanes[edge + "_" + std::to_string(index)] = {std::move(shape), 3.0, speed, {}, {}, {}};
     if (edge[0] != ':') edges[edge] = std::max(edges[edge], index + 1);
   }
   void link(const std::string& from, const std::string& to, const std::string& via = "", char state = 'M') {
@@ -90,12 +97,53 @@ class FakeSumo final : public sumo::SumoApi {
   double lane_max_speed(const std::string& lane) override { return get(lane).speed; }
   double lane_length(const std::string& lane) override { return sumo::polyline_length(get(lane).shape); }
   std::vector<sumo::LaneLink> lane_links(const std::string& lane) override { return get(lane).links; }
+  std::vector<std::string> lane_allowed(const std::string& lane) override { return get(lane).allowed; }
+  std::vector<std::string> lane_disallowed(const std::string& lane) override { return get(lane).disallowed; }
+  // Fewest edges over the lanes' links, breadth first (SUMO's router weighs travel
+  // time and the type's class; the tests' networks leave one way).
+  std::vector<std::string> find_route(const std::string& from, const std::string& to, const std::string& type) override {
+    type_of(type);
+    if (!edges.count(from) || !edges.count(to)) throw sumo::SumoError("routing: unknown edge");
+    std::map<std::string, std::string> came_from{{from, ""}};
+    std::vector<std::string> frontier{from};
+    while (!frontier.empty() && !came_from.count(to)) {
+      std::vector<std::string> next;
+      for (const std::string& edge : frontier)
+        for (int i = 0; i < edges.at(edge); ++i)
+          for (const sumo::LaneLink& l : get(sumo::lane_id(edge, i)).links) {
+            const std::string target = l.to_lane.substr(0, l.to_lane.rfind('_'));
+            if (came_from.emplace(target, edge).second) next.push_back(target);
+          }
+      frontier = next;
+    }
+    if (!came_from.count(to)) return {};
+    std::vector<std::string> route;
+    for (std::string e = to; !e.empty(); e = came_from.at(e)) route.insert(route.begin(), e);
+    return route;
+  }
   void add_route(const std::string& id, const std::vector<std::string>& edges) override { routes[id] = edges; }
-  void copy_type(const std::string&, const std::string&) override {}
-  void set_type_size(const std::string&, double, double) override {}
+  void copy_type(const std::string& from, const std::string& to) override { types[to] = type_of(from); }
+  void set_type_size(const std::string& type, double length, double width) override {
+    type_of(type).length = length;
+    type_of(type).width = width;
+  }
+  std::vector<std::string> type_ids() override {
+    std::vector<std::string> out;
+    for (const auto& [id, t] : types) out.push_back(id);
+    return out;
+  }
+  double type_length(const std::string& type) override { return type_of(type).length; }
+  double type_width(const std::string& type) override { return type_of(type).width; }
+  std::string type_vclass(const std::string& type) override { return type_of(type).vclass; }
+  void set_type_vclass(const std::string& type, const std::string& vclass) override {
+    if (vclass == "drone") throw sumo::SumoError("Unknown vehicle class '" + vclass + "'.");  // as SUMO 1.15
+    type_of(type).vclass = vclass;
+  }
   // Inserted in the next step with its front bumper depart_pos along the lane.
-  void add_vehicle(const std::string& id, const std::string& route, const std::string&, double depart_pos,
+  void add_vehicle(const std::string& id, const std::string& route, const std::string& type, double depart_pos,
                    double depart_speed, int depart_lane) override {
+    type_of(type);
+    vehicle_types[id] = type;
     const std::string lane = sumo::lane_id(routes.at(route).front(), depart_lane);
     Vehicle v = at_position(lane, depart_pos);
     v.speed = depart_speed;
@@ -161,6 +209,11 @@ class FakeSumo final : public sumo::SumoApi {
   const Lane& get(const std::string& lane) const {
     auto it = lanes.find(lane);
     if (it == lanes.end()) throw sumo::SumoError("no lane " + lane);
+    return it->second;
+  }
+  Type& type_of(const std::string& type) {
+    auto it = types.find(type);
+    if (it == types.end()) throw sumo::SumoError("no vehicle type " + type);
     return it->second;
   }
   Vehicle& vehicle(const std::string& id) {
