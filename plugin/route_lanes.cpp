@@ -66,19 +66,28 @@ void RouteLanes::check_start_lane(const std::string& edge, int start_lane) {
                                               : fmt::format("ego.lane {} does", fmt::join(others, " or "))));
 }
 
-LaneLink RouteLanes::connection(const std::string& lane, const std::string& from_edge, const std::string& edge) {
-  // Prefer a connection from the current lane; a real network may need another
-  // lane of the same edge (a lane change the ego does not do), which is an error.
+std::optional<LaneLink> RouteLanes::connection(const std::string& lane, const std::string& from_edge, const std::string& edge) {
   std::vector<LaneLink> to_edge;
   for (const LaneLink& l : sumo_.lane_links(lane))
     if (on_edge(l.to_lane, edge)) to_edge.push_back(l);
-  if (to_edge.empty())
-    throw InputError("ego route is not connected: no connection from lane '" + lane + "' (edge '" + from_edge + "') to edge '" +
-                     edge + "'");
+  if (to_edge.empty()) return std::nullopt;
   for (const LaneLink& l : to_edge)
     if (allows(l.to_lane) && (l.via_lane.empty() || allows(l.via_lane))) return l;
   const LaneLink& first = to_edge.front();
   throw refused(lane, from_edge, edge, allows(first.to_lane) ? first.via_lane : first.to_lane);
+}
+
+std::string RouteLanes::lane_leading_to(const std::string& edge, const std::string& lane, const std::string& next_edge) {
+  const int count = sumo_.edge_lane_count(edge);
+  const int index = std::stoi(lane.substr(lane.rfind('_') + 1));
+  for (int offset = 1; offset < count; ++offset)
+    for (const int other : {index - offset, index + offset}) {
+      if (other < 0 || other >= count || !allows(lane_id(edge, other))) continue;
+      for (const LaneLink& l : sumo_.lane_links(lane_id(edge, other)))
+        if (on_edge(l.to_lane, next_edge) && allows(l.to_lane) && (l.via_lane.empty() || allows(l.via_lane)))
+          return lane_id(edge, other);
+    }
+  return "";
 }
 
 InputError RouteLanes::refused(const std::string& lane, const std::string& from_edge, const std::string& edge,
@@ -95,19 +104,40 @@ void RouteLanes::plan(const std::vector<std::string>& route, int start_lane) {
   for (const std::string& edge : route)
     if (!known.count(edge)) throw InputError("ego route: edge '" + edge + "' is not in the network");
   check_start_lane(route.front(), start_lane);
+  std::vector<LaneChange> changes;
+  lanes_ = walk(route, start_lane, changes);
+  if (!changes.empty()) throw InputError(lane_change_message(route, start_lane, changes));
+  for (LaneSpan& span : lanes_) {
+    span.length = polyline_length(sumo_.lane_shape(span.lane));
+    total_length_ += span.length;
+  }
+}
+
+std::vector<LaneSpan> RouteLanes::walk(const std::vector<std::string>& route, int start_lane, std::vector<LaneChange>& changes) {
+  std::vector<LaneSpan> lanes;
   std::string lane = lane_id(route.front(), start_lane);
-  lanes_.push_back({lane, route.front(), 0.0});
+  lanes.push_back({lane, route.front(), 0.0});
   for (std::size_t i = 1; i < route.size(); ++i) {
-    const LaneLink link = connection(lane, route[i - 1], route[i]);
+    std::optional<LaneLink> link = connection(lane, route[i - 1], route[i]);
+    if (!link) {
+      const std::string other = lane_leading_to(route[i - 1], lane, route[i]);
+      if (other.empty())
+        throw InputError("ego route is not connected: no connection from lane '" + lane + "' (edge '" + route[i - 1] +
+                         "') to edge '" + route[i] + "'");
+      changes.push_back({route[i - 1], lane, other, route[i]});
+      lane = other;
+      lanes.push_back({lane, route[i - 1], 0.0});
+      link = connection(lane, route[i - 1], route[i]);
+    }
     // Internal lanes may be split (a junction with an internal stop point): follow
     // them until the route's next edge. A split lane links either to the target
     // through the next internal lane, or to that internal lane directly.
-    const std::string target = link.to_lane;
-    std::string via = link.via_lane;
+    const std::string target = link->to_lane;
+    std::string via = link->via_lane;
     for (int hops = 0; !via.empty() && via != target; ++hops) {
       if (hops > 16) throw InputError("ego route: the internal lanes after '" + lane + "' do not reach '" + target + "'");
       if (!allows(via)) throw refused(lane, route[i - 1], route[i], via);
-      lanes_.push_back({via, "", 0.0});
+      lanes.push_back({via, "", 0.0});
       std::string onward;
       for (const LaneLink& l : sumo_.lane_links(via)) {
         if (l.to_lane == target) {
@@ -119,12 +149,34 @@ void RouteLanes::plan(const std::vector<std::string>& route, int start_lane) {
       via = onward;
     }
     lane = target;
-    lanes_.push_back({lane, route[i], 0.0});
+    lanes.push_back({lane, route[i], 0.0});
   }
-  for (LaneSpan& span : lanes_) {
-    span.length = polyline_length(sumo_.lane_shape(span.lane));
-    total_length_ += span.length;
+  return lanes;
+}
+
+std::string RouteLanes::lane_change_message(const std::vector<std::string>& route, int start_lane,
+                                            const std::vector<LaneChange>& changes) {
+  std::vector<std::string> where;
+  for (const LaneChange& c : changes)
+    where.push_back(fmt::format("on edge '{}' from lane '{}' to lane '{}' (for edge '{}')", c.edge, c.from_lane, c.to_lane,
+                                c.next_edge));
+  // A start lane from which the route needs no change, if there is one.
+  std::string advice = fmt::format("no lane of edge '{}' drives it without one", route.front());
+  for (int k = 0; k < sumo_.edge_lane_count(route.front()); ++k) {
+    if (k == start_lane || !allows(lane_id(route.front(), k))) continue;
+    std::vector<LaneChange> other;
+    try {
+      walk(route, k, other);
+    } catch (const InputError&) {
+      continue;
+    }
+    if (other.empty()) {
+      advice = fmt::format("ego.lane {} drives it without one", k);
+      break;
+    }
   }
+  return fmt::format("ego route needs {} lane change{}, which the ego does not make yet: {}; {}", changes.size(),
+                     changes.size() == 1 ? "" : "s", fmt::join(where, ", "), advice);
 }
 
 std::vector<PathPoint> RouteLanes::read_until(double distance) {

@@ -4,6 +4,7 @@
 // half-widths from each lane). Nothing here assumes our networks: real lane
 // shapes have unequal spacing, duplicate points and short internal lanes; the
 // Road's fit deals with those.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,11 +25,19 @@ bool lane_allows(SumoApi& sumo, const std::string& lane, const std::string& vcla
 // The classes a lane allows, for messages: "only bus taxi" or "all but pedestrian".
 std::string lane_permissions(SumoApi& sumo, const std::string& lane);
 
+// Where a route needs another lane of the same edge than the one it arrives on.
+struct LaneChange {
+  std::string edge, from_lane, to_lane;
+  std::string next_edge;  // the edge only `to_lane` leads to
+};
+
 class RouteLanes {
  public:
   // Checks that every edge exists and the route is connected from `start_lane`
   // (the lane index on the first edge) through lanes that allow vehicle class
-  // `vclass` ("": any); InputError naming the edge and lane where it breaks.
+  // `vclass` ("": any) without a lane change; InputError naming the edge and lane
+  // where it breaks, or every lane change the route needs (and a start lane that
+  // needs none, if one does).
   RouteLanes(SumoApi& sumo, std::vector<std::string> route_edges, int start_lane, std::string vclass = "");
 
   // Points of the lanes after those already read, until `distance` metres of
@@ -46,9 +55,17 @@ class RouteLanes {
  private:
   void plan(const std::vector<std::string>& route_edges, int start_lane);
   void check_start_lane(const std::string& edge, int start_lane);
+  // The lanes from `start_lane` along the route, staying in lane where the route
+  // allows; where it needs another lane of the edge (the nearest that leads on), the
+  // walk goes on from there and records the change in `changes`.
+  std::vector<LaneSpan> walk(const std::vector<std::string>& route, int start_lane, std::vector<LaneChange>& changes);
+  std::string lane_change_message(const std::vector<std::string>& route, int start_lane, const std::vector<LaneChange>& changes);
   // The connection from `lane` to a lane of `edge` (the first one whose lanes allow
-  // the class); InputError when there is none.
-  LaneLink connection(const std::string& lane, const std::string& from_edge, const std::string& edge);
+  // the class); none when no link leads there, InputError when the class may not.
+  std::optional<LaneLink> connection(const std::string& lane, const std::string& from_edge, const std::string& edge);
+  // The lane of `edge` nearest to `lane` with a connection to `next_edge` for the
+  // class; "" when there is none.
+  std::string lane_leading_to(const std::string& edge, const std::string& lane, const std::string& next_edge);
   InputError refused(const std::string& lane, const std::string& from_edge, const std::string& edge, const std::string& refusing);
   bool allows(const std::string& lane) { return vclass_.empty() || lane_allows(sumo_, lane, vclass_); }
   SumoApi& sumo_;

@@ -140,6 +140,10 @@ if(EXISTS "${GRID6}")
   set_tests_properties(run.routing.grid6_from_to.checks PROPERTIES LABELS "sumo;integration;routing" DEPENDS run.routing.grid6_from_to)
   routing_scenario(grid6-no-route ${GRID6} "from: left0to0/0" "to: 2/1toright1")
   routing_bad(grid6-no-route "grid6-no-route\\.yaml: ego\\.from/ego\\.to in .*grid6\\.net\\.xml: SUMO's router finds no route for vehicle class 'passenger' from edge 'left0to0/0' to edge '2/1toright1'")
+  # The route of docs/networks.md from the feeder road's left lane: only its right
+  # lane leads on, a lane change the ego does not make yet; lane 0 needs none.
+  routing_scenario(grid6-lane-change ${GRID6} "route: [left_in, gneE16, left0to0/0, 0/0to1/0]" "lane: 1")
+  routing_bad(grid6-lane-change "grid6-lane-change\\.yaml: ego\\.route in .*grid6\\.net\\.xml: ego route needs 1 lane change, which the ego does not make yet: on edge 'left_in' from lane 'left_in_1' to lane 'left_in_0' \\(for edge 'gneE16'\\); ego\\.lane 0 drives it without one")
   routing_scenario(grid6-unknown-edge ${GRID6} "from: left_inn" "to: right_out")
   routing_bad(grid6-unknown-edge "grid6-unknown-edge\\.yaml: ego\\.from: edge 'left_inn' is not in the network .*grid6\\.net\\.xml \\(did you mean 'left_in'\\?\\)")
 endif()

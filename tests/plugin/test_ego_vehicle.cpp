@@ -187,3 +187,27 @@ TEST(EgoRouting, TheEgosTypeAndRouteInSumo) {
   EXPECT_EQ(error_of([&] { prepare_ego_vehicle(sumo, sc, car); }),
             "s.yaml: ego.type 'my_buss' is not a vType of the scenario's SUMO files (did you mean 'my_bus'?)");
 }
+
+TEST(EgoLanes, TheLaneChangesARouteNeedsAreNamed) {
+  // e (2 lanes): only e_1 leads to f; f (2 lanes): only f_0 leads to g.
+  FakeSumo sumo;
+  for (int i = 0; i < 2; ++i) {
+    sumo.add_lane("e", i, {{0, 3.0 * i}, {100, 3.0 * i}});
+    sumo.add_lane("f", i, {{100, 3.0 * i}, {200, 3.0 * i}});
+  }
+  sumo.add_lane("g", 0, {{200, 0}, {300, 0}});
+  sumo.link("e_1", "f_1");
+  sumo.link("f_0", "g_0");
+  EXPECT_EQ(sumo::RouteLanes(sumo, {"e", "f"}, 1).lanes().size(), 2u);  // in lane: no change
+  EXPECT_EQ(error_of([&] { sumo::RouteLanes(sumo, {"e", "f"}, 0); }),
+            "ego route needs 1 lane change, which the ego does not make yet: on edge 'e' from lane 'e_0' to lane 'e_1' (for "
+            "edge 'f'); ego.lane 1 drives it without one");
+  EXPECT_EQ(error_of([&] { sumo::RouteLanes(sumo, {"e", "f", "g"}, 0); }),
+            "ego route needs 2 lane changes, which the ego does not make yet: on edge 'e' from lane 'e_0' to lane 'e_1' (for "
+            "edge 'f'), on edge 'f' from lane 'f_1' to lane 'f_0' (for edge 'g'); no lane of edge 'e' drives it without one");
+  // A lane the class may not use is no way round: the route is not connected for it.
+  sumo.lanes["e_1"].allowed = {"bus"};
+  sumo.lanes["e_1"].disallowed = {"passenger"};
+  EXPECT_EQ(error_of([&] { sumo::RouteLanes(sumo, {"e", "f"}, 0, "passenger"); }),
+            "ego route is not connected: no connection from lane 'e_0' (edge 'e') to edge 'f'");
+}
