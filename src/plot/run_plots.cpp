@@ -189,6 +189,38 @@ Figure solve_time_figure(const std::vector<StepRecord>& rs, const std::string& t
   return fig;
 }
 
+// The gap to the leader and the two speeds over time (SUMO runs with a vehicle ahead):
+// NaN where there was none, so the lines break there.
+Figure leader_figure(const std::vector<StepRecord>& rs, const std::string& title) {
+  Figure fig(kWidth, 2 * 400, 2, 1);
+  fig.title(heading(title, "the vehicle ahead: gap and speeds")).share_x(true);
+  const std::vector<double> t = column(rs, &StepRecord::t);
+  Axes& gap = fig.axes(0, 0);
+  gap.legend(LegendLoc::above);
+  gap.ylabel("gap [m]").ylim(0, kAuto);
+  gap.plot(t, column(rs, &StepRecord::leader_gap), {.color = colors::blue, .label = "gap, front bumper to the leader's rear"});
+  std::vector<double> cut_t, cut_gap;
+  double min_gap = kInf;
+  for (const StepRecord& r : rs) {
+    if (r.cut_in) cut_t.push_back(r.t), cut_gap.push_back(r.leader_gap);
+    if (std::isfinite(r.leader_gap)) min_gap = std::min(min_gap, r.leader_gap);
+  }
+  if (!cut_t.empty())
+    gap.plot(cut_t, cut_gap, {.color = colors::red, .line = LineStyle::none, .marker = Marker::cross, .marker_size = 5,
+                              .label = "braking for a cut-in"});
+  gap.note(fmt::format("smallest gap {:.2f} m, {} cut-in steps", min_gap, cut_t.size()));
+  Axes& speed = fig.axes(1, 0);
+  speed.legend(LegendLoc::above);
+  speed.xlabel("time t [s]").ylabel("speed [m/s]").ylim(0, kAuto);
+  speed.plot(t, column(rs, &StepRecord::leader_speed), {.color = colors::orange, .line = LineStyle::dashed, .label = "leader"});
+  speed.plot(t, column(rs, &StepRecord::v), {.color = colors::blue, .label = "ego"});
+  return fig;
+}
+
+bool had_leader(const std::vector<StepRecord>& rs) {
+  return std::any_of(rs.begin(), rs.end(), [](const StepRecord& r) { return std::isfinite(r.leader_gap); });
+}
+
 void ensure_folder(const std::string& dir) {
   const fs::path p = fs::absolute(dir);
   if (fs::is_directory(p)) return;
@@ -219,6 +251,7 @@ std::vector<std::pair<std::string, Figure>> run_figures(const std::vector<StepRe
   out.emplace_back("curvature.png", curvature_figure(records, title));
   out.emplace_back("inputs.png", inputs_figure(records, car, title));
   out.emplace_back("solve_time.png", solve_time_figure(records, title));
+  if (had_leader(records)) out.emplace_back("leader.png", leader_figure(records, title));
   return out;
 }
 

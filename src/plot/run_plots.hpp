@@ -18,7 +18,8 @@ double road_bound_upper(double mu, double w_left, const VehicleParams& car);
 double road_bound_lower(double mu, double w_right, const VehicleParams& car);
 
 // The detail plots of one run, by file name (speed.png, lateral.png, curvature.png,
-// inputs.png, solve_time.png); `title` heads every figure.
+// inputs.png, solve_time.png, and leader.png when a vehicle was ahead at some step:
+// the gap and both speeds over time); `title` heads every figure.
 std::vector<std::pair<std::string, plot::Figure>> run_figures(const std::vector<StepRecord>& records, const VehicleParams& car,
                                                              const std::string& title);
 

@@ -12,7 +12,7 @@ FrenetPose ClosedLoop::measure(const Road& road) const {
   return road.project(rear.x, rear.y, rear.heading, s_hint_);
 }
 
-StepRecord ClosedLoop::step(const Road& road) {
+StepRecord ClosedLoop::step(const Road& road, const InputOverride& override_input) {
   const FrenetPose frenet = measure(road);
   s_hint_ = frenet.s;
   // The controller's mu is the direction the rear axle travels (its model has no
@@ -21,7 +21,9 @@ StepRecord ClosedLoop::step(const Road& road) {
   // until the NLP runs out of road. The record keeps the body's mu (car corners).
   const double slip = std::remainder(plant_.rear_axle_course() - plant_.rear_axle_pose().heading, 2.0 * M_PI);
   const PathState<double> x{frenet.s, frenet.d, frenet.mu + slip, plant_.rear_axle_speed()};
-  const MpcStepResult result = mpc_.step(x, last_input_, road);
+  MpcStepResult result = mpc_.step(x, last_input_, road);
+  if (override_input)
+    if (const std::optional<Input<double>> u = override_input(x)) result.input = *u;
 
   StepRecord r;
   r.t = time_;

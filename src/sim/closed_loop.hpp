@@ -3,6 +3,7 @@
 // projected onto the road) -> MPC. The SUMO plugin runs the same step with SUMO
 // in between; the stress test runs it on random roads.
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,14 +28,20 @@ struct ClosedLoopOptions {
   double start_s = 0.0, start_d = 0.0, start_mu = 0.0, start_v = 0.0;
 };
 
+// An input applied instead of the controller's for one period (the SUMO plugin's
+// braking for a cut-in, SPEC 8.2); called after the controller's step with the
+// measured state; nullopt keeps the controller's input.
+using InputOverride = std::function<std::optional<Input<double>>(const PathState<double>& measured)>;
+
 // One control period at a time, for callers that interleave other work (SUMO).
 class ClosedLoop {
  public:
   ClosedLoop(MpcController& mpc, Plant& plant, const VehicleParams& car, double ts);
 
   // Measures the plant against the road, solves, applies the input for one
-  // period. Returns the record of this period (state measured at its start).
-  StepRecord step(const Road& road);
+  // period (the override's, when it gives one). Returns the record of this period
+  // (state measured at its start).
+  StepRecord step(const Road& road, const InputOverride& override_input = {});
 
   double time() const { return time_; }
   double progress() const { return s_hint_; }

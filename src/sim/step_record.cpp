@@ -64,6 +64,12 @@ const std::vector<Column>& columns() {
       added(number("candidate_violation", "{:.3g}", &StepRecord::candidate_violation)),
       added(integer("solver_failure", &StepRecord::solver_failure)),
       added(text("network_fallback", &StepRecord::network_fallback)),
+      added(text("leader_id", &StepRecord::leader_id)),
+      added(number("leader_gap", "{:.3f}", &StepRecord::leader_gap)),
+      added(number("leader_speed", "{:.3f}", &StepRecord::leader_speed)),
+      added(text("signal", &StepRecord::signal)),
+      added(number("signal_dist", "{:.3f}", &StepRecord::signal_dist)),
+      added(integer("cut_in", &StepRecord::cut_in)),
   };
   return all;
 }

@@ -1,6 +1,7 @@
 #pragma once
 // One control period of a closed-loop run, as logged (log.csv) and summarised
 // (metrics.json).
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,17 @@ struct StepRecord {
   // Global pose of the car's centre, and (in SUMO) the lane it is on.
   double x = 0.0, y = 0.0, yaw = 0.0;
   std::string lane_id;
+  // The traffic ahead (SUMO runs, SPEC 8.2): the leader on the path (id "" and NaN
+  // gap and speed when none), the gap from the ego's front bumper to its rear; the
+  // next signal's state letter for the ego's link ("" when none) and the distance of
+  // its stop line from the front bumper; a cut-in (1/0): this step braked at the
+  // most U(v) allows for a vehicle that entered the path ahead too close.
+  std::string leader_id;
+  double leader_gap = std::numeric_limits<double>::quiet_NaN();
+  double leader_speed = std::numeric_limits<double>::quiet_NaN();
+  std::string signal;
+  double signal_dist = std::numeric_limits<double>::quiet_NaN();
+  int cut_in = 0;
 };
 
 // Writes the per-step log; throws InputError when the file cannot be written.
@@ -50,7 +62,8 @@ void write_log_csv(const std::string& path, const std::vector<StepRecord>& recor
 
 // Reads a log written by write_log_csv (for plots and comparisons); InputError
 // naming the file and line when it is not one. A log written before the guarantee's
-// columns (terminal_relaxed .. solver_failure) reads with their defaults.
+// columns (terminal_relaxed .. solver_failure) or the traffic's (leader_id ..
+// cut_in) reads with their defaults.
 std::vector<StepRecord> read_log_csv(const std::string& path);
 
 }  // namespace advroad

@@ -363,6 +363,29 @@ TEST(RunPlots, WritesAllFilesWithTheirSizes) {
   EXPECT_THROW(write_run_plots({}, VehicleParams{}, "/nonexistent-folder/plots", ""), InputError);
 }
 
+// With a vehicle ahead at some steps, a sixth figure: the gap (blue) over time, with
+// the cut-in steps marked (red), and the ego's speed beside the leader's.
+TEST(RunPlots, LeaderPlotShowsTheGapAndBothSpeeds) {
+  std::vector<StepRecord> rs = synthetic_run();
+  for (std::size_t i = 60; i < 160; ++i) {
+    rs[i].leader_id = "car";
+    rs[i].leader_gap = 20.0 + 0.1 * static_cast<double>(i);
+    rs[i].leader_speed = 4.0;
+    rs[i].cut_in = i >= 100 && i < 110;
+  }
+  auto figs = run_figures(rs, VehicleParams{}, "");
+  ASSERT_EQ(figs.size(), 6u);
+  ASSERT_EQ(figs[5].first, "leader.png");
+  Figure& fig = figs[5].second;
+  const cv::Mat& img = fig.render();
+  Axes& gap = fig.axes(0, 0);
+  Axes& speed = fig.axes(1, 0);
+  EXPECT_LE(color_distance(px(img, at(gap.to_pixel(rs[80].t, rs[80].leader_gap))), colors::blue), 60);
+  EXPECT_LE(color_distance(px(img, at(gap.to_pixel(rs[105].t, rs[105].leader_gap))), colors::red), 60);
+  EXPECT_LE(color_distance(px(img, at(speed.to_pixel(rs[30].t, rs[30].v))), colors::blue), 60);
+  EXPECT_LE(color_distance(px(img, at(speed.to_pixel(rs[130].t, 4.0))), colors::orange), 60);
+}
+
 TEST(RunPlots, OverlayLabelsEveryRun) {
   std::vector<LabelledRun> runs{{"dd-adaptive @ 2 s", synthetic_run()}, {"zero-velocity @ 2 s", synthetic_run(200)}};
   for (StepRecord& r : runs[1].records) r.v *= 0.5;

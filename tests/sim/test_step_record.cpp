@@ -2,6 +2,7 @@
 // reordered or extended log still reads, and a missing column is named).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -33,6 +34,12 @@ StepRecord sample(double t) {
   r.kmax_gap = 0.0125;
   r.candidate = "road";
   r.candidate_violation = 0.0625;
+  r.leader_id = "car_3";
+  r.leader_gap = 12.25;
+  r.leader_speed = 7.5;
+  r.signal = "y";
+  r.signal_dist = 31.5;
+  r.cut_in = 1;
   return r;
 }
 
@@ -65,7 +72,7 @@ TEST_F(LogCsv, RoundTripKeepsEveryColumn) {
   EXPECT_EQ(text.substr(0, text.find('\n')),
             "t,s,d,mu,v,delta,a,a_lat,a_long,kappa,kmax_used,kmax_ahead,speed_limit,lane_left,lane_right,edge_margin,"
             "solve_time_s,iterations,status,fallback,x,y,yaw,lane_id,terminal_relaxed,kmax_gap,candidate,candidate_violation,"
-            "solver_failure,network_fallback");
+            "solver_failure,network_fallback,leader_id,leader_gap,leader_speed,signal,signal_dist,cut_in");
   const std::vector<StepRecord> back = read_log_csv(log.string());
   ASSERT_EQ(back.size(), 2u);
   EXPECT_DOUBLE_EQ(back[1].t, 0.05);
@@ -81,6 +88,25 @@ TEST_F(LogCsv, RoundTripKeepsEveryColumn) {
   EXPECT_EQ(back[1].candidate, "road");
   EXPECT_DOUBLE_EQ(back[1].candidate_violation, 0.0625);
   EXPECT_EQ(back[1].solver_failure, 0);
+  EXPECT_EQ(back[1].leader_id, "car_3");
+  EXPECT_DOUBLE_EQ(back[1].leader_gap, 12.25);
+  EXPECT_DOUBLE_EQ(back[1].leader_speed, 7.5);
+  EXPECT_EQ(back[1].signal, "y");
+  EXPECT_DOUBLE_EQ(back[1].signal_dist, 31.5);
+  EXPECT_EQ(back[1].cut_in, 1);
+}
+
+// No leader and no signal: empty ids and NaN gaps, written as "nan" and read back.
+TEST_F(LogCsv, NoTrafficAheadRoundTripsAsEmptyAndNaN) {
+  const fs::path log = dir / "log.csv";
+  const std::vector<StepRecord> back = (write_log_csv(log.string(), {StepRecord{}}), read_log_csv(log.string()));
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].leader_id, "");
+  EXPECT_TRUE(std::isnan(back[0].leader_gap));
+  EXPECT_TRUE(std::isnan(back[0].leader_speed));
+  EXPECT_EQ(back[0].signal, "");
+  EXPECT_TRUE(std::isnan(back[0].signal_dist));
+  EXPECT_EQ(back[0].cut_in, 0);
 }
 
 // A log written before the guarantee's columns existed still reads, with their
@@ -104,6 +130,9 @@ TEST_F(LogCsv, AnOlderLogWithoutTheGuaranteeColumnsReads) {
   EXPECT_EQ(back[0].terminal_relaxed, 0);
   EXPECT_EQ(back[0].candidate, "none");
   EXPECT_EQ(back[0].solver_failure, 0);
+  EXPECT_EQ(back[0].leader_id, "");
+  EXPECT_TRUE(std::isnan(back[0].leader_gap));
+  EXPECT_EQ(back[0].cut_in, 0);
 }
 
 // The columns reversed and one added: the same records.
