@@ -3,8 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <cstdio>
 #include <set>
 
+#include <fmt/format.h>
+
+#include "cut_in.hpp"
 #include "ego_bridge.hpp"
 #include "model/error.hpp"
 #include "road_feed.hpp"
@@ -21,6 +25,9 @@ using Clock = std::chrono::steady_clock;
 
 // [m] vehicles this far ahead are looked for even where less road is loaded.
 constexpr double kMinTrafficRangeM = 50.0;
+// [m/s] the time headway gap / v is measured above this speed (creeping up to a
+// stopped car, it means nothing).
+constexpr double kMinHeadwaySpeed = 1.0;
 
 bool contains(const std::vector<std::string>& ids, const std::string& id) {
   return std::find(ids.begin(), ids.end(), id) != ids.end();
@@ -51,6 +58,12 @@ class CoSimulation {
     Road road = feed.first_road();
     ClosedLoop loop(mpc, plant, car, config.ts);
     TrafficView traffic(api_, feed.lanes(), sc_.ego.id);
+    CutInGuard cut_ins(std::min(-car.accel_min, car.a_comb_max * config.planning_accel_fraction));
+    // A cut-in's steps brake as hard as U(v) allows, whatever the controller planned.
+    const InputOverride brake_for_cut_in = [&](const PathState<double>& x) -> std::optional<Input<double>> {
+      if (!cut_ins.braking()) return std::nullopt;
+      return cut_in_input(x, road, car, config.ts);
+    };
 
     const auto wall_start = Clock::now();
     std::set<std::string> others_seen;
@@ -63,9 +76,10 @@ class CoSimulation {
         result_.outcome = RunOutcome::completed;
         break;
       }
-      follow_traffic(traffic, road, mpc, car, s, plant.speed());
-      StepRecord record = loop.step(road);
+      const TrafficSnapshot seen = follow_traffic(traffic, cut_ins, road, mpc, car, s, plant.speed());
+      StepRecord record = loop.step(road, brake_for_cut_in);
       record.lane_id = ego.lane();
+      record_traffic(record, seen, s + front_overhang(car), cut_ins.braking());
       result_.run.records.push_back(record);
       if (record.edge_margin < 0) {
         result_.outcome = RunOutcome::road_departure;
@@ -92,12 +106,16 @@ class CoSimulation {
   // Collisions, teleports, the ego's fate and the background traffic after a step;
   // false when the run must end (outcome and message set).
   bool check_traffic(std::set<std::string>& others_seen) {
-    const auto colliding = api_.colliding_ids();
-    result_.collisions += static_cast<int>(colliding.size()) / 2 + static_cast<int>(colliding.size()) % 2;
+    const std::string& ego = sc_.ego.id;
+    bool ego_hit = false;
+    for (const sumo::Collision& c : api_.collisions()) {
+      const bool with_ego = c.collider == ego || c.victim == ego;
+      ++(with_ego ? result_.collisions : result_.other_collisions);
+      ego_hit = ego_hit || with_ego;
+    }
     const auto teleporting = api_.teleporting_ids();
     result_.teleports += static_cast<int>(teleporting.size());
-    const std::string& ego = sc_.ego.id;
-    if (contains(colliding, ego)) return end(RunOutcome::collision, "SUMO reports a collision of the ego");
+    if (ego_hit) return end(RunOutcome::collision, "SUMO reports a collision of the ego");
     if (contains(teleporting, ego)) return end(RunOutcome::teleport, "SUMO teleported the ego");
     const auto ids = api_.vehicle_ids();
     if (!contains(ids, ego)) return end(RunOutcome::ego_removed, "SUMO removed the ego");
@@ -112,21 +130,52 @@ class CoSimulation {
     return true;
   }
 
-  // The traffic ahead as constraints of the next solve (SPEC 8.2), and its counts.
-  void follow_traffic(TrafficView& traffic, const Road& road, MpcController& mpc, const VehicleParams& car, double s,
-                      double speed) {
+  // The traffic ahead as constraints of the next solve (SPEC 8.2), a cut-in, and the
+  // counts and gaps of metrics.json.
+  TrafficSnapshot follow_traffic(TrafficView& traffic, CutInGuard& cut_ins, const Road& road, MpcController& mpc,
+                                 const VehicleParams& car, double s, double speed) {
     const double front = s + front_overhang(car);
     const TrafficSnapshot seen = traffic.observe(road, front, std::max(road.length() - front, kMinTrafficRangeM));
     const TrafficLimits limits = traffic_limits(seen, sc_.traffic, car, s, speed);
     mpc.set_path_limit(limits.limit);
     mpc.set_obstacles(limits.obstacles_s);
-    if (seen.leader) result_.min_gap_m = std::min(result_.min_gap_m.value_or(1e9), seen.leader->rear_s - front);
+    if (const std::optional<CutInEvent> cut_in = cut_ins.update(seen, limits.limit, s, front, speed, api_.time())) {
+      ++result_.cut_ins;
+      fmt::print(stderr, "cut-in at t = {:.2f} s: {} entered the path {:.1f} m ahead at {:.1f} m/s (ego {:.1f} m/s); "
+                 "braking as hard as U(v) allows\n", cut_in->t, cut_in->leader_id, cut_in->gap_m, cut_in->leader_speed,
+                 cut_in->ego_speed);
+    }
+    if (seen.leader) measure_leader(seen.leader->rear_s - front, speed, seen.leader->speed);
     // SUMO lists a light until the front bumper passes its stop line: the crossing is
     // seen against the previous step's light.
-    if (last_signal_ && last_signal_->red() && last_front_ < last_signal_->stop_line_s && front >= last_signal_->stop_line_s)
-      ++result_.red_light_entries;
+    if (last_signal_ && last_front_ < last_signal_->stop_line_s && front >= last_signal_->stop_line_s) {
+      if (last_signal_->red()) ++result_.red_light_entries;
+      if (last_signal_->yellow()) ++result_.yellow_entries;
+    }
     last_signal_ = seen.signal;
     last_front_ = front;
+    return seen;
+  }
+
+  void measure_leader(double gap, double speed, double leader_speed) {
+    const auto lower = [](std::optional<double>& into, double v) { into = std::min(into.value_or(v), v); };
+    lower(result_.min_gap_m, gap);
+    if (speed > kMinHeadwaySpeed) lower(result_.min_time_headway_s, std::max(0.0, gap) / speed);
+    if (speed > leader_speed) lower(result_.min_ttc_s, std::max(0.0, gap) / (speed - leader_speed));
+  }
+
+  // log.csv's traffic columns.
+  static void record_traffic(StepRecord& record, const TrafficSnapshot& seen, double front, bool cut_in) {
+    if (seen.leader) {
+      record.leader_id = seen.leader->id;
+      record.leader_gap = seen.leader->rear_s - front;
+      record.leader_speed = seen.leader->speed;
+    }
+    if (seen.signal) {
+      record.signal = std::string(1, seen.signal->state);
+      record.signal_dist = seen.signal->stop_line_s - front;
+    }
+    record.cut_in = cut_in ? 1 : 0;
   }
 
   bool end(RunOutcome outcome, const std::string& what) {
@@ -162,6 +211,7 @@ CoSimResult run_scenario(const Scenario& sc, const RunSettings& settings, sumo::
     result.message = e.what();
   }
   staging.move_into(out_dir);  // SUMO is closed: its outputs are complete
+  result.ssm = read_ssm_summary(fs::path(out_dir) / "ssm.xml");
   write_run_outputs(sc, result, out_dir);
   return result;
 }

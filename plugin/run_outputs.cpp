@@ -33,8 +33,19 @@ nlohmann::json cosim_metrics_json(const Scenario& sc, const CoSimResult& r) {
   put_metric(j, k::teleports, r.teleports);
   put_metric(j, k::background_vehicles, r.background_vehicles);
   put_metric(j, k::background_max_speed_mps, r.background_max_speed);
-  put_metric(j, "red_light_entries", r.red_light_entries);
-  if (r.min_gap_m) put_metric(j, "min_gap_m", *r.min_gap_m);
+  put_metric(j, k::other_collisions, r.other_collisions);
+  put_metric(j, k::red_light_entries, r.red_light_entries);
+  put_metric(j, k::yellow_entries, r.yellow_entries);
+  put_metric(j, k::cut_ins, r.cut_ins);
+  if (r.min_gap_m) put_metric(j, k::min_gap_m, *r.min_gap_m);
+  if (r.min_time_headway_s) put_metric(j, k::min_time_headway_s, *r.min_time_headway_s);
+  if (r.min_ttc_s) put_metric(j, k::min_ttc_s, *r.min_ttc_s);
+  if (r.ssm) {
+    put_metric(j, k::ssm_conflicts, r.ssm->conflicts);
+    if (r.ssm->min_ttc_s) put_metric(j, k::ssm_min_ttc_s, *r.ssm->min_ttc_s);
+    if (r.ssm->max_drac_mps2) put_metric(j, k::ssm_max_drac_mps2, *r.ssm->max_drac_mps2);
+    if (r.ssm->min_pet_s) put_metric(j, k::ssm_min_pet_s, *r.ssm->min_pet_s);
+  }
   put_metric(j, k::sumo_steps, r.sumo_steps);
   put_metric(j, k::real_time_factor, r.real_time_factor);
   put_metric(j, k::wall_time_s, r.wall_time_s);

@@ -9,6 +9,7 @@
 
 #include "scenario.hpp"
 #include "sim/closed_loop.hpp"
+#include "ssm_summary.hpp"
 #include "sim/run_outcome.hpp"
 
 namespace advroad {
@@ -17,13 +18,18 @@ struct CoSimResult {
   RunResult run;          // records, lane-keeping metrics
   RunOutcome outcome = RunOutcome::time_limit;
   std::string message;    // what went wrong, for the user
-  int collisions = 0;     // collision events SUMO reported (any vehicle)
+  int collisions = 0;        // collision events SUMO reported with the ego in them
+  int other_collisions = 0;  // those between other vehicles
   int teleports = 0;
   int background_vehicles = 0;     // distinct other vehicles seen
   double background_max_speed = 0.0;
   // The traffic ahead of the ego (SPEC 8.2).
   int red_light_entries = 0;       // stop lines crossed on red
+  int yellow_entries = 0;          // stop lines crossed on yellow
+  int cut_ins = 0;                 // vehicles that entered the path ahead too close (cut_in.hpp)
   std::optional<double> min_gap_m; // to the vehicle ahead on the path (none seen: empty)
+  std::optional<double> min_time_headway_s, min_ttc_s;  // to it (none seen, never closing in: empty)
+  std::optional<SsmSummary> ssm;   // SUMO's SSM device of the ego (ssm.xml; absent: empty)
   int sumo_steps = 0;
   double wall_time_s = 0.0;
   double real_time_factor = 0.0;   // simulated seconds per wall-clock second

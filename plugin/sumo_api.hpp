@@ -36,6 +36,12 @@ struct NextSignal {
   char state = '?';
 };
 
+// A collision SUMO detected in the last step (Simulation::getCollisions): the two
+// vehicles (the collider drove into the victim).
+struct Collision {
+  std::string collider, victim;
+};
+
 // An error reported by SUMO (bad id, refused start, lost connection).
 class SumoError : public std::runtime_error {
  public:
@@ -82,7 +88,7 @@ class SumoApi {
                           int keep_route) = 0;
   virtual void set_previous_speed(const std::string& id, double speed, double acceleration) = 0;
   virtual void remove_vehicle(const std::string& id) = 0;
-  virtual std::vector<std::string> colliding_ids() = 0;
+  virtual std::vector<Collision> collisions() = 0;
 
   // Traffic around the ego (traffic_view.hpp).
   virtual std::vector<std::string> lane_vehicle_ids(const std::string& lane) = 0;

@@ -132,8 +132,12 @@ class ADVROAD_BACKEND_CLASS final : public SumoApi {
   void remove_vehicle(const std::string& id) override {
     guarded(("removing " + id).c_str(), [&] { api::Vehicle::remove(id); });
   }
-  std::vector<std::string> colliding_ids() override {
-    return guarded("collisions", [] { return api::Simulation::getCollidingVehiclesIDList(); });
+  std::vector<Collision> collisions() override {
+    return guarded("collisions", [] {
+      std::vector<Collision> out;
+      for (const auto& c : api::Simulation::getCollisions()) out.push_back({c.collider, c.victim});
+      return out;
+    });
   }
   std::vector<std::string> lane_vehicle_ids(const std::string& lane) override {
     return guarded(("vehicles on lane " + lane).c_str(), [&] { return api::Lane::getLastStepVehicleIDs(lane); });

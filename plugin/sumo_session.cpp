@@ -15,6 +15,7 @@
 #include <fmt/ranges.h>
 
 #include "model/error.hpp"
+#include "ssm_summary.hpp"
 
 namespace advroad {
 namespace {
@@ -81,7 +82,9 @@ std::vector<std::string> sumo_command(const Scenario& sc, bool gui, int seed, co
   if (!sc.sumo.routes.empty()) args.insert(args.end(), {"-r", joined(sc.sumo.routes)});
   if (!sc.sumo.additional.empty()) args.insert(args.end(), {"-a", joined(sc.sumo.additional)});
   args.insert(args.end(), {"--step-length", std::to_string(sc.sumo.step_length), "--seed", std::to_string(seed),
-                           "--collision.action", "warn", "--collision.check-junctions", "true", "--no-step-log", "true",
+                           "--collision.action", "warn", "--collision.check-junctions", "true",
+                           // A collision is physical contact, not a gap below minGap.
+                           "--collision.mingap-factor", "0", "--no-step-log", "true",
                            "--duration-log.disable", "true", "--no-warnings", "true"});
   // The sublane model keeps the ego's lateral offset; without it SUMO snaps the
   // ego to the lane centre and d is lost.
@@ -89,6 +92,8 @@ std::vector<std::string> sumo_command(const Scenario& sc, bool gui, int seed, co
   for (const std::string& a : sc.sumo.args) has_lateral = has_lateral || a == "--lateral-resolution";
   if (!has_lateral) args.insert(args.end(), {"--lateral-resolution", "0.8"});
   if (sc.outputs.fcd) args.insert(args.end(), {"--fcd-output", (sumo_out_dir / "fcd.xml").string()});
+  const std::vector<std::string> ssm = ssm_device_args(sc.ego.id, sumo_out_dir / "ssm.xml");
+  args.insert(args.end(), ssm.begin(), ssm.end());
   if (gui) args.insert(args.end(), {"--start", "true", "--quit-on-end", "true"});
   args.insert(args.end(), sc.sumo.args.begin(), sc.sumo.args.end());
   return args;

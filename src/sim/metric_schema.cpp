@@ -50,8 +50,12 @@ std::vector<MetricSpec> build_schema() {
        "steps with a car corner outside the lane (edge margin < 0)",  //
        must_be(0), row(4, "road departures")},
       {"collisions", kInt, "", kCosim, nullptr,
-       "collision events SUMO reported (any vehicle; a pair counts once)",  //
-       must_be(0), no_row()},
+       "collision events SUMO reported with the ego in them: physical contact (--collision.mingap-factor 0, junctions "
+       "checked); the run ends at the first",
+       must_be(0), row(13, "ego collisions")},
+      {"other_collisions", kInt, "", kCosim, nullptr,
+       "collision events SUMO reported between other vehicles (one per pair and step; not the ego's)",  //
+       shown(), no_row()},
       {"teleports", kInt, "", kCosim, nullptr,
        "teleports SUMO reported (any vehicle)",  //
        must_be(0), no_row()},
@@ -144,10 +148,38 @@ std::vector<MetricSpec> build_schema() {
        none(), no_row()},
       {"red_light_entries", kInt, "", kCosim, nullptr,
        "times the ego's front bumper crossed a stop line while its light was red",  //
-       none(), no_row()},
+       tolerance(0, {}, "higher"), row(14, "red-light entries")},
+      {"yellow_entries", kInt, "", kCosim, nullptr,
+       "times the ego's front bumper crossed a stop line while its light was yellow (too late to stop at the "
+       "comfortable deceleration)",
+       shown(), row(15, "yellow entries")},
+      {"cut_ins", kInt, "", kCosim, nullptr,
+       "vehicles that became the ego's leader at a gap the worst-case gap constraint could not keep even braking at the "
+       "plan's a_max (outside the guarantee): the ego braked as hard as U(v) allows while it lasted (log.csv's cut_in)",
+       shown(), row(16, "cut-ins")},
       {"min_gap_m", kNumber, "m", kCosim, nullptr,
        "smallest gap from the ego's front bumper to the rear of the vehicle ahead on its path (absent: none seen)",  //
-       none(), no_row()},
+       tolerance(0.5, 0.1, "lower"), row(17, "min gap to the leader [m]", "{:.2f}")},
+      {"min_time_headway_s", kNumber, "s", kCosim, nullptr,
+       "smallest gap / ego speed over the steps with a leader and the ego above 1 m/s (absent: none)",  //
+       tolerance(0.2, 0.1, "lower"), row(18, "min time headway [s]", "{:.2f}")},
+      {"min_ttc_s", kNumber, "s", kCosim, nullptr,
+       "smallest time to collision with the leader, gap / (ego speed - leader speed), over the steps closing in on it "
+       "(absent: never closing in)",
+       tolerance(0.5, 0.2, "lower"), row(19, "min time to collision [s]", "{:.2f}")},
+      {"ssm_conflicts", kInt, "", kCosim, nullptr,
+       "conflicts SUMO's SSM device of the ego logged in ssm.xml (an encounter with TTC below 3 s, DRAC above 3 m/s^2 "
+       "or PET below 2 s; absent: no ssm.xml)",
+       tolerance(2, {}, "higher"), row(20, "SSM conflicts")},
+      {"ssm_min_ttc_s", kNumber, "s", kCosim, nullptr,
+       "smallest TTC over the SSM conflicts (absent: none measured)",  //
+       shown(), row(21, "SSM min TTC [s]", "{:.2f}")},
+      {"ssm_max_drac_mps2", kNumber, "m/s^2", kCosim, nullptr,
+       "largest deceleration rate to avoid a crash (DRAC) over the SSM conflicts (absent: none measured)",  //
+       shown(), no_row()},
+      {"ssm_min_pet_s", kNumber, "s", kCosim, nullptr,
+       "smallest post-encroachment time over the SSM conflicts (absent: none measured)",  //
+       shown(), no_row()},
       {"sumo_steps", kInt, "", kCosim, nullptr, "SUMO simulation steps", none(), no_row()},
       {"wall_time_s", kNumber, "s", kCosim, nullptr, "wall-clock time of the co-simulation", none(), no_row()},
       {"scenario", kText, "", kIdentity, nullptr, "the scenario's name", none(), no_row()},

@@ -9,10 +9,14 @@ import sys
 
 MD_ROWS = ["mean solve time [s]", "mean combined acceleration [m/s^2]", "completed", "distance [m]", "road departures",
            "min edge margin [m]", "max abs(d) [m]", "v max [m/s]", "fallback steps", "relaxed terminal steps",
-           "max kmax_ahead - kmax_used [1/m]", "candidate-infeasible steps", "solver failures"]
+           "max kmax_ahead - kmax_used [1/m]", "candidate-infeasible steps", "solver failures", "ego collisions",
+           "red-light entries", "yellow entries", "cut-ins", "min gap to the leader [m]", "min time headway [s]",
+           "min time to collision [s]", "SSM conflicts", "SSM min TTC [s]"]
 CSV_ROWS = ["horizon_s", "solve_time_mean_s", "solve_time_mean_s_paper", "comb_acc_mean", "comb_acc_mean_paper", "completed",
             "outcome", "distance_m", "road_departures", "min_edge_margin_m", "max_abs_d_m", "v_max_mps", "fallback_steps",
-            "terminal_relaxed_steps", "max_kmax_gap", "candidate_infeasible_steps", "solver_failure_steps"]
+            "terminal_relaxed_steps", "max_kmax_gap", "candidate_infeasible_steps", "solver_failure_steps", "collisions",
+            "red_light_entries", "yellow_entries", "cut_ins", "min_gap_m", "min_time_headway_s", "min_ttc_s", "ssm_conflicts",
+            "ssm_min_ttc_s"]
 # The paper's dd-adaptive at 2 s (SPEC section 7).
 PAPER = {("city", "dd-adaptive@2"): "(paper 0.0368)", ("country", "dd-adaptive@2"): "(paper 0.0428)"}
 

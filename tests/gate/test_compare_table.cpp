@@ -86,7 +86,7 @@ TEST(Table, RowsColumnsAndThePaperBeside) {
   const std::string md = comparison_markdown(variants, {city});
   const auto md_lines = lines(md);
   const auto rows = table_metrics();
-  ASSERT_EQ(rows.size(), 13u);
+  ASSERT_EQ(rows.size(), 22u);
   ASSERT_GE(md_lines.size(), 2 + rows.size());
   EXPECT_EQ(md_lines[0], "| road | metric | dd-adaptive@2 | none@2 |");
   for (std::size_t i = 0; i < rows.size(); ++i) {

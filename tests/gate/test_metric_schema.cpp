@@ -38,9 +38,14 @@ TEST(MetricSchema, ToJsonWritesTheClosedLoopsKeys) {
 }
 
 // A real run's metrics.json (advroad run): every key is in the schema, and every key
-// the co-simulation writes is there (message only when the run did not complete; the
-// closed loop's keys are checked on to_json above, sample-run.json predating
-// full_accel_steps).
+// the co-simulation writes is there (message only when the run did not complete, the
+// SSM measures only when SUMO logged a conflict; the closed loop's keys are checked on
+// to_json above, sample-run.json predating full_accel_steps).
+bool written_when_measured(const std::string& key) {
+  namespace k = metric_key;
+  return key == k::message || key == k::ssm_min_ttc_s || key == k::ssm_max_drac_mps2 || key == k::ssm_min_pet_s;
+}
+
 TEST(MetricSchema, ARunsMetricsMatchTheSchema) {
   std::ifstream in(std::string(ADVROAD_GATE_DATA) + "/sample-run.json");
   const nlohmann::json run = nlohmann::json::parse(in);
@@ -56,8 +61,7 @@ TEST(MetricSchema, ARunsMetricsMatchTheSchema) {
     }
   }
   for (const MetricSpec& m : metric_schema())
-    if (!m.retired && m.source != MetricSource::closed_loop && std::string(m.key) != metric_key::message)
-      EXPECT_TRUE(run.contains(m.key)) << m.key;
+    if (!m.retired && m.source != MetricSource::closed_loop && !written_when_measured(m.key)) EXPECT_TRUE(run.contains(m.key)) << m.key;
 }
 
 // The bundled baselines gate the keys the schema's default rules gate, with the

@@ -1,4 +1,5 @@
-advroad_add_test(test_plugin SOURCES test_route_lanes.cpp test_scenario.cpp test_cosim.cpp test_traffic.cpp LIBS advroad_plugin)
+advroad_add_test(test_plugin SOURCES test_route_lanes.cpp test_scenario.cpp test_cosim.cpp test_traffic.cpp test_ssm_summary.cpp
+                 LIBS advroad_plugin)
 target_include_directories(test_plugin PRIVATE ${PROJECT_SOURCE_DIR}/plugin)
 
 # Integration: both scenarios headless with dd-adaptive at 2 s, through live SUMO
@@ -33,6 +34,19 @@ foreach(case slow-car stopping-car)
   set_tests_properties(run.traffic.city_${case}.metrics PROPERTIES LABELS "sumo;integration;traffic"
                        DEPENDS run.traffic.city_${case})
 endforeach()
+
+# A car cutting in 12 m ahead of the ego at 12.7 m/s (outside the guarantee): counted,
+# the ego brakes as hard as U(v) allows, does not collide, and completes; SUMO's SSM
+# device of the ego logs the encounter.
+add_test(NAME run.traffic.city_cut-in
+         COMMAND $<TARGET_FILE:advroad> run ${CMAKE_CURRENT_SOURCE_DIR}/traffic/city-cut-in.yaml --out ${RUNS}/traffic-city-cut-in)
+add_test(NAME run.traffic.city_cut-in.metrics
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${RUNS}/traffic-city-cut-in/metrics.json
+                 completed == true collisions == 0 other_collisions == 0 road_departures == 0 cut_ins == 1
+                 red_light_entries == 0 min_gap_m > 1 ssm_conflicts >= 1)
+set_tests_properties(run.traffic.city_cut-in PROPERTIES LABELS "sumo;integration;traffic" TIMEOUT 900)
+set_tests_properties(run.traffic.city_cut-in.metrics PROPERTIES LABELS "sumo;integration;traffic"
+                     DEPENDS run.traffic.city_cut-in)
 
 # The leader as the plugin sees it against SUMO's own Vehicle::getLeader, on the city
 # road with a SUMO-driven ego behind the bundled traffic (libsumo, its own process).
@@ -86,6 +100,29 @@ outputs:
                    completed == true red_light_entries == 0 collisions == 0 road_departures == 0 sim_time_s > 50)
   set_tests_properties(run.traffic.cross_red PROPERTIES LABELS "sumo;integration;traffic" TIMEOUT 600)
   set_tests_properties(run.traffic.cross_red.metrics PROPERTIES LABELS "sumo;integration;traffic" DEPENDS run.traffic.cross_red)
+  # Re-timed to turn yellow when the ego is too close to stop: it goes through on
+  # yellow, and enters no red.
+  file(WRITE ${RUNS}/foreign-cross-yellow.yaml
+"name: sumo-game-cross-yellow
+sumo:
+  net: ${FOREIGN_NET}
+  additional: [${CMAKE_CURRENT_SOURCE_DIR}/traffic/cross-yellow.tls.add.xml]
+ego:
+  route: [1fi, 1si, 3o, 3fo]
+controller:
+  terminal: dd-envelope
+  horizon_s: 2.0
+end:
+  time_limit_s: 200
+outputs:
+  fcd: false
+")
+  add_test(NAME run.traffic.cross_yellow COMMAND $<TARGET_FILE:advroad> run ${RUNS}/foreign-cross-yellow.yaml --out ${RUNS}/foreign-cross-yellow)
+  add_test(NAME run.traffic.cross_yellow.metrics
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${RUNS}/foreign-cross-yellow/metrics.json
+                   completed == true yellow_entries == 1 red_light_entries == 0 collisions == 0 road_departures == 0)
+  set_tests_properties(run.traffic.cross_yellow PROPERTIES LABELS "sumo;integration;traffic" TIMEOUT 600)
+  set_tests_properties(run.traffic.cross_yellow.metrics PROPERTIES LABELS "sumo;integration;traffic" DEPENDS run.traffic.cross_yellow)
   # The same run through TraCI: an external sumo process instead of libsumo.
   add_test(NAME run.foreign_net.cross.traci
            COMMAND $<TARGET_FILE:advroad> run ${RUNS}/foreign-cross.yaml --sumo-mode traci --out ${RUNS}/foreign-cross-traci)

@@ -39,7 +39,8 @@ class FakeSumo final : public sumo::SumoApi {
   int closes = 0;
   std::map<std::string, Vehicle> vehicles;            // in the simulation
   std::map<std::string, std::vector<std::string>> routes;
-  std::map<int, std::vector<std::string>> colliding_at, teleporting_at;  // after step k (1-based)
+  // After step k (1-based): collisions as pairs (collider, victim, collider, ...), teleports.
+  std::map<int, std::vector<std::string>> colliding_at, teleporting_at;
   int moves = 0;                                      // move_to_xy calls
   // Scripted per vehicle: the traffic lights ahead (the test keeps them current).
   std::map<std::string, std::vector<sumo::NextSignal>> next_signals;
@@ -123,7 +124,12 @@ class FakeSumo final : public sumo::SumoApi {
     vehicle(id);
     vehicles.erase(id);
   }
-  std::vector<std::string> colliding_ids() override { return scripted(colliding_at); }
+  std::vector<sumo::Collision> collisions() override {
+    const std::vector<std::string> ids = scripted(colliding_at);
+    std::vector<sumo::Collision> out;
+    for (std::size_t i = 0; i + 1 < ids.size(); i += 2) out.push_back({ids[i], ids[i + 1]});
+    return out;
+  }
   std::vector<std::string> teleporting_ids() override { return scripted(teleporting_at); }
   std::vector<std::string> arrived_ids() override { return {}; }
 

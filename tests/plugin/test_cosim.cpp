@@ -127,6 +127,28 @@ TEST_F(CoSimTest, EndsAtACollisionOfTheEgo) {
   EXPECT_EQ(metrics().at("collisions"), 1);
 }
 
+// Two other vehicles colliding: counted apart from the ego's, and the run goes on.
+TEST_F(CoSimTest, CountsCollisionsElsewhereApartFromTheEgos) {
+  FakeSumo sumo = straight_network();
+  sumo.colliding_at[41] = {"car_1", "car_2"};
+  sumo.colliding_at[42] = {"car_1", "car_2", "car_3", "car_4"};
+  const CoSimResult result = run_scenario(straight_scenario(out_), RunSettings{}, sumo);
+  EXPECT_EQ(result.outcome, RunOutcome::completed) << result.message;
+  EXPECT_EQ(result.collisions, 0);
+  EXPECT_EQ(result.other_collisions, 3);
+  expect_outputs(result);
+  EXPECT_EQ(metrics().at("collisions"), 0);
+  EXPECT_EQ(metrics().at("other_collisions"), 3);
+  // Physical contact only, and SUMO's SSM device on the ego alone.
+  const auto has = [&](const std::string& a, const std::string& b) {
+    for (std::size_t i = 0; i + 1 < sumo.start_args.size(); ++i)
+      if (sumo.start_args[i] == a && sumo.start_args[i + 1] == b) return true;
+    return false;
+  };
+  EXPECT_TRUE(has("--collision.mingap-factor", "0"));
+  EXPECT_TRUE(has("--device.ssm.explicit", "ego"));
+}
+
 TEST_F(CoSimTest, SolverFaultsAreDrivenThroughTheFallbackChain) {
   FakeSumo sumo = straight_network();
   RunSettings settings;

@@ -6,9 +6,11 @@
 #include <filesystem>
 
 #include "cosim.hpp"
+#include "cut_in.hpp"
 #include "fake_sumo.hpp"
 #include "model/vehicle.hpp"
 #include "route_lanes.hpp"
+#include "sim/step_record.hpp"
 #include "traffic_rules.hpp"
 #include "traffic_view.hpp"
 
@@ -209,6 +211,7 @@ TEST_F(TrafficCoSim, GoesThroughAYellowLightTooLateToStopFor) {
   const LateChange run = run_late_change(scenario("dd-envelope"), 8.0, 'y');
   EXPECT_EQ(run.result.outcome, RunOutcome::completed) << run.result.message;
   EXPECT_EQ(run.result.red_light_entries, 0);
+  EXPECT_EQ(run.result.yellow_entries, 1);
   EXPECT_GT(run.min_speed_near_line, 8.0);
 }
 
@@ -219,4 +222,130 @@ TEST_F(TrafficCoSim, CountsARedLightItCouldNotStopFor) {
   EXPECT_EQ(run.result.outcome, RunOutcome::completed) << run.result.message;
   EXPECT_EQ(run.result.red_light_entries, 1);
   EXPECT_EQ(run.result.run.metrics.fallback_steps, 0);
+}
+
+// A yellow 50 m before the line at about 10 m/s: the ego can stop (it needs ~39 m at
+// 80 % of its a_max), so it stops before the line, and nothing is entered on yellow.
+TEST_F(TrafficCoSim, StopsForAYellowLightItCanStopFor) {
+  Scenario sc = scenario("dd-envelope");
+  sc.end.time_limit_s = 30.0;
+  const LateChange run = run_late_change(sc, 50.0, 'y');
+  EXPECT_EQ(run.result.outcome, RunOutcome::time_limit) << run.result.message;
+  EXPECT_EQ(run.result.yellow_entries, 0);
+  EXPECT_EQ(run.result.red_light_entries, 0);
+  EXPECT_LT(run.result.run.records.back().v, 0.05);
+  EXPECT_LT(run.result.run.records.back().s + front_overhang(load_vehicle(default_vehicle_file())), 60.0);
+  EXPECT_EQ(run.result.run.records.back().signal, "y");
+}
+
+TEST(CutIn, TheGapCanBeKeptWhenBrakingStaysBehindTheLeadersWorstCase) {
+  mpc::PathLimit limit;
+  EXPECT_TRUE(can_keep_leader_gap(limit, 0.0, 20.0, 1.0));  // no leader
+  // A stopped leader 40 m ahead: at 10 m/s the ego needs 50 m at 1 m/s^2, 25 m at 2.
+  limit.leader_s = 40.0;
+  limit.leader_v = 0.0;
+  limit.leader_b = 9.0;
+  EXPECT_FALSE(can_keep_leader_gap(limit, 0.0, 10.0, 1.0));
+  EXPECT_TRUE(can_keep_leader_gap(limit, 0.0, 10.0, 2.0));
+  EXPECT_FALSE(can_keep_leader_gap(limit, 41.0, 0.0, 2.0));  // already past it
+  // A leader as fast as the ego that brakes as hard: the gap only has to hold now.
+  limit.leader_v = 10.0;
+  limit.leader_b = 1.0;
+  EXPECT_TRUE(can_keep_leader_gap(limit, 39.0, 10.0, 1.0));
+  // It brakes harder than the ego can: the ego needs the difference in stopping
+  // distances, 50 - 5.56 = 44.4 m.
+  limit.leader_b = 9.0;
+  EXPECT_FALSE(can_keep_leader_gap(limit, 0.0, 10.0, 1.0));
+  limit.leader_s = 45.0;
+  EXPECT_TRUE(can_keep_leader_gap(limit, 0.0, 10.0, 1.0));
+  // The stop line is no part of the check.
+  limit.stop_s = 1.0;
+  EXPECT_TRUE(can_keep_leader_gap(limit, 0.0, 10.0, 1.0));
+}
+
+TEST(CutIn, ANewLeaderTooCloseStartsACutInUntilTheGapCanBeKept) {
+  CutInGuard guard(1.0);
+  TrafficSnapshot seen;
+  mpc::PathLimit limit;
+  limit.leader_b = 9.0;
+  const auto with = [&](const std::string& id, double leader_s) {
+    seen.leader = LeaderView{id, leader_s + 5.0, 0.0, 4.5, 4.5, 9.0};
+    limit.leader_s = leader_s;
+    limit.leader_v = 0.0;
+  };
+  // A leader far enough ahead: none.
+  with("a", 100.0);
+  EXPECT_FALSE(guard.update(seen, limit, 0.0, 1.0, 10.0, 1.0));
+  EXPECT_FALSE(guard.braking());
+  // The same leader, now too close (it braked harder than assumed): outside the
+  // guarantee, but no cut-in.
+  with("a", 20.0);
+  EXPECT_FALSE(guard.update(seen, limit, 0.0, 1.0, 10.0, 1.1));
+  EXPECT_FALSE(guard.braking());
+  // Another vehicle enters 20 m ahead: a cut-in, braking while it lasts, counted once.
+  with("b", 20.0);
+  const auto event = guard.update(seen, limit, 0.0, 1.0, 10.0, 1.2);
+  ASSERT_TRUE(event);
+  EXPECT_EQ(event->leader_id, "b");
+  EXPECT_DOUBLE_EQ(event->gap_m, 24.0);
+  EXPECT_DOUBLE_EQ(event->t, 1.2);
+  EXPECT_TRUE(guard.braking());
+  EXPECT_FALSE(guard.update(seen, limit, 0.5, 1.5, 9.0, 1.25));
+  EXPECT_TRUE(guard.braking());
+  // Slow enough: the gap can be kept, the controller takes over again.
+  EXPECT_FALSE(guard.update(seen, limit, 1.0, 2.0, 5.0, 1.3));
+  EXPECT_FALSE(guard.braking());
+  // No leader, then one inside the gap at once: a cut-in (nothing was ahead).
+  seen.leader.reset();
+  limit.leader_s = mpc::PathLimit::kNone;
+  EXPECT_FALSE(guard.update(seen, limit, 1.0, 2.0, 10.0, 1.4));
+  with("c", 10.0);
+  EXPECT_TRUE(guard.update(seen, limit, 1.0, 2.0, 10.0, 1.45));
+  EXPECT_TRUE(guard.braking());
+}
+
+// A car that cuts in 10 m ahead of the ego at 7 m/s (driven by the test along the
+// fake's road) while the ego drives at about 9 m/s: counted once, the ego brakes as
+// hard as U(v) allows, never touches it, and completes the route after it.
+TEST_F(TrafficCoSim, BrakesForACutInAndCountsIt) {
+  FakeSumo sumo = junction_network();
+  const VehicleParams car = load_vehicle(default_vehicle_file());
+  constexpr double kCutterSpeed = 7.0;
+  bool cut = false;
+  const CoSimObserver script = [&](const StepRecord& record, const CoSimResult&) {
+    const double ego_front = sumo.vehicles.at("ego").front.x;
+    if (!cut && ego_front > 40.0) {
+      sumo.place("cutter", "a_0", ego_front + 10.0 + 4.52, kCutterSpeed);
+      cut = true;
+      return;
+    }
+    if (!sumo.vehicles.count("cutter")) return;
+    FakeSumo::Vehicle& v = sumo.vehicles.at("cutter");
+    v.front.x += kCutterSpeed * 0.05;
+    if (v.front.x > 149.0) sumo.vehicles.erase("cutter");
+    else v.lane = v.front.x <= 60.0 ? "a_0" : v.front.x <= 70.0 ? ":j_0_0" : "b_0";
+    (void)record;
+  };
+  Scenario sc = scenario("dd-envelope");
+  const CoSimResult result = run_scenario(sc, RunSettings{}, sumo, script);
+  EXPECT_EQ(result.outcome, RunOutcome::completed) << result.message;
+  EXPECT_EQ(result.cut_ins, 1);
+  ASSERT_TRUE(result.min_gap_m);
+  EXPECT_GT(*result.min_gap_m, 5.0);
+  int braking = 0;
+  for (const StepRecord& r : result.run.records) {
+    if (!r.cut_in) continue;
+    ++braking;
+    EXPECT_EQ(r.leader_id, "cutter");
+    EXPECT_NEAR(r.a, car.accel_min, 0.05) << "t = " << r.t;  // on the straight U(v) leaves it all
+  }
+  std::printf("cut-in: %d braking steps, min gap %.2f m, %d fallback steps, min TTC %.2f s\n", braking, *result.min_gap_m,
+              result.run.metrics.fallback_steps, result.min_ttc_s.value_or(-1.0));
+  EXPECT_GT(braking, 10);
+  EXPECT_EQ(result.run.metrics.road_departures, 0);
+  const std::vector<StepRecord> log = read_log_csv((fs::path(sc.outputs.dir) / "log.csv").string());
+  ASSERT_EQ(log.size(), result.run.records.size());
+  int logged = 0;
+  for (const StepRecord& r : log) logged += r.cut_in;
+  EXPECT_EQ(logged, braking);
 }

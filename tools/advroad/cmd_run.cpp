@@ -105,8 +105,13 @@ int run(const RunOptions& o) {
               "background vehicles %d, %.1fx real time\n",
               m.comb_acc_mean, 1e3 * m.solve_time_mean_s, 1e3 * m.solve_time_p95_s, m.fallback_steps, result.collisions,
               result.teleports, result.background_vehicles, result.real_time_factor);
-  std::printf("  outputs in %s: log.csv, metrics.json%s, %zu plots\n", result.out_dir.c_str(), scenario.outputs.fcd ? ", fcd.xml" : "",
-              plots.size());
+  if (result.min_gap_m || result.red_light_entries || result.yellow_entries || result.other_collisions)
+    std::printf("  traffic: min gap %.2f m, cut-ins %d, red-light entries %d, yellow entries %d, other collisions %d, "
+                "SSM conflicts %d\n",
+                result.min_gap_m.value_or(NAN), result.cut_ins, result.red_light_entries, result.yellow_entries,
+                result.other_collisions, result.ssm ? result.ssm->conflicts : 0);
+  std::printf("  outputs in %s: log.csv, metrics.json%s%s, %zu plots\n", result.out_dir.c_str(), scenario.outputs.fcd ? ", fcd.xml" : "",
+              result.ssm ? ", ssm.xml" : "", plots.size());
   return result.outcome == RunOutcome::completed ? kOk : kFailed;
 }
 
