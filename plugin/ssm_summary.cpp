@@ -46,7 +46,8 @@ int count(const std::string& xml, const std::string& what) {
 }  // namespace
 
 std::vector<std::string> ssm_device_args(const std::string& ego_id, const std::filesystem::path& file) {
-  return {"--device.ssm.explicit", ego_id, "--device.ssm.measures", "TTC DRAC PET", "--device.ssm.trajectories", "false",
+  // No spaces in a value: libtraci starts an external sumo through a shell command line.
+  return {"--device.ssm.explicit", ego_id, "--device.ssm.measures", "TTC,DRAC,PET", "--device.ssm.trajectories", "false",
           "--device.ssm.file", file.string()};
 }
 

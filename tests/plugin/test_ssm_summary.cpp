@@ -63,4 +63,6 @@ TEST(SsmSummary, TheDeviceIsTheEgosOnly) {
   ASSERT_NE(at, args.end());
   EXPECT_EQ(*(at + 1), "ego");
   EXPECT_NE(std::find(args.begin(), args.end(), "/tmp/x/ssm.xml"), args.end());
+  // libtraci passes the options to an external sumo on a shell command line.
+  for (const std::string& a : args) EXPECT_EQ(a.find(' '), std::string::npos) << a;
 }
