@@ -41,6 +41,8 @@ mpc:
   # fallback; relaxed, the MPC brakes as hard as b allows (result.terminal_relaxed)
   # until the true bound is reachable. 0.8 leaves a fifth of the budget for steering.
   # Measured, N = 40: 14 fallbacks in 48 steps without it, none with it.
+  # dd-envelope's backup brakes with what U(v) leaves less (1 - fraction) a_max, the
+  # same reserve for the plant's mismatch (src/mpc/braking_envelope.hpp).
   feasibility_brake_fraction: 0.8
 
   # The NLP plans with U(v) and Z_DD's speed bound at this fraction of a_max (a

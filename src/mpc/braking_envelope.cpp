@@ -9,6 +9,9 @@ namespace {
 // [m] an obstacle this far behind s_begin still counts: the car that stopped at it
 // (up to round-off or the plant's mismatch) has not passed it.
 constexpr double kObstacleReachedM = 1.0;
+// The smooth envelope on [s_j, s_{j+1}] takes its slope from the grid's intervals up
+// to this many spacings ahead (see compute's control points).
+constexpr int kSlopeReach = 3;
 
 // The speed cap of one interval: the limit, v_bar and the lateral-acceleration limit
 // of the steady-state policy at |d| <= d_max, v^2 k / (1 - d_max k) <= a_max.
@@ -24,18 +27,26 @@ double lateral_factor(double k, double d_max) {
   return room > 0.0 ? k / room : std::numeric_limits<double>::infinity();
 }
 
-// The largest V_i^2 = x with x = x1 + 2 h b(x), b(x) = sqrt(a^2 - (c x)^2): the braking
-// U(v) leaves evaluated at the larger speed V_i itself (conservative, SPEC 8.1). The
-// left side grows and the right falls with x: one root, from
-// (1 + 4 h^2 c^2) x^2 - 2 x1 x + x1^2 - 4 h^2 a^2 = 0. Without a real root x1 is above
-// the lateral limit already (then the cap decides).
-// With the brake fraction f the rate is f b(x): the same root with h f for h.
-double backward_speed_sq(double x1, double h, double a, double c, double f) {
-  const double hf = h * f;
-  const double q = 4.0 * hf * hf * c * c;
-  const double disc = (1.0 + q) * 4.0 * hf * hf * a * a - q * x1 * x1;
+// The largest V_i^2 = x with x = x1 + 2 h b(x + m), b(y) = sqrt(a^2 - (c y)^2) - r: the
+// braking U(v) leaves less the reserve r = (1 - f) a, evaluated at a speed^2 m above
+// V_i^2 (m = 0: at the larger speed V_i itself, conservative, SPEC 8.1). With
+// y = x + m and y1 = x1 + m - 2 h r the left side grows and the right falls with y:
+// one root, from (1 + 4 h^2 c^2) y^2 - 2 y1 y + y1^2 - 4 h^2 a^2 = 0. Without a real
+// root, or below x1, no braking is left: x = x1 (the cap decides).
+double backward_speed_sq(double x1, double m, double h, double a, double c, double f) {
+  const double reserve = (1.0 - f) * a;
+  const double y1 = x1 + m - 2.0 * h * reserve;
+  const double q = 4.0 * h * h * c * c;
+  const double disc = (1.0 + q) * 4.0 * h * h * a * a - q * y1 * y1;
   if (!(disc >= 0.0)) return x1;
-  return (x1 + std::sqrt(disc)) / (1.0 + q);
+  return std::max(x1, (y1 + std::sqrt(disc)) / (1.0 + q) - m);
+}
+
+// What the backup may brake with at lateral acceleration a_lat: U(v)'s rest less the
+// reserve (1 - f) a_max (see EnvelopeInput::brake_fraction).
+double backup_brake(double a_lat, const EnvelopeInput& in) {
+  const double rest = std::sqrt(std::max(0.0, in.a_max * in.a_max - a_lat * a_lat));
+  return std::max(0.0, rest - (1.0 - in.brake_fraction) * in.a_max);
 }
 
 }  // namespace
@@ -66,6 +77,14 @@ BrakingEnvelope BrakingEnvelope::compute(const EnvelopeInput& in) {
     v = std::min(v, interval_cap(rest_k, road.speed_limit(last * h), in));
     env.values_[n - 1] = v;
   }
+  // The braking of interval i must also be what the backup has wherever the smooth
+  // envelope takes its slope from this interval (see smooth_sq): over
+  // [s_{i-3}, s_{i+1}], at speeds up to max(V_{i-2}, V_{i-1}, V_i), which the pass
+  // does not know yet but bounds: V_{i-2}^2 <= V_i^2 + 4 h f a_max. (Without this the
+  // smooth envelope falls faster than the backup can brake where b grows along s: on
+  // a bend's exit at its lateral limit while braking for a tighter bend, measured on
+  // the country road with the model as the plant, 5 infeasible candidates.)
+  const double follow_margin_sq = 4.0 * h * in.brake_fraction * in.a_max;
   for (int i = n - 2; i >= 0; --i) {
     const double s0 = env.grid_s(i), s1 = env.grid_s(i + 1);
     const double k = road.max_abs_curvature(s0, s1);
@@ -73,12 +92,13 @@ BrakingEnvelope BrakingEnvelope::compute(const EnvelopeInput& in) {
     // interval of <= 1 m is met at the next grid point).
     const double limit = std::min(road.speed_limit(s0), road.speed_limit(s1));
     const double cap = interval_cap(k, limit, in);
-    const double c = lateral_factor(k, in.d_max);
+    const double c = lateral_factor(road.max_abs_curvature(s0 - kSlopeReach * h, s1), in.d_max);
     const double x1 = env.values_[i + 1] * env.values_[i + 1];
-    const double v = std::min(cap, std::sqrt(backward_speed_sq(x1, s1 - s0, in.a_max, c, in.brake_fraction)));
+    const double v =
+        std::min(cap, std::sqrt(backward_speed_sq(x1, follow_margin_sq, s1 - s0, in.a_max, c, in.brake_fraction)));
     env.values_[i] = v;
-    const double a_lat = std::min(in.a_max, c * v * v);
-    env.brake_[i] = in.brake_fraction * std::sqrt(std::max(0.0, in.a_max * in.a_max - a_lat * a_lat));
+    const double a_lat = std::min(in.a_max, lateral_factor(k, in.d_max) * v * v);
+    env.brake_[i] = backup_brake(a_lat, in);
   }
   // Control point m of the padded grid (ghost points hold the end values) is used by
   // the spline's intervals m-3..m, whose grid points are m-3..m+1: its value is the

@@ -31,9 +31,13 @@ struct EnvelopeInput {
   double kmax_unknown = 0.2;              // [1/m], adversarial_road only
   std::span<const double> obstacles_s;    // points where V = 0 (those 1 m behind s_begin ignored)
   double spacing = 1.0;                   // grid spacing [m], in (0, 1]
-  // The backup brakes with this fraction of what U(v) leaves (sound for any fraction
-  // in (0, 1]; below 1 the plan can brake harder than the envelope assumes, which
-  // absorbs the plant's mismatch instead of leaving the next NLP infeasible).
+  // The backup brakes with what U(v) leaves less a reserve of (1 - brake_fraction)
+  // a_max (sound for any fraction in (0, 1]; below 1 the plan can brake harder than the
+  // envelope assumes, which absorbs the plant's mismatch instead of leaving the next
+  // NLP infeasible). On a straight that is brake_fraction a_max. A reserve in
+  // proportion to what U(v) leaves would vanish at the lateral limit, where a heading
+  // error of a few mrad already takes all of it: measured on the country road at
+  // 2 s, 3 fallback steps in a bend at 22 m/s instead of none.
   double brake_fraction = 1.0;
 };
 
@@ -73,6 +77,10 @@ class BrakingEnvelope {
   // A spline of V instead lies below a braking ramp by a growing margin towards the
   // stop (V^2 = 2 b (s_end - s) is steep in V there), and a plan that ends on it
   // cannot follow it: measured, 16 infeasible steps before a stop.
+  // Where b changes along s (curvature, speed) the spline's slope on [s_i, s_{i+1}]
+  // comes from the grid's intervals up to three spacings ahead; compute() evaluates
+  // each interval's braking over that reach, so d(V_s^2)/ds >= -2 b(s, V_s(s))
+  // everywhere.
   template <class T>
   T smooth_sq(const T& s) const;
   // sqrt of smooth_sq (for the warm start and reports).

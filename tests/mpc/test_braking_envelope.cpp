@@ -134,6 +134,55 @@ TEST(BrakingEnvelope, SmoothEnvelopeCanBeFollowedByBraking) {
   EXPECT_GT(env.smooth(175.0), 2.0);  // it reaches the stop within a few spacings
 }
 
+// The braking the envelope grants the backup at s and speed v: what U(v) leaves at the
+// band's d_max, less the reserve (1 - f) a_max.
+double backup_brake(const RoadView& road, double s, double v, const EnvelopeInput& in) {
+  const double k = std::abs(road.curvature(s).kappa);
+  const double a_lat = v * v * k / (1.0 - in.d_max * k);
+  const double rest = std::sqrt(std::max(0.0, in.a_max * in.a_max - a_lat * a_lat));
+  return std::max(0.0, rest - (1.0 - in.brake_fraction) * in.a_max);
+}
+
+// The smooth envelope is one the backup can follow in bends as well: from v = V_s(s),
+// braking at the rate the envelope grants at s keeps v^2 below it,
+// d(V_s^2)/ds >= -2 b(s, V_s(s)).
+// The hard case is braking for a tight bend while the car leaves a milder one at the
+// lateral limit: there b grows quickly along s, and a smoothing that looks a few
+// spacings ahead takes its slope from where more braking is left than at s.
+TEST(BrakingEnvelope, SmoothEnvelopeCanBeFollowedByBrakingInBends) {
+  // A bend of R = 333 m left at 80 km/h (near its lateral limit), then a straight and
+  // the country road's tight turn.
+  const SegmentRoad road({{100.0, 0.0}, {120.0, -0.003}, {70.0, 0.0}, {60.0, 0.04}, {200.0, 0.0}}, 20.0, 22.22, {1.5, 1.5});
+  for (double fraction : {1.0, 0.8}) {
+    EnvelopeInput in = input_on(road, 520.0, 0.5915);
+    in.brake_fraction = fraction;
+    const BrakingEnvelope env = BrakingEnvelope::compute(in);
+    double worst = 0.0, worst_s = 0.0;
+    for (double s = 1.0; s < 515.0; s += 0.05) {
+      const double slope = (env.smooth_sq(s + 1e-5) - env.smooth_sq(s - 1e-5)) / 2e-5;
+      const double shortfall = -2.0 * backup_brake(road, s, env.smooth(s), in) - slope;
+      if (shortfall > worst) worst = shortfall, worst_s = s;
+    }
+    EXPECT_LE(worst, 1e-6) << "brake fraction " << fraction << ": at s " << worst_s;
+  }
+}
+
+// Two consecutive steps of the controller on a road known to its end (the country road's
+// case): the car 1.1 m further on, the known road's end 1.1 m further. The grids
+// coincide (anchored at s = 0) and the new envelope is nowhere below the old one.
+TEST(BrakingEnvelope, TheNextStepsEnvelopeIsNotLowerOnTheOverlap) {
+  const SegmentRoad road({{100.0, 0.0}, {120.0, -0.003}, {70.0, 0.0}, {60.0, 0.04}, {800.0, 0.0}}, 20.0, 22.22, {1.5, 1.5});
+  for (double s0 = 3.7; s0 < 300.0; s0 += 1.11) {
+    EnvelopeInput now = input_on(road, s0 + 450.3, 0.5915), next = input_on(road, s0 + 1.11 + 450.3, 0.5915);
+    now.s_begin = s0;
+    next.s_begin = s0 + 1.11;
+    now.brake_fraction = next.brake_fraction = 0.8;
+    const BrakingEnvelope a = BrakingEnvelope::compute(now), b = BrakingEnvelope::compute(next);
+    for (double s = next.s_begin + 5.0; s < a.grid_s(a.grid_points() - 1); s += 0.1)
+      ASSERT_GE(b.smooth_sq(s), a.smooth_sq(s) - 1e-9) << "car at " << s0 << ", s " << s;
+  }
+}
+
 // More known road never lowers the envelope (the grids coincide: anchored at s = 0).
 TEST(BrakingEnvelope, MoreKnownRoadNeverLowersIt) {
   const auto road = mpc_test::straight_then_bend(150.0, 30.0, 1.0, 300.0, 25.0);
@@ -247,6 +296,9 @@ TEST(EnvelopeTerminal, IpoptDerivativeCheckerReportsNoErrors) {
 struct StopRun {
   double s_max = 0.0, v_final = 0.0, plan_s_max = 0.0;
   int steps = 0, solved = 0, fallbacks = 0;
+  // Steps whose candidate (the previous plan shifted, plus one backup step) violates
+  // this step's NLP: with the model as the plant, none (recursive feasibility).
+  int candidate_infeasible = 0;
   double solve_time_s = 0.0;
 };
 
@@ -264,6 +316,11 @@ StopRun drive_to_obstacle(const RoadView& road, PathState<double> x, double s_ob
     ++run.steps;
     run.solved += r.solved;
     run.fallbacks += r.fallback != Fallback::none;
+    if (!r.candidate_violated.empty()) {
+      ++run.candidate_infeasible;
+      ADD_FAILURE() << "step " << i << " at s " << x.s << ", v " << x.v << ": candidate violates "
+                    << r.candidate_violated << " by " << r.candidate_violation;
+    }
     run.solve_time_s += r.solve_time_s;
     EXPECT_FALSE(r.terminal_relaxed);
     if (r.solved) {
@@ -302,6 +359,36 @@ TEST(EnvelopeTerminal, StopsBehindAFixedObstacleInABend) {
   EXPECT_LE(run.plan_s_max, 90.0 + 1e-4);
   EXPECT_GT(run.s_max, 80.0);
   EXPECT_LT(run.v_final, 1e-3);
+}
+
+// A stop from speed at a fixed obstacle (a red light's stop line, 8.2): 50 and 80 km/h
+// on a straight, every step solved down to the standstill, and then held there.
+TEST(EnvelopeTerminal, StopsFromSpeedAtAFixedObstacleWithoutFallbacks) {
+  for (double v0 : {13.89, 22.22}) {
+    const SegmentRoad road({{800.0, 0.0}}, 10.0, v0);
+    const double obstacle = 40.0 + v0 * 2.0 + v0 * v0 / (2.0 * kAPlan);  // braking must begin after 2 s
+    const StopRun run = drive_to_obstacle(road, {0.0, 0.1, 0.0, v0}, obstacle, 1000);
+    std::printf("from %.2f m/s: s_max %.2f m (obstacle %.2f), v_final %.4f m/s, solved %d/%d, mean solve %.2f ms\n",
+                v0, run.s_max, obstacle, run.v_final, run.solved, run.steps, 1e3 * run.solve_time_s / run.steps);
+    EXPECT_EQ(run.fallbacks, 0) << "from " << v0;
+    EXPECT_EQ(run.solved, run.steps) << "from " << v0;
+    EXPECT_LE(run.s_max, obstacle + 1e-4);
+    EXPECT_GT(run.s_max, obstacle - 5.0);
+    EXPECT_LT(run.v_final, 1e-3);
+  }
+}
+
+// Leaving a mild bend near its lateral limit while braking for a tight one, in closed
+// loop with the model as the plant: every candidate feasible (drive_to_obstacle checks
+// each step), no fallback.
+TEST(EnvelopeTerminal, BrakesOutOfABendIntoATighterOneWithFeasibleCandidates) {
+  const SegmentRoad road({{60.0, 0.0}, {150.0, -0.005}, {50.0, 0.0}, {60.0, 0.04}, {300.0, 0.0}}, 20.0, 20.0,
+                         {1.5, 1.5});
+  const StopRun run = drive_to_obstacle(road, {0.0, 0.0, 0.0, 16.0}, 1e9, 600);
+  std::printf("bend exit: s %.1f m, solved %d/%d, mean solve %.2f ms\n", run.s_max, run.solved, run.steps,
+              1e3 * run.solve_time_s / run.steps);
+  EXPECT_EQ(run.fallbacks, 0);
+  EXPECT_GT(run.s_max, 320.0);
 }
 
 // Without obstacles, on a known road: the whole way, every step solved, never relaxed.
