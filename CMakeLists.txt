@@ -47,6 +47,8 @@ find_package(fmt REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT IMPORTED_TARGET ipopt)
+# The falsifier's derivative-free global search (Debian libnlopt-cxx-dev).
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt_cxx)
 
 # Where the default configuration files live, compiled in so the CLI finds them
 # from any working directory; every tool still takes an explicit file.

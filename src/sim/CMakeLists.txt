@@ -7,6 +7,9 @@ add_library(advroad_sim
   step_record.cpp
   random_road.cpp
   stress.cpp
+  falsify_case.cpp
+  falsify_space.cpp
+  falsify_search.cpp
 )
 target_compile_definitions(advroad_sim PRIVATE ADVROAD_CONFIG_DIR="${ADVROAD_CONFIG_DIR}")
-target_link_libraries(advroad_sim PUBLIC advroad_model advroad_road advroad_mpc nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
+target_link_libraries(advroad_sim PUBLIC advroad_model advroad_road advroad_mpc nlohmann_json::nlohmann_json PRIVATE fmt::fmt PkgConfig::NLOPT)

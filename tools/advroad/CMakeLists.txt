@@ -2,7 +2,7 @@ add_library(advroad_cli_common STATIC cli_common.cpp)
 target_include_directories(advroad_cli_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(advroad_cli_common PUBLIC advroad_model CLI11::CLI11)
 
-add_executable(advroad main.cpp cmd_kernel.cpp cmd_run.cpp cmd_stress.cpp cmd_plot.cpp
+add_executable(advroad main.cpp cmd_kernel.cpp cmd_run.cpp cmd_stress.cpp cmd_falsify.cpp cmd_plot.cpp
   cmd_compare.cpp cmd_check.cpp cmd_schema.cpp cmd_nn_certify.cpp process_pool.cpp)
 target_link_libraries(advroad PRIVATE advroad_cli_common advroad_safeset advroad_plugin advroad_plot nlohmann_json::nlohmann_json
   fmt::fmt)

@@ -23,6 +23,7 @@ void add_kernel_command(CLI::App& app, Action& action);
 void add_plot_command(CLI::App& app, Action& action);
 void add_run_command(CLI::App& app, Action& action);
 void add_stress_command(CLI::App& app, Action& action);
+void add_falsify_command(CLI::App& app, Action& action);
 void add_compare_command(CLI::App& app, Action& action);
 void add_check_command(CLI::App& app, Action& action);
 void add_schema_command(CLI::App& app, Action& action);

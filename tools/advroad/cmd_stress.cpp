@@ -19,6 +19,7 @@
 #include "mpc/nndk_terminal.hpp"
 #include "process_pool.hpp"
 #include "safeset/discriminating_domain.hpp"
+#include "sim/falsify_case.hpp"
 #include "sim/stress.hpp"
 
 namespace advroad::cli {
@@ -42,6 +43,7 @@ struct StressOptions {
   std::string vehicle = default_vehicle_file();
   std::string plant = default_plant_file();
   std::string network;  // nndk-adaptive; empty: the --config file's mpc.nndk.network_file
+  std::string replay;   // a case file of advroad falsify (falsify_case.json)
 };
 
 std::vector<std::string> split(const std::string& text) {
@@ -69,7 +71,25 @@ void check_positive(const char* option, double value) {
     throw InputError(std::string(option) + " " + std::to_string(value) + " must be a positive number");
 }
 
+// --replay FILE: the one case, run as advroad falsify ran it; its outcome on stdout
+// (the margin with every digit) and, with --out, log.csv and outcome.json there.
+int replay(const StressOptions& o) {
+  const FalsifyCase c = read_falsify_case(o.replay);
+  const FalsifyContext context = load_falsify_context(c);
+  if (!o.out.empty()) prepare_output_folder(o.out);
+  const FalsifyRun run = replay_falsify_case(c, context);
+  const nlohmann::json outcome = to_json(run.outcome);
+  if (!o.out.empty()) {
+    const std::filesystem::path dir(o.out);
+    write_log_csv((dir / "log.csv").string(), run.run.records);
+    std::ofstream(dir / "outcome.json") << outcome.dump(1) << '\n';
+  }
+  std::printf("%s\n", outcome.dump().c_str());
+  return run.outcome.road_departures > 0 ? kFailed : kOk;
+}
+
 int run(const StressOptions& o) {
+  if (!o.replay.empty()) return replay(o);
   if (o.out.empty()) throw InputError("advroad stress needs --out DIR");
   if (o.roads < 1) throw InputError("--roads must be at least 1");
   if (o.jobs < 1) throw InputError("--jobs must be at least 1");
@@ -190,6 +210,7 @@ void add_stress_command(CLI::App& app, Action& action) {
   cmd->add_option("--vehicle", o->vehicle, "Vehicle parameters")->capture_default_str();
   cmd->add_option("--plant", o->plant, "Plant parameters")->capture_default_str();
   cmd->add_option("--network", o->network, "NNDK network for nndk-adaptive (default: mpc.nndk.network_file of --config)");
+  cmd->add_option("--replay", o->replay, "Run one case file of advroad falsify (worst_case.json) instead of random roads");
   cmd->callback([o, &action] { action = [o] { return run(*o); }; });
 }
 

@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
   add_plot_command(app, action);
   add_run_command(app, action);
   add_stress_command(app, action);
+  add_falsify_command(app, action);
   add_compare_command(app, action);
   add_check_command(app, action);
   add_schema_command(app, action);

@@ -1,0 +1,295 @@
+#include "sim/falsify_case.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include "model/error.hpp"
+#include "mpc/lookahead.hpp"
+#include "mpc/nndk_terminal.hpp"
+
+namespace advroad {
+namespace {
+
+nlohmann::json piece_json(const RoadPiece& p) {
+  return {{"length", p.length},          {"kappa_start", p.kappa_start}, {"kappa_end", p.kappa_end},
+          {"speed_limit", p.speed_limit}, {"left", p.widths.left},        {"right", p.widths.right}};
+}
+
+RoadPiece piece_from_json(const nlohmann::json& j) {
+  RoadPiece p;
+  p.length = j.at("length");
+  p.kappa_start = j.at("kappa_start");
+  p.kappa_end = j.at("kappa_end");
+  p.speed_limit = j.at("speed_limit");
+  p.widths = {j.at("left"), j.at("right")};
+  return p;
+}
+
+// The heading change over a segment: the integral of its curvature. The joints'
+// blends are antisymmetric about each joint, so they keep it (up to the slope of
+// a clothoid continued across a joint, far below what the road fit resolves).
+double heading_change(const RoadSegment& segment) {
+  double turn = 0.0;
+  for (const RoadPiece& p : segment) turn += 0.5 * (p.kappa_start + p.kappa_end) * p.length;
+  return turn;
+}
+
+// The road as it grows: the segments revealed so far and the exact end pose.
+class GrowingRoad {
+ public:
+  GrowingRoad(const RoadSegment& first, bool open_end)
+      : road_(Road::from_pieces(Pose2{0.0, 0.0, 0.0}, first, options_)) {
+    const std::vector<PathPoint> points =
+        sample_pieces(Pose2{0.0, 0.0, 0.0}, first, options_.transition_length, options_.sample_spacing);
+    end_ = {points.back().x, points.back().y, heading_change(first)};
+    road_.set_open_end(open_end);
+    note(first);
+  }
+  void append(const RoadSegment& segment) {
+    const std::vector<PathPoint> points = sample_pieces(end_, segment, options_.transition_length, options_.sample_spacing);
+    road_.extend(points);
+    end_ = {points.back().x, points.back().y, end_.heading + heading_change(segment)};
+    note(segment);
+  }
+  void close() { road_.set_open_end(false); }
+  Road& road() { return road_; }
+  double top_speed_limit() const { return top_limit_; }
+  double kappa_end() const { return kappa_end_; }
+
+ private:
+  void note(const RoadSegment& segment) {
+    for (const RoadPiece& p : segment) top_limit_ = std::max(top_limit_, p.speed_limit);
+    kappa_end_ = segment.back().kappa_end;
+  }
+  PieceRoadOptions options_;
+  Road road_;
+  Pose2 end_;
+  double top_limit_ = 0.0, kappa_end_ = 0.0;
+};
+
+RoadSegment concatenated(const std::vector<RoadSegment>& segments) {
+  RoadSegment all;
+  for (const RoadSegment& s : segments) all.insert(all.end(), s.begin(), s.end());
+  return all;
+}
+
+FalsifyOutcome outcome_of(const RunResult& run) {
+  FalsifyOutcome o;
+  const RunMetrics& m = run.metrics;
+  o.end = outcome_name(run.end);
+  o.completed = m.completed;
+  o.start_feasible =
+      !run.records.empty() && run.records.front().fallback == Fallback::none && run.records.front().terminal_relaxed == 0;
+  o.min_edge_margin_m = m.min_edge_margin_m;
+  o.road_departures = m.road_departures;
+  o.fallback_steps = m.fallback_steps;
+  o.failsafe_steps = m.failsafe_steps;
+  o.terminal_relaxed_steps = m.terminal_relaxed_steps;
+  o.candidate_infeasible_steps = m.candidate_infeasible_steps;
+  o.solver_failure_steps = m.solver_failure_steps;
+  o.distance_m = m.distance_m;
+  o.sim_time_s = m.sim_time_s;
+  o.max_speed_mps = m.v_max_mps;
+  return o;
+}
+
+}  // namespace
+
+std::string reveal_name(RoadReveal reveal) { return reveal == RoadReveal::whole ? "whole" : "lookahead"; }
+
+RoadReveal parse_reveal(const std::string& name) {
+  if (name == "whole") return RoadReveal::whole;
+  if (name == "lookahead") return RoadReveal::lookahead;
+  throw InputError("unknown road reveal '" + name + "' (whole, lookahead)");
+}
+
+nlohmann::json to_json(const FalsifyCase& c) {
+  nlohmann::json segments = nlohmann::json::array();
+  for (const RoadSegment& s : c.segments) {
+    nlohmann::json pieces = nlohmann::json::array();
+    for (const RoadPiece& p : s) pieces.push_back(piece_json(p));
+    segments.push_back(pieces);
+  }
+  return {{"space", c.space},
+          {"variant", c.variant},
+          {"horizon_s", c.horizon_s},
+          {"reveal", reveal_name(c.reveal)},
+          {"reveal_margin_m", c.reveal_margin_m},
+          {"start", {{"s", c.start_s}, {"d", c.start_d}, {"mu", c.start_mu}, {"v", c.start_v}}},
+          {"time_limit_s", c.time_limit_s},
+          {"segments", segments},
+          {"config", {{"mpc", c.mpc_file}, {"vehicle", c.vehicle_file}, {"plant", c.plant_file}, {"network", c.network_file}}}};
+}
+
+FalsifyCase falsify_case_from_json(const nlohmann::json& j, const std::string& where) {
+  try {
+    FalsifyCase c;
+    c.space = j.value("space", std::string());
+    c.variant = j.at("variant");
+    c.horizon_s = j.at("horizon_s");
+    c.reveal = parse_reveal(j.at("reveal"));
+    c.reveal_margin_m = j.at("reveal_margin_m");
+    const nlohmann::json& start = j.at("start");
+    c.start_s = start.at("s");
+    c.start_d = start.at("d");
+    c.start_mu = start.at("mu");
+    c.start_v = start.at("v");
+    c.time_limit_s = j.at("time_limit_s");
+    for (const nlohmann::json& s : j.at("segments")) {
+      RoadSegment segment;
+      for (const nlohmann::json& p : s) segment.push_back(piece_from_json(p));
+      if (segment.empty()) throw InputError("a segment has no piece");
+      c.segments.push_back(segment);
+    }
+    if (c.segments.empty()) throw InputError("segments: none");
+    const nlohmann::json& config = j.at("config");
+    c.mpc_file = config.at("mpc");
+    c.vehicle_file = config.at("vehicle");
+    c.plant_file = config.at("plant");
+    c.network_file = config.at("network");
+    return c;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(where + ": not a falsify case: " + e.what());
+  } catch (const InputError& e) {
+    throw InputError(where + ": " + e.what());
+  }
+}
+
+FalsifyCase read_falsify_case(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": file not found");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": not JSON: " + e.what());
+  }
+  return falsify_case_from_json(j, path);
+}
+
+nlohmann::json to_json(const FalsifyOutcome& o) {
+  return {{"end", o.end},
+          {"completed", o.completed},
+          {"start_feasible", o.start_feasible},
+          {"min_edge_margin_m", o.min_edge_margin_m},
+          {"road_departures", o.road_departures},
+          {"fallback_steps", o.fallback_steps},
+          {"failsafe_steps", o.failsafe_steps},
+          {"terminal_relaxed_steps", o.terminal_relaxed_steps},
+          {"candidate_infeasible_steps", o.candidate_infeasible_steps},
+          {"solver_failure_steps", o.solver_failure_steps},
+          {"distance_m", o.distance_m},
+          {"sim_time_s", o.sim_time_s},
+          {"max_speed_mps", o.max_speed_mps}};
+}
+
+FalsifyOutcome falsify_outcome_from_json(const nlohmann::json& j) {
+  FalsifyOutcome o;
+  o.end = j.at("end");
+  o.completed = j.at("completed");
+  o.start_feasible = j.at("start_feasible");
+  o.min_edge_margin_m = j.at("min_edge_margin_m");
+  o.road_departures = j.at("road_departures");
+  o.fallback_steps = j.at("fallback_steps");
+  o.failsafe_steps = j.at("failsafe_steps");
+  o.terminal_relaxed_steps = j.at("terminal_relaxed_steps");
+  o.candidate_infeasible_steps = j.at("candidate_infeasible_steps");
+  o.solver_failure_steps = j.at("solver_failure_steps");
+  o.distance_m = j.at("distance_m");
+  o.sim_time_s = j.at("sim_time_s");
+  o.max_speed_mps = j.at("max_speed_mps");
+  return o;
+}
+
+FalsifyContext load_falsify_context(const FalsifyCase& c) {
+  FalsifyContext context;
+  context.car = load_vehicle(c.vehicle_file);
+  context.plant = load_plant(c.plant_file);
+  context.mpc = load_mpc_config(c.mpc_file);
+  if (parse_terminal(c.variant) == TerminalVariant::nndk_adaptive) {
+    const std::string file = c.network_file.empty() ? context.mpc.nndk.network_file : c.network_file;
+    if (file.empty()) throw InputError("nndk-adaptive needs a network file (or mpc.nndk.network_file in " + c.mpc_file + ")");
+    context.network = load_nndk_terminal(file);
+  }
+  return context;
+}
+
+FalsifyRun run_falsify_case(const FalsifyCase& c, const FalsifyContext& context, SegmentSource& source) {
+  MpcConfig config = context.mpc;
+  config.horizon_s = c.horizon_s;
+  config.terminal = parse_terminal(c.variant);
+  validate(config, "horizon_s");
+  MpcController mpc(config, context.car, context.network);
+  Plant plant(context.plant);
+  const VehicleParams& car = context.car;
+  FalsifyRun out;
+  out.segments.push_back(c.segments.at(0));
+
+  const bool whole = c.reveal == RoadReveal::whole;
+  if (whole) {
+    for (RoadSegment s = source.next({c.start_s, c.start_d, c.start_mu, c.start_v, 0.0, 0.0}); !s.empty();
+         s = source.next({c.start_s, c.start_d, c.start_mu, c.start_v, 0.0, 0.0}))
+      out.segments.push_back(s);
+  }
+  GrowingRoad growing(whole ? concatenated(out.segments) : out.segments[0], !whole);
+  Road& road = growing.road();
+  bool finished = whole;
+  plant.set_state(plant_state_at(road, c.start_s, c.start_d, c.start_mu, c.start_v, plant.params()));
+  ClosedLoop loop(mpc, plant, car, config.ts);
+  const double a_plan = car.a_comb_max * config.planning_accel_fraction;
+  // Reveals segments while the known road ends within the car's look-ahead.
+  const auto reveal = [&](const FrenetPose& now) {
+    while (!finished) {
+      const double v = plant.rear_axle_speed();
+      const double ahead = road_lookahead_m(std::max(growing.top_speed_limit(), v), config.horizon_s, a_plan,
+                                            config.adaptive_kmax.stop_distance_factor) -
+                           kLookaheadMarginM + c.reveal_margin_m;
+      if (road.length() - now.s >= ahead) return;
+      const RoadSegment next = source.next({now.s, now.d, now.mu, v, growing.kappa_end(), road.length()});
+      if (next.empty()) {
+        finished = true;
+        growing.close();
+        return;
+      }
+      growing.append(next);
+      out.segments.push_back(next);
+    }
+  };
+
+  RunResult& run = out.run;
+  run.end = RunOutcome::time_limit;
+  while (loop.time() < c.time_limit_s - 1e-9) {
+    const FrenetPose now = loop.measure(road);
+    reveal(now);
+    if (finished && now.s >= road.length() - 1.0) {
+      run.end = RunOutcome::completed;
+      break;
+    }
+    const LaneWidths lane = road.widths(now.s);
+    if (now.d > lane.left + car.width || -now.d > lane.right + car.width) {
+      run.end = RunOutcome::left_road;
+      break;
+    }
+    try {
+      run.records.push_back(loop.step(road));
+    } catch (const PlantDiverged&) {
+      run.end = RunOutcome::plant_failed;
+      break;
+    }
+    if (run.records.back().edge_margin < 0) {
+      run.end = RunOutcome::road_departure;
+      break;
+    }
+  }
+  run.metrics = compute_metrics(run.records, run.end == RunOutcome::completed);
+  out.outcome = outcome_of(run);
+  return out;
+}
+
+FalsifyRun replay_falsify_case(const FalsifyCase& c, const FalsifyContext& context) {
+  RecordedSegments source(std::vector<RoadSegment>(c.segments.begin() + 1, c.segments.end()));
+  return run_falsify_case(c, context, source);
+}
+
+}  // namespace advroad
