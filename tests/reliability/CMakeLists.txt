@@ -35,3 +35,10 @@ stress_case(no_terminal_set 20 none --fails none)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/bad_input.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/fault_injection.cmake)
+
+# --- advroad falsify (issue #19) -------------------------------------------------------
+# A tiny budget on short roads: falsify.json's fields, the worst against the
+# best-so-far curve, `stress --replay` of the worst case bit for bit, bad input.
+add_test(NAME falsify.smoke COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_falsify.py ${ADVROAD}
+                                    ${REL}/falsify)
+set_tests_properties(falsify.smoke PROPERTIES LABELS "falsify;reliability" PROCESSORS 2 TIMEOUT 900)
