@@ -261,7 +261,12 @@ int run(FalsifyOptions o) {
   }
   const Evaluation& w = all[worst];
   const std::filesystem::path dir(o.out);
-  const FalsifyCase worst_case = falsify_case_from_json(results[static_cast<std::size_t>(w.restart)].best_case, "worst case");
+  const nlohmann::json& worst_file = results[static_cast<std::size_t>(w.restart)].best_case;
+  if (!worst_file.is_object() || worst_file.value("segments", nlohmann::json::array()).empty()) {
+    for (const std::string& e : errors) fmt::print(stderr, "error: {}\n", e);
+    throw std::runtime_error(fmt::format("restart {} reported no worst case", w.restart));
+  }
+  const FalsifyCase worst_case = falsify_case_from_json(worst_file, "worst case");
   std::ofstream(dir / "worst_case.json") << to_json(worst_case).dump(1) << '\n';
 
   // The replay: the same margin, bit for bit, or the file is not what was found.
