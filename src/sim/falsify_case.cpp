@@ -74,9 +74,13 @@ RoadSegment concatenated(const std::vector<RoadSegment>& segments) {
   return all;
 }
 
-FalsifyOutcome outcome_of(const RunResult& run) {
+FalsifyOutcome outcome_of(const RunResult& run, double run_up_end, double free_room) {
   FalsifyOutcome o;
   const RunMetrics& m = run.metrics;
+  o.road_margin_m = free_room;
+  for (const StepRecord& r : run.records)
+    if (r.s >= run_up_end) o.road_margin_m = std::min(o.road_margin_m, r.edge_margin);
+  if (m.min_edge_margin_m < 0) o.road_margin_m = std::min(o.road_margin_m, m.min_edge_margin_m);
   o.end = outcome_name(run.end);
   o.completed = m.completed;
   o.start_feasible =
@@ -173,6 +177,7 @@ nlohmann::json to_json(const FalsifyOutcome& o) {
           {"completed", o.completed},
           {"start_feasible", o.start_feasible},
           {"min_edge_margin_m", o.min_edge_margin_m},
+          {"road_margin_m", o.road_margin_m},
           {"road_departures", o.road_departures},
           {"fallback_steps", o.fallback_steps},
           {"failsafe_steps", o.failsafe_steps},
@@ -190,6 +195,7 @@ FalsifyOutcome falsify_outcome_from_json(const nlohmann::json& j) {
   o.completed = j.at("completed");
   o.start_feasible = j.at("start_feasible");
   o.min_edge_margin_m = j.at("min_edge_margin_m");
+  o.road_margin_m = j.at("road_margin_m");
   o.road_departures = j.at("road_departures");
   o.fallback_steps = j.at("fallback_steps");
   o.failsafe_steps = j.at("failsafe_steps");
@@ -283,7 +289,10 @@ FalsifyRun run_falsify_case(const FalsifyCase& c, const FalsifyContext& context,
     }
   }
   run.metrics = compute_metrics(run.records, run.end == RunOutcome::completed);
-  out.outcome = outcome_of(run);
+  double run_up_end = 0.0;
+  for (const RoadPiece& p : c.segments[0]) run_up_end += p.length;
+  const LaneWidths lane0 = c.segments[0].front().widths;
+  out.outcome = outcome_of(run, run_up_end, edge_margin(0.0, 0.0, car, lane0));
   return out;
 }
 

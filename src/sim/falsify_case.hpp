@@ -78,7 +78,13 @@ struct FalsifyOutcome {
   std::string end;                 // outcome_name
   bool completed = false;
   bool start_feasible = true;      // the first solve was accepted with its terminal set (the guarantee's premise)
-  double min_edge_margin_m = 0.0;  // < 0: a departure (the run ends there)
+  double min_edge_margin_m = 0.0;  // over the whole run; < 0: a departure (the run ends there)
+  // What the falsifier minimises: the smallest edge margin from the end of the
+  // run-up on, where the segments the adversary chose begin (the start offset is a
+  // given, so the margin before that point says little about the road), or the
+  // whole run's when it departed anywhere; the lane's free room when the car never
+  // got past the run-up.
+  double road_margin_m = 0.0;
   int road_departures = 0;
   int fallback_steps = 0, failsafe_steps = 0;
   int terminal_relaxed_steps = 0, candidate_infeasible_steps = 0, solver_failure_steps = 0;

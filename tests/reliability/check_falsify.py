@@ -66,8 +66,8 @@ def falsify(advroad, out, space, budget, jobs, problems):
         problems.append(f"{space}: stress --replay exit {replay.returncode}: {replay.stderr[-2000:]}")
         return
     outcome = json.loads(replay.stdout.strip().splitlines()[-1])
-    if worst["valid"] and outcome["min_edge_margin_m"] != worst["margin_m"]:
-        problems.append(f"{space}: stress --replay margin {outcome['min_edge_margin_m']!r} != worst {worst['margin_m']!r}")
+    if worst["valid"] and outcome["road_margin_m"] != worst["margin_m"]:
+        problems.append(f"{space}: stress --replay margin {outcome['road_margin_m']!r} != worst {worst['margin_m']!r}")
     if outcome != worst["outcome"]:
         problems.append(f"{space}: stress --replay outcome {outcome} != worst {worst['outcome']}")
     print(f"{space}: {budget} evaluations, worst margin {worst['margin_m']}, replayed exactly")

@@ -106,7 +106,7 @@ int run_restart(const FalsifyOptions& o, const FalsifyCase& base, const FalsifyC
       const FalsifyRun run = run_falsify_case(c, context, *source);
       c.segments = run.segments;
       line["outcome"] = to_json(run.outcome);
-      if (run.outcome.start_feasible) f = run.outcome.min_edge_margin_m;
+      if (run.outcome.start_feasible) f = run.outcome.road_margin_m;
     } catch (const std::exception& e) {
       line["error"] = e.what();
     }
@@ -271,14 +271,15 @@ int run(FalsifyOptions o) {
 
   // The replay: the same margin, bit for bit, or the file is not what was found.
   const FalsifyRun replay = replay_falsify_case(worst_case, context);
-  const bool exact = !w.error.empty() || replay.outcome.min_edge_margin_m == w.outcome.min_edge_margin_m;
+  const bool exact = !w.error.empty() || (replay.outcome.road_margin_m == w.outcome.road_margin_m &&
+                                            replay.outcome.min_edge_margin_m == w.outcome.min_edge_margin_m);
   if (!exact)
     errors.push_back(fmt::format("the replay of the worst case gives margin {:.17g} m, the search {:.17g} m",
-                                 replay.outcome.min_edge_margin_m, w.outcome.min_edge_margin_m));
+                                 replay.outcome.road_margin_m, w.outcome.road_margin_m));
   std::filesystem::create_directories(dir / "worst");
   write_log_csv((dir / "worst" / "log.csv").string(), replay.run.records);
   const std::string title = fmt::format("falsify {} space: {} {:.0f} s, worst margin {:.3f} m", o.space, o.variant, o.horizon_s,
-                                        replay.outcome.min_edge_margin_m);
+                                        replay.outcome.road_margin_m);
   write_run_plots(replay.run.records, context.car, (dir / "worst").string(), title);
   RoadSegment pieces;
   for (const RoadSegment& s : replay.segments) pieces.insert(pieces.end(), s.begin(), s.end());
@@ -291,10 +292,10 @@ int run(FalsifyOptions o) {
   nlohmann::json evaluations = nlohmann::json::array();
   for (const Evaluation& e : all) evaluations.push_back(evaluation_json(e));
   nlohmann::json worst_json = evaluation_json(w);
-  worst_json["margin_m"] = w.valid ? nlohmann::json(w.outcome.min_edge_margin_m) : nlohmann::json();
+  worst_json["margin_m"] = w.valid ? nlohmann::json(w.outcome.road_margin_m) : nlohmann::json();
   worst_json["x"] = w.x;
   worst_json["case_file"] = "worst_case.json";
-  worst_json["replay_margin_m"] = replay.outcome.min_edge_margin_m;
+  worst_json["replay_margin_m"] = replay.outcome.road_margin_m;
   worst_json["replay_exact"] = exact;
   const nlohmann::json summary = {
       {"space", o.space},
