@@ -32,7 +32,7 @@ mpc:
 
   # A converged point is accepted only if every bound and constraint holds within this
   # absolute tolerance (checked by the controller, not taken from Ipopt); otherwise
-  # the fallback (shifted plan, then fail-safe policy) applies.
+  # the fallback (the backup manoeuvre, tracked by feedback) applies.
   feasibility_tol: 1e-5
 
   # Speed bounds (per-node limits, Z_DD's v_bar and kmax) are never set below
@@ -79,10 +79,16 @@ mpc:
   # 0 keeps all rows.
   road_screening_margin: 0.3
 
-  # The shifted plan (the fallback after a failed solve) drives its stored inputs
-  # without feedback. Once the plant's lateral offset d is more than this [m] from the
-  # plan's d at that step, the fail-safe policy takes over. 0: drive the plan to its end.
-  shifted_plan_max_deviation: 0.15
+  # The fallback (every step without an accepted solve) and the fail-safe policy: the
+  # braking envelope's backup manoeuvre tracked from the measured state
+  # (src/mpc/backup_tracker.hpp): steady-state steering for the curvature at s plus
+  # proportional-derivative terms that hold d at the backup's offset (the last plan's
+  # d_{N+1}) with mu -> 0, braking with f sqrt(a_plan^2 - a_lat^2). Gains scheduled
+  # with the speed so that d - d_b follows a second-order response:
+  backup:
+    natural_frequency: 1.5  # [rad/s], in (0, 0.2 / ts]
+    damping: 1.0            # in [0.3, 3]
+    min_speed: 2.0          # [m/s] the gains' speed is held at or above it (> 0)
 
   # glibc M_TOP_PAD [MB], process-wide, for mpc.linear_solver mumps: MUMPS frees its
   # workspace after every factorisation and glibc trims the heap, so each

@@ -18,8 +18,8 @@ namespace advroad {
 // Empty in a normal run; set by tests, and by `advroad run`'s hidden --test-* options.
 struct FaultPolicy {
   // The controller's steps first_step..last_step (0-based) run Ipopt with that
-  // iteration limit, so that they fail and the fallback chain (shifted plan, then
-  // fail-safe) takes over.
+  // iteration limit, so that they fail and the fallback (the backup
+  // manoeuvre: plan-backup, then fail-safe steps) takes over.
   std::optional<FaultInjection> solver_fault;
   // The ego is removed from SUMO (Vehicle::remove) at the first step at or after SUMO
   // time T [s], as if SUMO or another client had taken it out of the simulation.

@@ -12,6 +12,7 @@ add_library(advroad_mpc
   warm_start.cpp
   solve_attempts.cpp
   fallback_policy.cpp
+  backup_tracker.cpp
   ipopt_session.cpp
   controller.cpp
   adaptive_kmax.cpp

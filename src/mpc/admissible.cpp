@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "safeset/discriminating_domain.hpp"
 
 namespace advroad {
 
@@ -33,17 +32,6 @@ Input<double> project_to_admissible(const Input<double>& u, double v, const Vehi
   const double a_budget = std::sqrt(std::max(0.0, car.a_comb_max * car.a_comb_max - a_lat * a_lat)) * kShrink;
   a = std::clamp(a, -a_budget, a_budget);
   return {delta, a};
-}
-
-Input<double> failsafe_input(const PathState<double>& x, const RoadView& road, const VehicleParams& car, double ts) {
-  const double kappa = road.curvature(x.s).kappa;
-  const Input<double> steady = steady_state_policy(x.d, kappa, car);
-  const double v = std::max(0.0, x.v);
-  const double feedback = -x.mu - std::atan(x.d / std::max(v, 1.0));
-  const double delta = std::isfinite(steady.delta + feedback) ? steady.delta + feedback : 0.0;
-  // Full braking first; the projection trims it to the budget the steering leaves.
-  const double brake = std::max(car.accel_min, -v / ts);
-  return project_to_admissible({delta, brake}, x.v, car);
 }
 
 }  // namespace advroad

@@ -33,7 +33,7 @@ using mpc::TerminalChoice;
 std::string fallback_name(Fallback fallback) {
   switch (fallback) {
     case Fallback::none: return "none";
-    case Fallback::shifted_plan: return "shifted-plan";
+    case Fallback::plan_backup: return "plan-backup";
     case Fallback::failsafe: return "failsafe";
   }
   return "?";
@@ -131,7 +131,7 @@ struct MpcController::Impl {
       return result;
     }
     fallback->apply(plan, measured, road, result);
-    ++(result.fallback == Fallback::shifted_plan ? counters.shifted_plan : counters.failsafe);
+    ++(result.fallback == Fallback::plan_backup ? counters.plan_backup : counters.failsafe);
     return result;
   }
 

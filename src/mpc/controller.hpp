@@ -14,8 +14,11 @@
 
 namespace advroad {
 
-enum class Fallback { none, shifted_plan, failsafe };
-std::string fallback_name(Fallback fallback);  // "none", "shifted-plan", "failsafe"
+// The fallback of a step without an accepted solve: the backup manoeuvre tracked by
+// feedback (mpc/fallback_policy.hpp), counted as plan_backup within N steps of the last
+// accepted plan and as failsafe beyond them or without any plan.
+enum class Fallback { none, plan_backup, failsafe };
+std::string fallback_name(Fallback fallback);  // "none", "plan-backup", "failsafe"
 
 struct MpcStepResult {
   Input<double> input{0.0, 0.0};  // always finite and inside its limits and U(v)
@@ -43,8 +46,8 @@ struct MpcStepResult {
 struct MpcCounters {
   int steps = 0;
   int solved = 0;
-  int shifted_plan = 0;  // steps that applied the previous plan shifted
-  int failsafe = 0;      // steps that applied the fail-safe policy
+  int plan_backup = 0;  // fallback steps within N steps of the last accepted plan
+  int failsafe = 0;     // fallback steps beyond them or without a plan
   long iterations = 0;
   int screening_repeats = 0;  // solves repeated because a screened-out road row was hit
   int terminal_retries = 0;   // nndk solves that failed and were repeated with Z_DD

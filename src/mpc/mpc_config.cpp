@@ -117,8 +117,12 @@ void validate(const MpcConfig& c, const std::string& origin) {
     fail("planning_accel_fraction", c.planning_accel_fraction, "must be in (0, 1]");
   if (!(c.recovery_brake_fraction >= 0 && c.recovery_brake_fraction <= 1))
     fail("recovery_brake_fraction", c.recovery_brake_fraction, "must be in [0, 1]");
-  if (!(c.shifted_plan_max_deviation >= 0) || !std::isfinite(c.shifted_plan_max_deviation))
-    fail("shifted_plan_max_deviation", c.shifted_plan_max_deviation, "must be >= 0");
+  if (!(c.backup.natural_frequency > 0 && c.backup.natural_frequency <= 0.2 / c.ts))
+    fail("backup.natural_frequency", c.backup.natural_frequency, "must be in (0, 0.2 / ts]");
+  if (!(c.backup.damping >= 0.3 && c.backup.damping <= 3))
+    fail("backup.damping", c.backup.damping, "must be in [0.3, 3]");
+  if (!(c.backup.min_speed > 0) || !std::isfinite(c.backup.min_speed))
+    fail("backup.min_speed", c.backup.min_speed, "must be > 0");
   for (const auto& [name, value] : c.ipopt_options)
     if (name == "linear_solver")
       throw InputError(origin + ": mpc.ipopt.linear_solver = '" + value +
@@ -179,7 +183,6 @@ MpcConfig load_mpc_config(const std::string& path) {
       .number("feasibility_brake_fraction", c.feasibility_brake_fraction)
       .number("planning_accel_fraction", c.planning_accel_fraction)
       .number("recovery_brake_fraction", c.recovery_brake_fraction)
-      .number("shifted_plan_max_deviation", c.shifted_plan_max_deviation)
       .number("warm_start_insertion_max_horizon_s", c.warm_start_insertion_max_horizon_s)
       .integer("malloc_top_pad_mb", c.malloc_top_pad_mb)
       .number("road_screening_margin", c.road_screening_margin)
@@ -187,6 +190,7 @@ MpcConfig load_mpc_config(const std::string& path) {
       .section("adaptive_kmax")
       .section("nndk")
       .section("envelope")
+      .section("backup")
       .section("ipopt")
       .reject_unknown();
   try {
@@ -232,6 +236,11 @@ MpcConfig load_mpc_config(const std::string& path) {
       .text("beyond_known", beyond)
       .number("kmax_unknown", c.envelope.kmax_unknown)
       .number("grid_spacing_m", c.envelope.grid_spacing_m)
+      .reject_unknown();
+  FieldReader(mpc["backup"], path + ": mpc.backup")
+      .number("natural_frequency", c.backup.natural_frequency)
+      .number("damping", c.backup.damping)
+      .number("min_speed", c.backup.min_speed)
       .reject_unknown();
   if (beyond == "stop")
     c.envelope.beyond_known = BeyondKnown::stop;

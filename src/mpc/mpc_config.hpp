@@ -93,6 +93,17 @@ struct EnvelopeConfig {
   double grid_spacing_m = 1.0;  // [m] grid of the backward pass, in (0, 1]
 };
 
+// The backup manoeuvre's feedback law (mpc/backup_tracker.hpp), applied at every step
+// without an accepted solve: the lateral error d - d_b follows a second-order response
+// of this natural frequency and damping (speed-scheduled gains, held below min_speed).
+struct BackupConfig {
+  // [rad/s] in (0, 0.2 / ts]: slow against the tyres' lateral modes (about 10 1/s at
+  // 20 m/s), resolved by the control period (30 samples per period at the bound).
+  double natural_frequency = 1.5;
+  double damping = 1.0;   // in [0.3, 3]
+  double min_speed = 2.0; // [m/s] > 0: the gains' speed is held at or above it
+};
+
 struct MpcConfig {
   double horizon_s = 2.0;  // N = horizon_s / ts
   double ts = 0.05;
@@ -131,11 +142,9 @@ struct MpcConfig {
   // edges at the warm start are left out of the NLP (checked at the solution, re-solved
   // with them if violated: exact). 0 keeps all rows.
   double road_screening_margin = 0.3;
-  // The shifted plan (the fallback after a failed solve) drives its stored inputs
-  // without feedback. Once the plant's lateral offset d is more than this [m] from
-  // the plan's d at that step, the plan no longer describes the car and the fail-safe
-  // policy takes over. 0: never (the plan is driven to its end).
-  double shifted_plan_max_deviation = 0.15;
+  // The fallback after a failed solve and the fail-safe policy: the backup manoeuvre
+  // tracked by feedback.
+  BackupConfig backup;
   // A converged point is accepted only when every constraint and bound holds within
   // this absolute tolerance (checked by the controller, not trusted from Ipopt).
   double feasibility_tol = 1e-5;

@@ -9,7 +9,7 @@
 
 namespace advroad::mpc {
 
-// The last accepted solution, kept as a warm start and as the shifted-plan fallback.
+// The last accepted solution, kept as a warm start and for the fallback's backup offset.
 struct Plan {
   PrimalDual point;
   std::string_view form = "none";  // the terminal set's constraint form

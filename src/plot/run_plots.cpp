@@ -161,12 +161,12 @@ Figure solve_time_figure(const std::vector<StepRecord>& rs, const std::string& t
     int fallbacks = 0;
     std::vector<double> ft, fy, xt, xy;
     for (std::size_t i = 0; i < rs.size(); ++i) {
-      if (rs[i].fallback == Fallback::shifted_plan) ft.push_back(t[i]), fy.push_back(ms[i]);
+      if (rs[i].fallback == Fallback::plan_backup) ft.push_back(t[i]), fy.push_back(ms[i]);
       if (rs[i].fallback == Fallback::failsafe) xt.push_back(t[i]), xy.push_back(ms[i]);
       fallbacks += rs[i].fallback != Fallback::none;
     }
     if (!ft.empty())
-      ax.plot(ft, fy, {.color = colors::red, .line = LineStyle::none, .marker = Marker::circle, .label = "fallback: shifted plan"});
+      ax.plot(ft, fy, {.color = colors::red, .line = LineStyle::none, .marker = Marker::circle, .label = "fallback: plan backup"});
     if (!xt.empty())
       ax.plot(xt, xy, {.color = colors::black, .line = LineStyle::none, .marker = Marker::cross, .marker_size = 5, .label = "fallback: fail-safe"});
     ax.note(std::to_string(rs.size()) + " steps" + fmt::format(", p95 {:.1f} ms", p95) +

@@ -83,11 +83,12 @@ std::vector<MetricSpec> build_schema() {
        "maximum over the steps of abs(a_lat)",  //
        tolerance({}, 0.3, "higher"), no_row()},
       {"fallback_steps", kInt, "", kLoop, field<&RunMetrics::fallback_steps>,
-       "steps whose solve was not accepted, so that a fallback was applied (the previous plan shifted, or the "
-       "fail-safe policy)",
+       "steps whose solve was not accepted, so that a fallback was applied (the braking envelope's backup "
+       "manoeuvre, tracked by feedback from the measured state)",
        tolerance(30, 1.0, "higher"), row(8, "fallback steps")},
       {"failsafe_steps", kInt, "", kLoop, field<&RunMetrics::failsafe_steps>,
-       "fallback steps that applied the fail-safe policy (no plan left)",  //
+       "fallback steps more than N steps after the last accepted plan, or without one (the fail-safe policy: "
+       "the same manoeuvre)",  //
        tolerance(5, {}, "higher"), no_row()},
       {"iterations_mean", kNumber, "", kLoop, field<&RunMetrics::iterations_mean>,
        "mean over the steps of Ipopt's iterations",  //

@@ -20,8 +20,8 @@ struct RunMetrics {
   double comb_acc_mean = 0.0;   // sqrt(a_lat^2 + a_long^2) of the plant
   double comb_acc_max = 0.0;
   double lat_acc_max = 0.0;
-  int fallback_steps = 0;       // steps whose solve was not accepted: a fallback applied (shifted plan or fail-safe)
-  int failsafe_steps = 0;       // ... of which the fail-safe policy (no plan left)
+  int fallback_steps = 0;       // steps whose solve was not accepted: the backup manoeuvre applied
+  int failsafe_steps = 0;       // ... of which more than N steps after the last accepted plan (or without one)
   int full_accel_steps = 0;     // steps whose plan needed the full a_max (margin given up)
   double solve_time_mean_s = 0.0;
   double solve_time_p95_s = 0.0;

@@ -58,7 +58,9 @@ const std::vector<Column>& columns() {
 }
 
 Fallback parse_fallback(const std::string& name) {
-  if (name == "shifted-plan") return Fallback::shifted_plan;
+  // "shifted-plan": the name logs gave these steps when the fallback drove the
+  // previous plan's inputs open loop.
+  if (name == "plan-backup" || name == "shifted-plan") return Fallback::plan_backup;
   if (name == "failsafe") return Fallback::failsafe;
   return Fallback::none;
 }

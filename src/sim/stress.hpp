@@ -29,7 +29,7 @@ struct StressOutcome {
   std::string end;              // outcome_name
   int road_departures = 0;      // steps with a corner outside the lane (0 or 1: the run ends there)
   int fallback_steps = 0;
-  int failsafe_steps = 0;       // steps where no fallback plan was left
+  int failsafe_steps = 0;       // fallback steps more than N steps after the last plan
   double min_edge_margin_m = 0.0;
   double mean_speed_mps = 0.0;
   double solve_time_mean_s = 0.0;

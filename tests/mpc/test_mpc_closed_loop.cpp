@@ -9,6 +9,7 @@
 #include "model/curvilinear.hpp"
 #include "model/road_constraint.hpp"
 #include "mpc/admissible.hpp"
+#include "mpc/backup_tracker.hpp"
 #include "mpc/controller.hpp"
 #include "mpc/terminal_function.hpp"
 #include "mpc_test_support.hpp"
@@ -122,12 +123,12 @@ TEST(MpcClosedLoop, ZeroVelocityShortHorizonTopsOutNearThreeMetresPerSecond) {
   EXPECT_LE(stats.v_max, bound + 0.1);
 }
 
-TEST(MpcClosedLoop, FaultInjectionFallsBackToShiftedPlanThenFailsafe) {
+TEST(MpcClosedLoop, FaultInjectionCountsPlanBackupThenFailsafeSteps) {
   const SegmentRoad road = mpc_test::straight_then_bend(300.0, 30.0, M_PI / 2, 150.0, 10.0);
   MpcController controller(short_horizon(TerminalVariant::dd_adaptive), VehicleParams{});
   const int N = controller.horizon_steps();
   controller.set_fault_injection({60, 60 + N + 10, 0});
-  int shifted = 0, failsafe = 0, solved_after = 0;
+  int backup = 0, failsafe = 0, solved_after = 0;
   int step = 0;
   run_loop(controller, road, {0, 0.1, 0, 0}, 200, [&](const PathState<double>& x, const MpcStepResult& r) {
     expect_admissible(x, r);
@@ -136,59 +137,54 @@ TEST(MpcClosedLoop, FaultInjectionFallsBackToShiftedPlanThenFailsafe) {
     if (step >= 60 && step <= 60 + N + 10) {
       EXPECT_FALSE(r.solved);
       EXPECT_EQ(r.status, "fallback");
-      EXPECT_EQ(r.fallback, step - 60 < N ? Fallback::shifted_plan : Fallback::failsafe) << "step " << step;
+      EXPECT_EQ(r.fallback, step - 60 < N ? Fallback::plan_backup : Fallback::failsafe) << "step " << step;
     }
-    shifted += r.fallback == Fallback::shifted_plan;
+    backup += r.fallback == Fallback::plan_backup;
     failsafe += r.fallback == Fallback::failsafe;
     if (step > 60 + N + 10) solved_after += r.solved;
     ++step;
   });
-  EXPECT_EQ(shifted, N);
+  EXPECT_EQ(backup, N);
   EXPECT_EQ(failsafe, 11);
-  EXPECT_EQ(controller.counters().shifted_plan, N);
+  EXPECT_EQ(controller.counters().plan_backup, N);
   EXPECT_EQ(controller.counters().failsafe, 11);
   EXPECT_GT(solved_after, 50);
 }
 
-// The shifted plan drives stored inputs without feedback. When the plant drifts off
-// it (here a lateral push of 1 cm per step, as from a model mismatch), the fail-safe
-// policy takes over once d is shifted_plan_max_deviation from the plan's d; with the
-// guard off (0) the plan is driven to its end, drift and all.
-TEST(MpcClosedLoop, ADriftingPlantEndsTheShiftedPlanEarly) {
+// A plant that drifts off the model (here a lateral push of 2.5 mm per step while it
+// moves, as from a model mismatch) during a long failure: the backup's feedback holds
+// d near its offset (the last plan's d_{N+1}; a constant lateral velocity c leaves
+// the proportional-derivative law an offset of 2 zeta c / w = 0.067 m), where the
+// previous plan's stored inputs, driven open loop, would have let it run off by the
+// whole push.
+TEST(MpcClosedLoop, TheBackupHoldsADriftingPlantNearItsOffset) {
   const SegmentRoad road = mpc_test::straight_then_bend(300.0, 30.0, M_PI / 2, 150.0, 10.0);
   const VehicleParams car;
-  struct Outcome {
-    int shifted = 0, failsafe = 0;
-    double d_at_switch = 0.0;
-  };
-  auto run = [&](double max_deviation) {
-    MpcConfig config = short_horizon(TerminalVariant::dd_adaptive);
-    config.shifted_plan_max_deviation = max_deviation;
-    MpcController controller(config, car);
-    const int first = 60, last = first + controller.horizon_steps() - 1;
-    controller.set_fault_injection({first, last, 0});
-    PathState<double> x{0, 0.0, 0, 0};
-    Input<double> u{0.0, 0.0};
-    Outcome out;
-    double d_entering = 0.0;
-    for (int step = 0; step <= last; ++step) {
-      if (step == first) d_entering = x.d;
-      const MpcStepResult r = controller.step(x, u, road);
-      if (r.fallback == Fallback::failsafe && out.failsafe++ == 0) out.d_at_switch = x.d - d_entering;
-      out.shifted += r.fallback == Fallback::shifted_plan;
-      u = r.input;
-      x = kinematic_plant(x, u, road, car.wheelbase, config.ts);
-      if (step >= first) x.d += 0.01;
+  const MpcConfig config = short_horizon(TerminalVariant::dd_adaptive);
+  MpcController controller(config, car);
+  const int first = 100, last = first + 119;
+  controller.set_fault_injection({first, last, 0});
+  PathState<double> x{0, 0.0, 0, 0};
+  Input<double> u{0.0, 0.0};
+  double d_b = 0.0, worst = 0.0, v_at_first = 0.0, pushed = 0.0;
+  for (int step = 0; step <= last; ++step) {
+    const MpcStepResult r = controller.step(x, u, road);
+    if (step == first - 1) d_b = r.plan_states.back().d;
+    if (step == first) v_at_first = x.v;
+    if (step >= first) {
+      ASSERT_FALSE(r.solved);
+      expect_admissible(x, r);
+      worst = std::max(worst, std::abs(x.d - d_b));
     }
-    return out;
-  };
-  const Outcome guarded = run(0.15), unguarded = run(0.0);
-  EXPECT_EQ(unguarded.shifted, 40);
-  EXPECT_EQ(unguarded.failsafe, 0);
-  EXPECT_GT(guarded.failsafe, 0);
-  EXPECT_LT(guarded.shifted, 20);  // about 15 pushes of 1 cm
-  EXPECT_GT(guarded.d_at_switch, 0.14);
-  EXPECT_LT(guarded.d_at_switch, 0.2);
+    u = r.input;
+    x = kinematic_plant(x, u, road, car.wheelbase, config.ts);
+    if (step >= first && x.v > 1.0) x.d += 0.0025, pushed += 0.0025;
+  }
+  std::printf("drifting plant: |d - d_b| at most %.3f m over 120 fallback steps (pushed %.3f m), v %.2f -> %.2f\n",
+              worst, pushed, v_at_first, x.v);
+  EXPECT_GT(pushed, 0.2);
+  EXPECT_LT(worst, 0.1);
+  EXPECT_LT(x.v, v_at_first - 3.0);
 }
 
 TEST(MpcController, NndkWithoutNetworkFileThrows) {
@@ -200,40 +196,63 @@ TEST(MpcController, NndkWithoutNetworkFileThrows) {
   }
 }
 
-TEST(MpcController, FailsafePolicyBrakesWithinTheBudget) {
+// The backup tracker (the fallback and the fail-safe policy): admissible and finite
+// for any state, braking with the profile's f sqrt(a_plan^2 - a_lat^2), no braking
+// below a standstill.
+TEST(MpcController, BackupTrackerBrakesWithinTheBudget) {
   const VehicleParams car;
+  const MpcConfig config;
+  const double a_plan = car.a_comb_max * config.planning_accel_fraction;
+  const mpc::BackupTracker tracker(car, config.backup, a_plan, config.feasibility_brake_fraction, config.ts);
   const SegmentRoad road({{500.0, 1.0 / 40.0}}, 10.0, 20.0);
   for (double v : {0.0, 0.01, 3.0, 8.0, 12.0, 30.0}) {
-    const Input<double> u = failsafe_input({10, 0.2, 0, v}, road, car, 0.05);
-    EXPECT_TRUE(is_admissible(u, v, car)) << v;
-    EXPECT_LE(u.a, 0.0);
-    if (v > 0.1 && v < 8.0) {
-      EXPECT_LT(u.a, -0.5);
+    for (double d : {-0.5, 0.0, 0.2, 3.0}) {
+      for (double mu : {-0.2, 0.0, 0.1}) {
+        const Input<double> u = tracker.input({10, d, mu, v}, 0.0, road);
+        EXPECT_TRUE(is_admissible(u, v, car)) << v << " " << d << " " << mu;
+        EXPECT_LE(u.a, 0.0);
+        EXPECT_GE(u.a, -v / config.ts - 1e-12);
+      }
+    }
+    if (v > 0.1 && v < 6.0) {
+      // At mu = 0 on the offset the braking profile itself.
+      const Input<double> u = tracker.input({10, 0.0, 0.0, v}, 0.0, road);
+      const double a_lat = v * v / 40.0;
+      EXPECT_NEAR(-u.a, config.feasibility_brake_fraction * std::sqrt(a_plan * a_plan - a_lat * a_lat), 1e-9) << v;
+      EXPECT_NEAR(u.delta, std::atan(car.wheelbase / 40.0), 1e-12);  // the steady-state steering
     }
   }
+  // Above the planning margin (a_lat 1.81 and 22.5 m/s^2): it still brakes.
+  for (double v : {8.5, 30.0}) EXPECT_LT(tracker.input({10, 0.0, 0.0, v}, 0.0, road).a, -0.1) << v;
+  for (double bad : {NAN, INFINITY})
+    EXPECT_TRUE(is_admissible(tracker.input({10, bad, bad, 5.0}, bad, road), 5.0, car));
   EXPECT_TRUE(is_admissible(project_to_admissible({NAN, INFINITY}, 5.0, car), 5.0, car));
   EXPECT_TRUE(is_admissible(project_to_admissible({0.6, 1.6}, 20.0, car), 20.0, car));
 }
 
-// The fail-safe policy brings a car that drifted to the lane edge in a bend back
-// towards the centre line while it brakes (kinematic roll-out).
-TEST(MpcController, FailsafePolicySteersBackToTheCentreLine) {
+// From the lane edge in a bend, heading out, the tracker brings the car back to its
+// offset while it brakes (kinematic roll-out), without overshooting far.
+TEST(MpcController, BackupTrackerReturnsToItsOffset) {
   const VehicleParams car;
+  const MpcConfig config;
+  const mpc::BackupTracker tracker(car, config.backup, 0.9 * car.a_comb_max, config.feasibility_brake_fraction,
+                                   config.ts);
   const SegmentRoad road({{500.0, -1.0 / 60.0}}, 10.0, 20.0);
   PathState<double> x{10, 0.35, 0.02, 9.0};
-  double max_abs_d = std::abs(x.d);
-  for (int k = 0; k < 60; ++k) {  // 3 s
-    const Input<double> u = failsafe_input(x, road, car, 0.05);
+  double max_d = x.d, min_d = x.d;
+  for (int k = 0; k < 100; ++k) {  // 5 s
+    const Input<double> u = tracker.input(x, 0.1, road);
     ASSERT_TRUE(is_admissible(u, x.v, car)) << k;
-    for (int i = 0; i < 10; ++i) {  // Euler, 5 ms
-      const PathState<double> r = path_rate(x, u, road.curvature(x.s).kappa, car.wheelbase);
-      x = {x.s + 0.005 * r.s, x.d + 0.005 * r.d, x.mu + 0.005 * r.mu, x.v + 0.005 * r.v};
-    }
-    max_abs_d = std::max(max_abs_d, std::abs(x.d));
+    x = kinematic_plant(x, u, road, car.wheelbase, config.ts);
+    max_d = std::max(max_d, x.d);
+    min_d = std::min(min_d, x.d);
   }
-  EXPECT_LT(std::abs(x.d), 0.1);
-  EXPECT_LT(max_abs_d, 0.45);  // it starts heading outwards (mu = 0.02)
-  EXPECT_LT(x.v, 9.0 - 1.0);
+  std::printf("backup from d = 0.35 m to d_b = 0.1 m: d %.3f m after 5 s, range [%.3f, %.3f], v %.2f m/s\n", x.d,
+              min_d, max_d, x.v);
+  EXPECT_NEAR(x.d, 0.1, 0.03);
+  EXPECT_LT(max_d, 0.45);  // it starts heading outwards (mu = 0.02)
+  EXPECT_GT(min_d, 0.05);  // damped: little overshoot
+  EXPECT_LT(x.v, 9.0 - 2.0);  // a_lat 1.35 of 1.44 m/s^2 leaves little braking
 }
 
 // A limit of 14 m/s: the bend enters the look-ahead window when the Z_DD speed of the
@@ -303,11 +322,11 @@ TEST(MpcClosedLoop, NndkUsesTheNetworkAndFallsBackToZddAboveItsRange) {
   std::printf("Z_DD retries of network solves %d, full a_max retries %d\n", controller.counters().terminal_retries,
               controller.counters().full_accel_retries);
   std::printf("nndk-adaptive: %d solves, %d with the network, %d with Z_DD (kmax > 0.1), fallbacks %d\n", solved,
-              network_steps, zdd_steps, controller.counters().shifted_plan + controller.counters().failsafe);
+              network_steps, zdd_steps, controller.counters().plan_backup + controller.counters().failsafe);
   EXPECT_GT(network_steps, 100);
   EXPECT_GT(zdd_steps, 10);
   EXPECT_EQ(controller.counters().failsafe, 0);
-  EXPECT_EQ(controller.counters().shifted_plan, 0);
+  EXPECT_EQ(controller.counters().plan_backup, 0);
 }
 
 // Road-row screening is exact: on a narrow lane where the car cuts the bend up to the

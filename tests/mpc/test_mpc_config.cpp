@@ -58,6 +58,9 @@ TEST(MpcConfig, BundledFileMatchesTheDocumentedDefaults) {
   EXPECT_EQ(file.envelope.beyond_known, defaults.envelope.beyond_known);
   EXPECT_EQ(file.envelope.kmax_unknown, defaults.envelope.kmax_unknown);
   EXPECT_EQ(file.envelope.grid_spacing_m, defaults.envelope.grid_spacing_m);
+  EXPECT_EQ(file.backup.natural_frequency, defaults.backup.natural_frequency);
+  EXPECT_EQ(file.backup.damping, defaults.backup.damping);
+  EXPECT_EQ(file.backup.min_speed, defaults.backup.min_speed);
   EXPECT_EQ(file.ipopt_options, defaults.ipopt_options);
   EXPECT_EQ(file.horizon_steps(), 40);
 }
@@ -75,6 +78,26 @@ TEST(MpcConfig, UnknownKeysAreRejectedWithAHint) {
   EXPECT_NE(error_of(write_temp("mpc_bad6.yaml", "mpc:\n  recovery_brake_fraction: 1.5\n"))
                 .find("recovery_brake_fraction"),
             std::string::npos);
+}
+
+// The backup tracker's gains: each bad value names its key.
+TEST(MpcConfig, BadBackupGainsNameTheKey) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"natural_frequency: 0", "natural_frequency"},
+      {"natural_frequency: 5", "natural_frequency"},  // above 0.2 / ts = 4
+      {"natural_frequency: .nan", "natural_frequency"},
+      {"damping: 0.1", "damping"},
+      {"damping: -1", "damping"},
+      {"min_speed: 0", "min_speed"},
+      {"gain: 1", "gain"},
+  };
+  int i = 0;
+  for (const auto& [line, key] : cases) {
+    const std::string message =
+        error_of(write_temp("mpc_backup" + std::to_string(i++) + ".yaml", std::string("mpc:\n  backup:\n    ") + line + "\n"));
+    EXPECT_NE(message.find(key), std::string::npos) << line << ": " << message;
+    EXPECT_NE(message.find("backup"), std::string::npos) << line << ": " << message;
+  }
 }
 
 TEST(MpcConfig, OverridesAndHorizon) {

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "model/error.hpp"
+#include "mpc/admissible.hpp"
 #include "mpc/fallback_policy.hpp"
 #include "mpc/ipopt_session.hpp"
 #include "mpc/solve_attempts.hpp"
@@ -211,28 +212,65 @@ TEST_F(PlanParts, AnOlderPlanIsShiftedByItsAgePlusOne) {
   for (int k = 1; k + 3 <= N() + 1; ++k) EXPECT_EQ(state(start_, k).s, 10.0 * (k + 3)) << k;
 }
 
-TEST_F(PlanParts, FallbackShiftsThePlanWhileItDescribesTheCarThenFailsSafe) {
+// Every fallback step applies the backup manoeuvre from the measured state and
+// predicts it rolled out; it counts as plan-backup for N steps after the last plan,
+// then as fail-safe (and the plan stops being a warm start).
+TEST_F(PlanParts, FallbackFollowsTheBackupManoeuvreFromTheMeasuredState) {
   const mpc::FallbackPolicy fallback(layout_, config_, car_);
   mpc::Plan plan;
   plan.valid = true;
   plan.point = start_;
   for (int k = 0; k <= N() + 1; ++k) {
     plan.point.x[layout_.var(k, mpc::kS)] = 5.0 + 0.4 * k;
+    plan.point.x[layout_.var(k, mpc::kD)] = 0.1;
     plan.point.x[layout_.var(k, mpc::kV)] = 8.0;
   }
-  MpcStepResult shifted;
-  fallback.apply(plan, {5.4, 0.05, 0.0, 8.0}, road_, shifted);
-  EXPECT_EQ(shifted.fallback, Fallback::shifted_plan);
-  EXPECT_EQ(plan.age, 1);
-  EXPECT_EQ(shifted.plan_states.size(), static_cast<std::size_t>(N() + 2));
-  EXPECT_EQ(shifted.plan_inputs.size(), static_cast<std::size_t>(N() + 1));
-  EXPECT_EQ(shifted.status, "fallback");
-  // The car drifted more than shifted_plan_max_deviation from the plan's d.
-  MpcStepResult failsafe;
-  fallback.apply(plan, {5.8, config_.shifted_plan_max_deviation + 0.01, 0.0, 8.0}, road_, failsafe);
-  EXPECT_EQ(failsafe.fallback, Fallback::failsafe);
-  EXPECT_FALSE(plan.valid);
-  EXPECT_EQ(failsafe.plan_states.size(), static_cast<std::size_t>(N() + 2));
+  const PathState<double> measured{5.4, 0.05, 0.0, 8.0};
+  for (int step = 1; step <= N() + 2; ++step) {
+    MpcStepResult r;
+    fallback.apply(plan, measured, road_, r);
+    EXPECT_EQ(r.fallback, step <= N() ? Fallback::plan_backup : Fallback::failsafe) << step;
+    EXPECT_EQ(plan.valid, step <= N()) << step;
+    EXPECT_EQ(r.status, "fallback");
+    ASSERT_EQ(r.plan_states.size(), static_cast<std::size_t>(N() + 2));
+    ASSERT_EQ(r.plan_inputs.size(), static_cast<std::size_t>(N() + 1));
+    EXPECT_EQ(r.plan_states.front().s, measured.s);
+    const Input<double> expected = fallback.tracker().input(measured, 0.1, road_);
+    EXPECT_EQ(r.input.delta, expected.delta);
+    EXPECT_EQ(r.input.a, expected.a);
+    EXPECT_LT(r.input.a, 0.0);      // it brakes
+    EXPECT_GT(r.input.delta, 0.0);  // towards d_b = 0.1 on the straight
+    for (int k = 0; k <= N(); ++k) {
+      EXPECT_TRUE(is_admissible(r.plan_inputs[k], r.plan_states[k].v, car_, 1e-12)) << k;
+      const PathState<double> next = mpc::rk4_path_step(r.plan_states[k], r.plan_inputs[k], road_, car_.wheelbase, config_.ts);
+      EXPECT_EQ(r.plan_states[k + 1].d, next.d) << k;
+    }
+    EXPECT_LT(r.plan_states.back().v, measured.v);
+  }
+  // Without any plan: the fail-safe policy, holding the lane's centre.
+  mpc::Plan none;
+  MpcStepResult r;
+  fallback.apply(none, measured, road_, r);
+  EXPECT_EQ(r.fallback, Fallback::failsafe);
+  EXPECT_LT(r.input.delta, 0.0);
+  ASSERT_EQ(r.plan_states.size(), static_cast<std::size_t>(N() + 2));
+}
+
+// extend_with_failsafe keeps the given part and fills in the backup holding the last
+// state's d: from mu = 0 on the lane's straight, d stays where it is.
+TEST_F(PlanParts, ExtendingAPlanHoldsItsLastOffset) {
+  const mpc::FallbackPolicy fallback(layout_, config_, car_);
+  MpcStepResult r;
+  r.plan_states = {{2.0, 0.2, 0.0, 6.0}, {2.3, 0.2, 0.0, 6.0}};
+  r.plan_inputs = {{0.0, 0.0}};
+  fallback.extend_with_failsafe(r, road_);
+  ASSERT_EQ(r.plan_states.size(), static_cast<std::size_t>(N() + 2));
+  ASSERT_EQ(r.plan_inputs.size(), static_cast<std::size_t>(N() + 1));
+  EXPECT_EQ(r.plan_states[1].s, 2.3);
+  for (int k = 1; k <= N() + 1; ++k) {
+    EXPECT_NEAR(r.plan_states[k].d, 0.2, 1e-9) << k;
+    EXPECT_LE(r.plan_states[k].v, r.plan_states[k - 1].v) << k;
+  }
 }
 
 // --- terminal sets' policies ----------------------------------------------------------

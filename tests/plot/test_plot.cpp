@@ -286,7 +286,7 @@ std::vector<StepRecord> synthetic_run(int n = 300, double lane = 1.6) {
     r.lane_left = r.lane_right = lane;
     r.edge_margin = 0.2;
     r.solve_time_s = 0.02 + 0.005 * (i % 7);
-    r.fallback = i == 50 ? Fallback::shifted_plan : Fallback::none;
+    r.fallback = i == 50 ? Fallback::plan_backup : Fallback::none;
     rs.push_back(r);
   }
   return rs;

@@ -6,9 +6,10 @@ set(CHECK_RUN ${CMAKE_CURRENT_SOURCE_DIR}/check_run_outputs.py)
 set(FAULT_RUNS ${REL}/fault_runs)
 
 # Ipopt fails (iteration limit 0) at control steps 300..359 of the city run (t = 15
-# to 18 s, 60 steps): the first 40 (N) drive the last plan shifted, the other 20 the
-# fail-safe policy; then the solver takes over again. The car stays on the road, the
-# run completes, and metrics.json counts every fallback step.
+# to 18 s, 60 steps): all 60 follow the backup manoeuvre, the first 40 (N) counted
+# as plan-backup, the other 20 as fail-safe steps; then the solver takes over again.
+# The car stays on the road, the run completes, and metrics.json counts every
+# fallback step.
 add_test(NAME fault.ipopt_failures.run
          COMMAND ${ADVROAD} run ${CITY} --test-fault 300,359,0 --out ${FAULT_RUNS}/ipopt-failures)
 add_test(NAME fault.ipopt_failures.check

@@ -146,8 +146,8 @@ TEST(ClosedLoop, FullAccelerationPlansBrakeBackInsideThePlanningMargin) {
 }
 
 // Ipopt made to fail (iteration limit 0) for 60 steps on the straight before the
-// sharp bend: the controller drives its last plan shifted for N = 40 steps, then the
-// fail-safe policy for 20; afterwards it solves again and still takes the bend. The
+// sharp bend: the controller follows the backup manoeuvre for all 60 (counted as
+// plan-backup for N = 40 steps, then as fail-safe for 20); afterwards it solves again and still takes the bend. The
 // car never leaves the lane, and the metrics (and their JSON) count every fallback.
 TEST(ClosedLoop, InjectedSolverFailuresAreCaughtByTheFallbackChainAndCounted) {
   const Road road = sharp_bend_road();
@@ -169,7 +169,7 @@ TEST(ClosedLoop, InjectedSolverFailuresAreCaughtByTheFallbackChainAndCounted) {
   int step = 0;
   for (const StepRecord& r : run.records) {
     if (step >= kFirst && step <= kLast) {
-      EXPECT_EQ(r.fallback, step - kFirst < N ? Fallback::shifted_plan : Fallback::failsafe) << "step " << step;
+      EXPECT_EQ(r.fallback, step - kFirst < N ? Fallback::plan_backup : Fallback::failsafe) << "step " << step;
       EXPECT_EQ(r.status.rfind("fallback", 0), 0u) << "step " << step << ": " << r.status;
     } else {
       EXPECT_EQ(r.fallback, Fallback::none) << "step " << step;
@@ -187,7 +187,7 @@ TEST(ClosedLoop, InjectedSolverFailuresAreCaughtByTheFallbackChainAndCounted) {
   EXPECT_EQ(json.at(metric_key::failsafe_steps), injected - N);
   EXPECT_EQ(json.at(metric_key::road_departures), 0);
   EXPECT_FALSE(json.contains("infeasible_solves"));  // retired: it always equalled fallback_steps
-  EXPECT_EQ(mpc.counters().shifted_plan, N);
+  EXPECT_EQ(mpc.counters().plan_backup, N);
   EXPECT_EQ(mpc.counters().failsafe, injected - N);
 }
 

@@ -25,7 +25,7 @@ StepRecord sample(double t) {
   r.solve_time_s = 0.012;
   r.iterations = 7;
   r.status = "Solve_Succeeded";
-  r.fallback = Fallback::shifted_plan;
+  r.fallback = Fallback::plan_backup;
   r.lane_id = "k1_0";
   return r;
 }
@@ -66,7 +66,7 @@ TEST_F(LogCsv, RoundTripKeepsEveryColumn) {
   EXPECT_DOUBLE_EQ(back[1].kappa, 0.0123456);
   EXPECT_EQ(back[1].iterations, 7);
   EXPECT_EQ(back[1].status, "Solve_Succeeded");
-  EXPECT_EQ(back[1].fallback, Fallback::shifted_plan);
+  EXPECT_EQ(back[1].fallback, Fallback::plan_backup);
   EXPECT_EQ(back[1].lane_id, "k1_0");
 }
 

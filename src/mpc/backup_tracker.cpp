@@ -1,0 +1,58 @@
+#include "mpc/backup_tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "mpc/admissible.hpp"
+
+namespace advroad::mpc {
+
+double BackupTracker::held_offset(double d_b, double s, const RoadView& road) const {
+  const LaneWidths lane = road.widths(s);
+  const double lower = -(lane.right - car_.half_width());
+  const double upper = lane.left - car_.half_width();
+  if (lower > upper) return 0.5 * (lane.left - lane.right);
+  return std::isfinite(d_b) ? std::clamp(d_b, lower, upper) : std::clamp(0.0, lower, upper);
+}
+
+double BackupTracker::braking(const PathState<double>& x, double kappa) const {
+  const double v = std::max(0.0, x.v);
+  const double room = 1.0 - std::abs(x.d * kappa);
+  const double a_lat = room > 0.0 ? v * v * std::abs(kappa) / room : brake_a_max_;
+  const double a_plan = brake_a_max_;
+  if (a_lat <= a_plan) return brake_fraction_ * std::sqrt(a_plan * a_plan - a_lat * a_lat);
+  // Above the margin: the overspeed's excess, at most what the car's U(v) leaves there.
+  const double excess = std::sqrt(a_lat * a_lat - a_plan * a_plan);
+  const double reserve = std::sqrt(std::max(0.0, car_.a_comb_max * car_.a_comb_max - a_plan * a_plan));
+  return brake_fraction_ * std::min(excess, reserve);
+}
+
+Input<double> BackupTracker::input(const PathState<double>& x, double d_b, const RoadView& road) const {
+  const double kappa = road.curvature(x.s).kappa;
+  const double L = car_.wheelbase;
+  const double w = gains_.natural_frequency;
+  const double v_f = std::max(std::max(0.0, x.v), gains_.min_speed);
+  const double k_d = L * w * w / (v_f * v_f);
+  const double k_mu = 2.0 * gains_.damping * w * L / v_f;
+  const double e = x.d - held_offset(d_b, x.s, road);
+  const double room = 1.0 - x.d * kappa;
+  // Beyond the road's centre of curvature (room <= 0) the path coordinates break down:
+  // no steady-state term, the feedback alone.
+  const double steady = room > 0.0 ? kappa * L * std::cos(x.mu) / room : 0.0;
+  double delta = std::atan(steady - k_d * e - k_mu * std::sin(x.mu));
+  const double v = std::max(0.0, x.v);
+  const double brake = std::min(braking(x, kappa), v / ts_);
+  // The steering leaves the braking its room in U(v) (lateral at most
+  // sqrt(a_max^2 - b^2)); within the margin that room is there anyway.
+  if (v > 0.0 && std::isfinite(delta)) {
+    const double lateral_room = std::sqrt(std::max(0.0, car_.a_comb_max * car_.a_comb_max - brake * brake));
+    const double delta_room = std::atan(lateral_room * L / (v * v));
+    delta = std::clamp(delta, -delta_room, delta_room);
+  }
+  // The projection clips the steering to its range and the lateral budget and trims
+  // the braking to what U(v) leaves (a few ulps at most); a non-finite component
+  // becomes 0.
+  return project_to_admissible({delta, -brake}, x.v, car_);
+}
+
+}  // namespace advroad::mpc
