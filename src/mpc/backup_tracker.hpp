@@ -34,11 +34,11 @@
 // Why this is safe for dd-envelope (in the model): the previous plan's end state lies
 // in the envelope (mu = 0, d in the Z_DD band of the narrowest lane ahead,
 // v <= V(s)), and from there this law is the backup V(s) was computed for: steady-state
-// steering at d_b, braking at least at the envelope's rate (its a_lat uses the actual
-// |d| <= d_max), so by the envelope's comparison argument the speed stays below V(s)
-// and the car stops inside the known road and the lane band, before s_known or an
-// obstacle. Started from the measured state instead of the plan's end, it brakes
-// earlier than the plan did.
+// steering at a constant d_b in the band, braking at least at the envelope's rate (its
+// a_lat uses the actual |d| <= d_max), so by the envelope's comparison argument the
+// speed stays below V(s) and the car stops inside the known road and the lane band,
+// before s_known or an obstacle. Started from the measured state instead of the plan's
+// end, it brakes earlier than the plan did.
 // What it does not prove: the measured state need not lie in the envelope (the plan's
 // inner nodes are bound by the speed limits, not by V, and may brake harder than the
 // backup), and the dynamic plant is not the model (tyre slip, the front tyres' drag,

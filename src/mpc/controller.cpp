@@ -224,6 +224,7 @@ struct MpcController::Impl {
     plan.full_accel = result.full_accel;
     plan.age = 0;
     plan.valid = true;
+    plan.backup_x.clear();
     result.solved = true;
     result.terminal_network = terminal.network;
     result.status = result.ipopt_status;

@@ -1,5 +1,8 @@
 #include "mpc/fallback_policy.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace advroad::mpc {
 
 FallbackPolicy::FallbackPolicy(const OcpLayout& layout, const MpcConfig& config, const VehicleParams& car)
@@ -14,14 +17,25 @@ FallbackPolicy::FallbackPolicy(const OcpLayout& layout, const MpcConfig& config,
 void FallbackPolicy::apply(Plan& plan, const PathState<double>& measured, const RoadView& road,
                            MpcStepResult& result) const {
   result.status = "fallback";
-  const bool had_plan = !plan.point.x.empty();  // an accepted solve since construction or reset
   if (plan.valid && ++plan.age > N()) plan.valid = false;
   result.fallback = plan.valid ? Fallback::plan_backup : Fallback::failsafe;
-  const double d_b = had_plan ? plan.point.x[layout_.var(N() + 1, kD)] : 0.0;
+  if (plan.backup_x.empty()) plan.backup_d = tracker_.held_offset(measured.d, measured.s, road);
+  const double d_b = plan.backup_d;
   result.plan_states.assign(1, measured);
   result.plan_inputs.clear();
   extend_with_backup(result, d_b, road);
   result.input = result.plan_inputs.front();
+  plan.backup_x.assign(layout_.num_vars(), 0.0);
+  for (int k = 0; k <= N() + 1; ++k) {
+    const int b = layout_.var(k, 0);
+    const PathState<double>& x = result.plan_states[k];
+    plan.backup_x[b + kS] = x.s, plan.backup_x[b + kD] = x.d, plan.backup_x[b + kMu] = x.mu, plan.backup_x[b + kV] = x.v;
+    if (k > N()) break;
+    plan.backup_x[b + kDelta] = result.plan_inputs[k].delta, plan.backup_x[b + kA] = result.plan_inputs[k].a;
+  }
+  // A non-finite measurement rolls out a non-finite manoeuvre: no warm start.
+  if (!std::all_of(plan.backup_x.begin(), plan.backup_x.end(), [](double v) { return std::isfinite(v); }))
+    plan.backup_x.clear();
 }
 
 void FallbackPolicy::copy_plan(const std::vector<double>& x, int first_node, MpcStepResult& result) const {

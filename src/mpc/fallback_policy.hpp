@@ -9,12 +9,17 @@
 // is the model's. Measured, country road at the 14 s horizon with decay_quantum 0.2:
 // 190 shifted-plan steps in a row, d drifting from 0.22 to 0.58 m, a road departure.
 //
+// The offset the backup holds, d_b, is the measured d at the first fallback step of
+// an episode, clamped into the lane's Z_DD band: any d in the band is a backup the
+// envelope allows (it is computed for the band's largest |d|), and holding the car's
+// own offset moves it least. (Steering to the last plan's d_{N+1} instead moved the
+// car by 0.1 m across the lane during one episode on the country road, dd-envelope
+// at 2 s.)
+//
 // Which fallback a step counts as (the manoeuvre is the same):
-//  plan_backup: within N steps of the last accepted plan; the backup holds that plan's
-//               terminal offset d_{N+1} (in the terminal set's band for the dd sets).
+//  plan_backup: within N steps of the last accepted plan.
 //  failsafe:    no accepted plan since the start, or older than N steps (the car is
-//               past the end of what the plan described); the backup holds the last
-//               plan's d_{N+1}, or the lane's centre when there was none.
+//               past the end of what the plan described).
 #include "mpc/backup_tracker.hpp"
 #include "mpc/controller.hpp"
 #include "mpc/warm_start.hpp"

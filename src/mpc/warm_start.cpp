@@ -207,10 +207,22 @@ void WarmStart::cold(PrimalDual& start, const PathState<double>& measured, const
   start.has_duals = false;
 }
 
+// After a fallback step: the backup manoeuvre it predicted, one step on (the car
+// followed it by feedback, so it is close to the measurement, where the older plan is
+// not). No multipliers: they belong to the plan's optimum, not to the manoeuvre.
+// Measured, country road at 2 s with dd-adaptive: the older plan shifted instead
+// made a single failed solve a run of 7.
+void WarmStart::from_backup(PrimalDual& start, const Plan& plan) const {
+  shift_nodes(plan.backup_x, start.x, 1, false);
+  start.has_duals = false;
+}
+
 void WarmStart::build(PrimalDual& start, const Plan& plan, const PathState<double>& measured, const RoadView& road,
                       const TerminalSet& terminal_set, const TerminalChoice& terminal) const {
   if (plan.valid && plan.age == 0)
     inserting(start, plan, road, terminal_set, terminal);
+  else if (!plan.backup_x.empty())
+    from_backup(start, plan);
   else if (plan.valid)
     from_plan(start, plan, true, road, terminal_set, terminal);
   else

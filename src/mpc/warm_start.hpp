@@ -16,6 +16,13 @@ struct Plan {
   int age = 0;                     // steps since it was computed
   bool valid = false;
   bool full_accel = false;  // solved with the full a_max (the planning margin's retry)
+  // The backup manoeuvre the last fallback step predicted (states and inputs in the
+  // NLP's layout, no multipliers), empty after an accepted solve: the warm start
+  // after a fallback, since the car followed it and not the plan.
+  std::vector<double> backup_x;
+  // The lateral offset the backup holds: the measured d at the first fallback step
+  // after an accepted solve (set when backup_x is empty).
+  double backup_d = 0.0;
 };
 
 // One RK4 step of the full curvilinear model, curvature looked up at each stage; v does
@@ -29,8 +36,8 @@ class WarmStart {
       : layout_(layout), config_(config), car_(car) {}
 
   // The start of the next solve, x_0 = measured: the plan of the previous step with one
-  // stage inserted (inserting), an older plan (after fallbacks) shifted by its age + 1
-  // (from_plan), or without a plan the model rolled out (cold).
+  // stage inserted (inserting), after a fallback the backup manoeuvre it predicted
+  // shifted by one step (from_backup), or without either the model rolled out (cold).
   void build(PrimalDual& start, const Plan& plan, const PathState<double>& measured, const RoadView& road,
              const TerminalSet& terminal_set, const TerminalChoice& terminal) const;
 
@@ -39,6 +46,7 @@ class WarmStart {
   void inserting(PrimalDual& start, const Plan& plan, const RoadView& road, const TerminalSet& terminal_set,
                  const TerminalChoice& terminal) const;
   void cold(PrimalDual& start, const PathState<double>& measured, const RoadView& road) const;
+  void from_backup(PrimalDual& start, const Plan& plan) const;
   // Where inserting() puts its new stage.
   int insertion_node(const Plan& plan) const;
   void set_initial_state(PrimalDual& point, const PathState<double>& measured) const;

@@ -212,9 +212,10 @@ TEST_F(PlanParts, AnOlderPlanIsShiftedByItsAgePlusOne) {
   for (int k = 1; k + 3 <= N() + 1; ++k) EXPECT_EQ(state(start_, k).s, 10.0 * (k + 3)) << k;
 }
 
-// Every fallback step applies the backup manoeuvre from the measured state and
-// predicts it rolled out; it counts as plan-backup for N steps after the last plan,
-// then as fail-safe (and the plan stops being a warm start).
+// Every fallback step applies the backup manoeuvre from the measured state, holding
+// the d measured at the episode's first step, and predicts it rolled out; it counts
+// as plan-backup for N steps after the last plan, then as fail-safe (and the plan
+// stops being a warm start; the rolled-out backup is one instead).
 TEST_F(PlanParts, FallbackFollowsTheBackupManoeuvreFromTheMeasuredState) {
   const mpc::FallbackPolicy fallback(layout_, config_, car_);
   mpc::Plan plan;
@@ -225,8 +226,9 @@ TEST_F(PlanParts, FallbackFollowsTheBackupManoeuvreFromTheMeasuredState) {
     plan.point.x[layout_.var(k, mpc::kD)] = 0.1;
     plan.point.x[layout_.var(k, mpc::kV)] = 8.0;
   }
-  const PathState<double> measured{5.4, 0.05, 0.0, 8.0};
   for (int step = 1; step <= N() + 2; ++step) {
+    // From the second step on the car is 0.1 m further left: the backup steers back.
+    const PathState<double> measured{5.4, step == 1 ? 0.05 : 0.15, 0.0, 8.0};
     MpcStepResult r;
     fallback.apply(plan, measured, road_, r);
     EXPECT_EQ(r.fallback, step <= N() ? Fallback::plan_backup : Fallback::failsafe) << step;
@@ -235,11 +237,18 @@ TEST_F(PlanParts, FallbackFollowsTheBackupManoeuvreFromTheMeasuredState) {
     ASSERT_EQ(r.plan_states.size(), static_cast<std::size_t>(N() + 2));
     ASSERT_EQ(r.plan_inputs.size(), static_cast<std::size_t>(N() + 1));
     EXPECT_EQ(r.plan_states.front().s, measured.s);
-    const Input<double> expected = fallback.tracker().input(measured, 0.1, road_);
+    EXPECT_EQ(plan.backup_d, 0.05);
+    const Input<double> expected = fallback.tracker().input(measured, 0.05, road_);
     EXPECT_EQ(r.input.delta, expected.delta);
     EXPECT_EQ(r.input.a, expected.a);
-    EXPECT_LT(r.input.a, 0.0);      // it brakes
-    EXPECT_GT(r.input.delta, 0.0);  // towards d_b = 0.1 on the straight
+    EXPECT_LT(r.input.a, 0.0);  // it brakes
+    if (step == 1) {
+      EXPECT_EQ(r.input.delta, 0.0);  // holding d on the straight at mu = 0
+    } else {
+      EXPECT_LT(r.input.delta, 0.0);  // back to d_b = 0.05
+    }
+    ASSERT_EQ(plan.backup_x.size(), static_cast<std::size_t>(layout_.num_vars()));
+    EXPECT_EQ(plan.backup_x[layout_.var(N() + 1, mpc::kS)], r.plan_states.back().s);
     for (int k = 0; k <= N(); ++k) {
       EXPECT_TRUE(is_admissible(r.plan_inputs[k], r.plan_states[k].v, car_, 1e-12)) << k;
       const PathState<double> next = mpc::rk4_path_step(r.plan_states[k], r.plan_inputs[k], road_, car_.wheelbase, config_.ts);
@@ -247,10 +256,11 @@ TEST_F(PlanParts, FallbackFollowsTheBackupManoeuvreFromTheMeasuredState) {
     }
     EXPECT_LT(r.plan_states.back().v, measured.v);
   }
-  // Without any plan: the fail-safe policy, holding the lane's centre.
+  // Without any plan: the fail-safe policy, the same manoeuvre; heading left, it
+  // steers right to hold its d.
   mpc::Plan none;
   MpcStepResult r;
-  fallback.apply(none, measured, road_, r);
+  fallback.apply(none, {5.4, 0.05, 0.05, 8.0}, road_, r);
   EXPECT_EQ(r.fallback, Fallback::failsafe);
   EXPECT_LT(r.input.delta, 0.0);
   ASSERT_EQ(r.plan_states.size(), static_cast<std::size_t>(N() + 2));
