@@ -1,6 +1,7 @@
 advroad_add_test(test_plant SOURCES test_plant.cpp LIBS advroad_sim LABELS sim)
 advroad_add_test(test_closed_loop SOURCES test_closed_loop.cpp LIBS advroad_sim LABELS sim)
 advroad_add_test(test_step_record SOURCES test_step_record.cpp LIBS advroad_sim LABELS sim)
+advroad_add_test(test_fallback_sweep SOURCES test_fallback_sweep.cpp LIBS advroad_sim LABELS sim)
 
 # The SUMO networks (sumo_nets/): built by the sumo_nets target, checked here.
 if(NOT DEFINED ADVROAD_SUMO_NET_DIR)
