@@ -28,8 +28,27 @@
 // overspeed's excess f sqrt(a_lat^2 - a_plan^2), at most f times what the car's U(v)
 // leaves at the margin, and the steering gives that braking its room (lateral at most
 // sqrt(a_max^2 - b^2)): ending the overspeed is what brings the car back into the
-// envelope. (Continuous at the margin, where both are 0.) The input is then projected
-// into the car's limits and U(v), so it is always finite and admissible.
+// envelope. (Continuous at the margin, where both are 0.)
+//
+// Which of the two gets U(v) first. Within the margin (steady-state a_lat <= a_plan)
+// the steering does, up to the lateral a_plan: the braking is trimmed to
+// sqrt(a_max^2 - a_steer^2) with a_steer = min(the feedback's lateral acceleration,
+// a_plan), so it keeps at least min(b, sqrt(a_max^2 - a_plan^2)) (the backup still
+// brakes), and the steering keeps the room that braking leaves. At the envelope's state
+// (e = 0, mu = 0, in the model) the steering is the steady state and the trim never
+// binds (f sqrt(a_plan^2 - a_lat^2) <= sqrt(a_max^2 - a_lat^2)), so the braking is the
+// envelope's and the argument below holds unchanged. It binds only when the plant has
+// left the backup's path, typically with the heading pointing out of a bend being
+// entered: there the correction is what keeps the car in the lane, and it is cheap
+// while the curvature is still low; braking first would leave the heading error to
+// the part of the bend where U(v) has no lateral room to spare. Above the margin the
+// overspeed braking goes first and the steering gets what it leaves. Braking harder
+// than that there does not help: at a lateral acceleration near a_max, a braking b
+// costs about b^2 / (2 a_max) of lateral authority at once, while the speed it takes
+// off lowers v^2 kappa only by 2 v kappa b per second, so the outward drift grows.
+// The replays in tests/sim/test_fallback_sweep.cpp measure both choices. The input is
+// then projected into the car's limits and U(v), so it is always finite and
+// admissible.
 //
 // Why this is safe for dd-envelope (in the model): the previous plan's end state lies
 // in the envelope (mu = 0, d in the Z_DD band of the narrowest lane ahead,
@@ -73,6 +92,10 @@ class BackupTracker {
   double braking(const PathState<double>& x, double kappa) const;
 
  private:
+  // v^2 |kappa| / (1 - |d kappa|): the lateral acceleration of the steady state at x
+  // (infinite beyond the road's centre of curvature).
+  double steady_lateral(const PathState<double>& x, double kappa) const;
+
   VehicleParams car_;
   BackupConfig gains_;
   double brake_a_max_;
