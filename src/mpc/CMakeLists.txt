@@ -1,7 +1,9 @@
 add_library(advroad_mpc
   mpc_config.cpp
   nlp.cpp
+  nlp_screening.cpp
   stage_pieces.cpp
+  path_limit_piece.cpp
   terminal_pieces.cpp
   terminal_set.cpp
   terminal_basic.cpp
@@ -13,6 +15,7 @@ add_library(advroad_mpc
   solve_attempts.cpp
   fallback_policy.cpp
   backup_tracker.cpp
+  candidate_check.cpp
   ipopt_session.cpp
   controller.cpp
   adaptive_kmax.cpp

@@ -12,12 +12,14 @@
 
 #include "model/error.hpp"
 #include "mpc/admissible.hpp"
+#include "mpc/candidate_check.hpp"
 #include "mpc/fallback_policy.hpp"
 #include "mpc/ipopt_session.hpp"
 #include "mpc/nlp.hpp"
 #include "mpc/nndk_terminal.hpp"
 #include "mpc/solve_attempts.hpp"
 #include "mpc/terminal_set.hpp"
+#include "mpc/terminal_zdd.hpp"
 #include "mpc/warm_start.hpp"
 
 namespace advroad {
@@ -76,6 +78,8 @@ struct MpcController::Impl {
   FaultInjection fault;
   std::string_view last_form = "none";
   std::vector<double> obstacles_s;
+  std::vector<double> candidate;  // the previous plan's candidate of this step (candidate_check.hpp)
+  mpc::PathLimit path_limit;
 
   Impl(const MpcConfig& c, const VehicleParams& v, std::shared_ptr<const SmoothTerminalFunction> network)
       : config(c), car(v), plan_car(v) {
@@ -112,6 +116,10 @@ struct MpcController::Impl {
     result.kmax_used = terminal.kmax_used;
     result.v_bar = terminal.v_bar;
     result.terminal_relaxed = terminal.capped;
+    if (terminal.form == mpc::ZddTerminal::kForm || terminal.network)
+      result.kmax_gap = std::max(0.0, terminal.kmax_ahead - terminal.kmax_used);
+    check_candidate(measured, last_applied, road, terminal, result);
+    result.terminal_fallback_reason = terminal.network_fallback;
 
     const std::vector<mpc::SolveAttempt> attempts = solve_attempts(terminal, start, measured, road, step_index);
     std::chrono::steady_clock::time_point t0;
@@ -133,6 +141,24 @@ struct MpcController::Impl {
     fallback->apply(plan, measured, road, result);
     ++(result.fallback == Fallback::plan_backup ? counters.plan_backup : counters.failsafe);
     return result;
+  }
+
+  // The previous plan's candidate against this step's NLP with the terminal set chosen
+  // and the a_max that plan was solved with (it met that U(v)); the solves that follow
+  // fill the NLP's data again.
+  void check_candidate(const PathState<double>& measured, const Input<double>& last_applied, const RoadView& road,
+                       const TerminalChoice& terminal, MpcStepResult& result) {
+    if (!plan.valid) return;
+    mpc::build_candidate(plan, *fallback, layout, measured, road, plan.full_accel ? car : plan_car, config.ts, candidate);
+    fill_solve_data(measured, last_applied, road, terminal, plan.full_accel, &candidate);
+    const mpc::CandidateVerdict verdict = mpc::check_candidate(*nlp, candidate, mpc::kCandidateTolerance);
+    result.candidate_checked = true;
+    if (verdict.infeasible()) {
+      result.candidate_violated = verdict.group;
+      if (!verdict.detail.empty() && verdict.detail != verdict.group)
+        result.candidate_violated += ":" + std::string(verdict.detail);
+    }
+    result.candidate_violation = verdict.violation;
   }
 
   // The kmax policy of the terminal set reads the previous plan's terminal state.
@@ -184,7 +210,8 @@ struct MpcController::Impl {
     // A change of terminal form changes which variables are fixed (mu_{N+1} = 0 in
     // Z_DD), a change of the screened road rows the rows: then Ipopt must rebuild its
     // structure.
-    const bool rows_changed = nlp->screen_road_rows(start.x.data(), config.road_screening_margin);
+    bool rows_changed = nlp->screen_road_rows(start.x.data(), config.road_screening_margin);
+    if (nlp->screen_path_limit_rows()) rows_changed = true;
     const bool same_structure = attempt.may_reuse_structure && attempt.terminal.form == last_form && !rows_changed;
     if (first) {
       t0 = std::chrono::steady_clock::now();
@@ -227,6 +254,7 @@ struct MpcController::Impl {
     plan.backup_x.clear();
     result.solved = true;
     result.terminal_network = terminal.network;
+    result.terminal_fallback_reason = terminal.network_fallback;
     result.status = result.ipopt_status;
     ++counters.solved;
     const int b = layout.var(0, 0);
@@ -236,14 +264,16 @@ struct MpcController::Impl {
 
   double brake_decel() const { return config.feasibility_brake_fraction * plan_car.a_comb_max; }
 
+  // The node-wise data (speed limits, lanes) at the s_k of `at` (null: the warm start).
   void fill_solve_data(const PathState<double>& measured, const Input<double>& last_applied, const RoadView& road,
-                       const TerminalChoice& terminal, bool full_accel = false) {
+                       const TerminalChoice& terminal, bool full_accel = false, const std::vector<double>* at = nullptr) {
     mpc::SolveData& data = nlp->data();
     data.accel_limit = full_accel ? car.a_comb_max : plan_car.a_comb_max;
     data.x0 = measured;
     data.u_prev = project_to_admissible(last_applied, measured.v, car);
     data.road = &road;
-    const std::vector<double>& x = nlp->start().x;
+    data.path_limit = path_limit;
+    const std::vector<double>& x = at ? *at : nlp->start().x;
     for (int k = 0; k <= N() + 1; ++k) {
       const double s = k == 0 ? measured.s : x[layout.var(k, kS)];
       // Never below what braking at b from v_0 reaches: a limit drop inside the horizon
@@ -298,6 +328,7 @@ MpcStepResult MpcController::step(const PathState<double>& measured, const Input
 
 void MpcController::reset() { impl_->reset(); }
 void MpcController::set_obstacles(std::vector<double> obstacles_s) { impl_->obstacles_s = std::move(obstacles_s); }
+void MpcController::set_path_limit(const mpc::PathLimit& limit) { impl_->path_limit = limit; }
 void MpcController::set_fault_injection(const FaultInjection& fault) { impl_->fault = fault; }
 const MpcCounters& MpcController::counters() const { return impl_->counters; }
 const MpcConfig& MpcController::config() const { return impl_->config; }

@@ -9,6 +9,7 @@
 #include "model/curvilinear.hpp"
 #include "model/vehicle.hpp"
 #include "mpc/mpc_config.hpp"
+#include "mpc/path_limit.hpp"
 #include "mpc/terminal_function.hpp"
 #include "road/road_view.hpp"
 
@@ -40,6 +41,20 @@ struct MpcStepResult {
   // fell back to Z_DD), and it needed the full a_max (the planning margin's retry).
   bool terminal_network = false;
   bool full_accel = false;
+  // kmax_ahead - kmax_used, at least 0, for the sets whose kmax bounds the adversary's
+  // curvature (Z_DD, the network); 0 for the others (their kmax_used is 0).
+  double kmax_gap = 0.0;
+  // Recursive feasibility (mpc/candidate_check.hpp): the previous plan's candidate for
+  // this step (checked: a plan existed), what it violates most ("" when feasible):
+  // its group, then ":" and the row's piece or the bounded variable where that says
+  // more, e.g. "road", "terminal:envelope-row", "terminal:mu", "speed:v"
+  // (CandidateVerdict), and its largest violation of a bound or row.
+  bool candidate_checked = false;
+  std::string candidate_violated;
+  double candidate_violation = 0.0;
+  // nndk-adaptive: why the step's terminal set was Z_DD instead of the network (that of
+  // the accepted solve; of the terminal set's first choice when no solve was accepted).
+  NetworkFallback terminal_fallback_reason = NetworkFallback::none;
 };
 
 // Running totals since construction or reset().
@@ -80,6 +95,9 @@ class MpcController {
   // Points on the road (arc length s) the car must be able to stop before, kept until
   // changed (SPEC 8.2; dd-envelope sets V = 0 there, the other sets ignore them).
   void set_obstacles(std::vector<double> obstacles_s);
+  // The traffic's limit on s at every node (SPEC 8.2: the worst-case leader, a stop
+  // line), for every terminal set; kept until changed. Default: none.
+  void set_path_limit(const mpc::PathLimit& limit);
   // Forgets the plan, the kmax history and the counters.
   void reset();
 

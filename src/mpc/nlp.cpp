@@ -6,6 +6,7 @@
 #include <map>
 #include <tuple>
 
+#include "mpc/path_limit_piece.hpp"
 #include "mpc/stage_pieces.hpp"
 #include "mpc/terminal_pieces.hpp"
 
@@ -47,6 +48,7 @@ PathFollowingNlp::PathFollowingNlp(int N, double ts, const VehicleParams& car, c
   scratch_jac_.resize(jac_rows_.size());
   build_constant_hessian();
   update_active_rows();
+  screen_path_limit_rows();
 }
 
 // ---------------------------------------------------------------------------------
@@ -90,8 +92,8 @@ void PathFollowingNlp::build_structure() {
     a.hess_entries = static_cast<int>(p.hessian_entries().size());
     a.first_row.assign(a.instances, 0);
     a.active.assign(*p.row_group() ? a.instances : 0, 1);
-    scratch = std::max<std::size_t>({scratch, static_cast<std::size_t>(a.jac_entries),
-                                     static_cast<std::size_t>(a.vars)});
+    scratch = std::max<std::size_t>(
+        {scratch, static_cast<std::size_t>(a.instances) * static_cast<std::size_t>(std::max(a.jac_entries, a.vars))});
     PieceContext ctx;
     ctx.layout = &L;
     a.var_index.clear();
@@ -102,6 +104,7 @@ void PathFollowingNlp::build_structure() {
       }
   }
   scratch_piece_.assign(scratch, 0.0);
+  scratch_costs_.assign(pieces_.size() * L.num_nodes(), 0.0);
 
   // Rows and Jacobian entries, stage by stage in the pieces' order, then the terminal
   // pieces'.
@@ -261,87 +264,6 @@ double PathFollowingNlp::violation(const double* x) {
   return worst;
 }
 
-void PathFollowingNlp::update_active_rows() {
-  const OcpLayout& L = layout_;
-  std::vector<char> row_on(L.num_rows(), 1);
-  for (const Assembled& a : pieces_)
-    for (int i = 0; i < static_cast<int>(a.active.size()); ++i)
-      if (!a.active[i]) std::fill_n(row_on.begin() + a.first_row[i], a.rows, 0);
-  active_rows_.clear();
-  full_to_active_.assign(L.num_rows(), -1);
-  for (int row = 0; row < L.num_rows(); ++row) {
-    if (!row_on[row]) continue;
-    full_to_active_[row] = static_cast<int>(active_rows_.size());
-    active_rows_.push_back(row);
-  }
-  active_jac_.clear();
-  for (std::size_t e = 0; e < jac_rows_.size(); ++e)
-    if (full_to_active_[jac_rows_[e]] >= 0) active_jac_.push_back(static_cast<int>(e));
-}
-
-PathFollowingNlp::RowOwner PathFollowingNlp::row_owner(int row) const {
-  for (int p = 0; p < num_pieces(); ++p) {
-    const Assembled& a = pieces_[p];
-    for (int i = 0; i < a.instances; ++i)
-      if (row >= a.first_row[i] && row < a.first_row[i] + a.rows) return {p, i, row - a.first_row[i]};
-  }
-  return {};
-}
-
-// Sets the instances of the group's pieces to keep(instance); whether anything changed.
-template <class Keep>
-bool PathFollowingNlp::set_group(const char* group, const Keep& keep) {
-  bool changed = false;
-  for (Assembled& a : pieces_) {
-    if (a.active.empty() || std::string_view(a.piece->row_group()) != group) continue;
-    for (int i = 0; i < a.instances; ++i) {
-      const char on = keep(i, a.active[i]);
-      changed |= on != a.active[i];
-      a.active[i] = on;
-    }
-  }
-  if (changed) update_active_rows();
-  return changed;
-}
-
-int PathFollowingNlp::active_road_nodes() const {
-  for (const Assembled& a : pieces_)
-    if (std::string_view(a.piece->row_group()) == kRoadGroup)
-      return static_cast<int>(std::count(a.active.begin(), a.active.end(), 1));
-  return 0;
-}
-
-double PathFollowingNlp::road_margin(const double* x, int node) const {
-  const LaneWidths& lane = data_.lanes[node];
-  const double* z = x + layout_.var(node, 0);
-  const std::array<double, 4> g = road_constraints(z[kD], z[kMu], car_, lane.left, lane.right);
-  return -*std::max_element(g.begin(), g.end());
-}
-
-// The road rows of stage k constrain node k + 1.
-bool PathFollowingNlp::screen_road_rows(const double* x, double margin) {
-  return set_group(kRoadGroup, [&](int k, char) { return margin <= 0.0 || road_margin(x, k + 1) < margin; });
-}
-
-int PathFollowingNlp::activate_violated_road_rows(const double* x, double min_margin) {
-  const int nodes = layout_.num_nodes();
-  std::vector<char> on(nodes, 1);  // per node: road rows in the NLP
-  for (const Assembled& a : pieces_)
-    if (std::string_view(a.piece->row_group()) == kRoadGroup)
-      for (int k = 1; k < nodes; ++k) on[k] = a.active[k - 1];
-  int added = 0;
-  for (int k = 1; k < nodes; ++k) {
-    if (on[k] || road_margin(x, k) >= min_margin) continue;
-    // The neighbours too: the solution moves smoothly along the horizon.
-    for (int j = std::max(1, k - 2); j <= std::min(nodes - 1, k + 2); ++j) {
-      added += !on[j];
-      on[j] = 1;
-    }
-  }
-  if (added > 0) set_group(kRoadGroup, [&](int k, char) { return on[k + 1]; });
-  return added;
-}
-
 // ---------------------------------------------------------------------------------
 // Ipopt::TNLP
 // ---------------------------------------------------------------------------------
@@ -383,16 +305,20 @@ bool PathFollowingNlp::get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Nu
 
 bool PathFollowingNlp::eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number& obj_value) {
   const PieceContext ctx = context();
+  // Each piece's costs (one row of scratch_costs_ per piece), then summed node by node.
+  const int nodes = layout_.num_nodes();
+  for (std::size_t p = 0; p < pieces_.size(); ++p)
+    if (pieces_[p].has_cost) pieces_[p].piece->all_costs(ctx, x, scratch_costs_.data() + p * nodes);
   double f = 0.0;
   for (int k = 0; k <= layout_.N; ++k) {
     double stage = 0.0;
-    for (const Assembled& a : pieces_)
-      if (a.stage && a.has_cost) stage += a.piece->cost(ctx, k, x);
+    for (std::size_t p = 0; p < pieces_.size(); ++p)
+      if (pieces_[p].stage && pieces_[p].has_cost) stage += scratch_costs_[p * nodes + k];
     f += stage;
   }
   double terminal = 0.0;
-  for (const Assembled& a : pieces_)
-    if (!a.stage && a.has_cost) terminal += a.piece->cost(ctx, 0, x);
+  for (std::size_t p = 0; p < pieces_.size(); ++p)
+    if (!pieces_[p].stage && pieces_[p].has_cost) terminal += scratch_costs_[p * nodes];
   f += terminal;
   obj_value = f;
   return std::isfinite(f);
@@ -404,12 +330,11 @@ bool PathFollowingNlp::eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool,
   double* g = scratch_piece_.data();
   for (const Assembled& a : pieces_) {
     if (!a.has_cost) continue;
-    for (int i = 0; i < a.instances; ++i) {
-      a.piece->cost_gradient(ctx, i, x, g);
-      for (int v = 0; v < a.vars; ++v) {
-        const int index = a.var_index[i * a.vars + v];
-        if (index >= 0) grad_f[index] += g[v];
-      }
+    a.piece->all_cost_gradients(ctx, x, a.vars, g);
+    const int n = a.instances * a.vars;
+    for (int e = 0; e < n; ++e) {
+      const int index = a.var_index[e];
+      if (index >= 0) grad_f[index] += g[e];
     }
   }
   return true;
@@ -425,8 +350,7 @@ void PathFollowingNlp::full_constraints(const double* x, double* g) {
   update_curvature(x);
   const PieceContext ctx = context();
   for (const Assembled& a : pieces_)
-    if (a.rows > 0)
-      for (int i = 0; i < a.instances; ++i) a.piece->residuals(ctx, i, x, g + a.first_row[i]);
+    if (a.rows > 0) a.piece->all_residuals(ctx, x, a.first_row.data(), g);
 }
 
 bool PathFollowingNlp::eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Index,
@@ -449,12 +373,10 @@ void PathFollowingNlp::full_jacobian(const double* x, double* values) {
   double* local = scratch_piece_.data();
   for (const Assembled& a : pieces_) {
     if (a.rows == 0) continue;
-    for (int i = 0; i < a.instances; ++i) {
-      a.piece->jacobian(ctx, i, x, local);
-      const int* index = a.jac_index.data() + i * a.jac_entries;
-      for (int e = 0; e < a.jac_entries; ++e)
-        if (index[e] >= 0) values[index[e]] = local[e];
-    }
+    a.piece->all_jacobians(ctx, x, a.jac_entries, local);
+    const int n = a.instances * a.jac_entries;
+    for (int e = 0; e < n; ++e)
+      if (a.jac_index[e] >= 0) values[a.jac_index[e]] = local[e];
   }
 }
 

@@ -57,6 +57,8 @@ class PathFollowingNlp final : public Ipopt::TNLP {
   // Largest violation of bounds and of all constraints (road rows that Ipopt does not
   // see included) at x.
   double violation(const double* x);
+  // All rows (full layout, screened-out road rows included) at x, into g.
+  void full_constraints(const double* x, double* g);
 
   // Road-row screening. The four road rows of a node far from the lane edges are not
   // active at the solution; leaving them out of what Ipopt sees is exact as long as
@@ -72,6 +74,12 @@ class PathFollowingNlp final : public Ipopt::TNLP {
   bool screen_road_rows(const double* x, double margin);
   int activate_violated_road_rows(const double* x, double min_margin);
   int active_road_nodes() const;
+  // Path-limit screening (the traffic's rows, path_limit_piece.hpp): keeps the rows of
+  // the nodes whose limit lies within reach from data().x0 (reachable_s); exact, as a
+  // row out of reach cannot be active. Without a limit no row is in the NLP. Returns
+  // whether the set changed.
+  bool screen_path_limit_rows();
+  int active_path_limit_nodes() const;
   // Smallest distance of a car corner to the lane edge at node (> 0: inside).
   double road_margin(const double* x, int node) const;
 
@@ -123,8 +131,6 @@ class PathFollowingNlp final : public Ipopt::TNLP {
   void build_structure();
   void update_active_rows();
   PieceContext context() const;
-  // All rows (full layout), whatever Ipopt sees.
-  void full_constraints(const double* x, double* g);
   void full_jacobian(const double* x, double* values);
   void build_constant_hessian();
   void update_curvature(const double* x);
@@ -152,7 +158,8 @@ class PathFollowingNlp final : public Ipopt::TNLP {
   std::vector<double> node_s_;
   bool curvature_valid_ = false;
   std::vector<double> scratch_xl_, scratch_xu_, scratch_gl_, scratch_gu_, scratch_g_, scratch_lambda_, scratch_jac_;
-  std::vector<double> scratch_piece_;  // one instance's Jacobian values or cost gradient
+  std::vector<double> scratch_piece_;  // one piece's Jacobian values or cost gradients, all instances
+  std::vector<double> scratch_costs_;  // per piece, its instances' costs
   // The rows Ipopt sees (full-layout indices, in order) and the inverse map; the
   // Jacobian entries it sees.
   std::vector<int> active_rows_, full_to_active_, active_jac_;

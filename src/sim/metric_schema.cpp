@@ -90,6 +90,24 @@ std::vector<MetricSpec> build_schema() {
        "fallback steps more than N steps after the last accepted plan, or without one (the fail-safe policy: "
        "the same manoeuvre)",  //
        tolerance(5, {}, "higher"), no_row()},
+      {"terminal_relaxed_steps", kInt, "", kLoop, field<&RunMetrics::terminal_relaxed_steps>,
+       "steps whose terminal set was relaxed to what the previous plan can still reach (Z_DD's speed bound raised, "
+       "kmax_used lowered): the set used was no discriminating domain of the road ahead",
+       tolerance(30, 1.0, "higher"), row(9, "relaxed terminal steps")},
+      {"max_kmax_gap", kNumber, "1/m", kLoop, field<&RunMetrics::max_kmax_gap>,
+       "maximum over the steps of kmax_ahead - kmax_used (0 when kmax_used never fell below the largest curvature "
+       "ahead; 0 for the sets without a kmax: none, zero-velocity, dd-envelope)",
+       shown(), row(10, "max kmax_ahead - kmax_used [1/m]", "{:.4f}")},
+      {"candidate_infeasible_steps", kInt, "", kLoop, field<&RunMetrics::candidate_infeasible_steps>,
+       "steps whose candidate (the previous plan shifted to the measured state plus the backup manoeuvre, rolled "
+       "through the NLP's trapezoid) violates a bound or row of the step's NLP by more than 1e-3: the plant's "
+       "mismatch, or a terminal set that is not recursively feasible, broke the recursion",
+       tolerance(30, 1.0, "higher"), row(11, "candidate-infeasible steps")},
+      {"solver_failure_steps", kInt, "", kLoop, field<&RunMetrics::solver_failure_steps>,
+       "fallback steps whose candidate was not found infeasible (feasible, or no plan to build it from): the NLP "
+       "had a feasible point and no solve was accepted; fallback_steps less these are the candidate-infeasible "
+       "fallback steps",
+       tolerance(30, 1.0, "higher"), row(12, "solver failures")},
       {"iterations_mean", kNumber, "", kLoop, field<&RunMetrics::iterations_mean>,
        "mean over the steps of Ipopt's iterations",  //
        tolerance({}, 0.5, "higher"), no_row()},
@@ -108,6 +126,11 @@ std::vector<MetricSpec> build_schema() {
       {"full_accel_steps", kInt, "", kLoop, field<&RunMetrics::full_accel_steps>,
        "steps whose applied plan needed the full a_max (the planning margin given up)",  //
        none(), no_row()},
+      {"network_fallback_steps", kInt, "", kLoop, field<&RunMetrics::network_fallback_steps>,
+       "nndk-adaptive: steps whose accepted solve used Z_DD instead of the network (kmax above the model's range, "
+       "a lane ahead narrower than the trained one, a relaxed set, or a failed network solve; the reason per step in "
+       "log.csv's network_fallback); 0 for the other variants",
+       shown(), no_row()},
       {"outcome", kText, "", kCosim, nullptr,
        "how the run ended: completed, road_departure, collision, teleport, ego_removed, time_limit or error",  //
        none(), no_row()},
@@ -119,6 +142,12 @@ std::vector<MetricSpec> build_schema() {
        none(), no_row()},
       {"background_max_speed_mps", kNumber, "m/s", kCosim, nullptr,
        "the fastest other vehicle's speed (sampled every 20 SUMO steps)",  //
+       none(), no_row()},
+      {"red_light_entries", kInt, "", kCosim, nullptr,
+       "times the ego's front bumper crossed a stop line while its light was red",  //
+       none(), no_row()},
+      {"min_gap_m", kNumber, "m", kCosim, nullptr,
+       "smallest gap from the ego's front bumper to the rear of the vehicle ahead on its path (absent: none seen)",  //
        none(), no_row()},
       {"sumo_steps", kInt, "", kCosim, nullptr, "SUMO simulation steps", none(), no_row()},
       {"wall_time_s", kNumber, "s", kCosim, nullptr, "wall-clock time of the co-simulation", none(), no_row()},

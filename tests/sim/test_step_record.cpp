@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "model/error.hpp"
+#include "sim/metrics.hpp"
 #include "sim/step_record.hpp"
 
 namespace advroad {
@@ -26,7 +27,12 @@ StepRecord sample(double t) {
   r.iterations = 7;
   r.status = "Solve_Succeeded";
   r.fallback = Fallback::plan_backup;
+  r.network_fallback = "narrower-lane";
   r.lane_id = "k1_0";
+  r.terminal_relaxed = 1;
+  r.kmax_gap = 0.0125;
+  r.candidate = "road";
+  r.candidate_violation = 0.0625;
   return r;
 }
 
@@ -58,7 +64,8 @@ TEST_F(LogCsv, RoundTripKeepsEveryColumn) {
   const std::string text = read_text(log);
   EXPECT_EQ(text.substr(0, text.find('\n')),
             "t,s,d,mu,v,delta,a,a_lat,a_long,kappa,kmax_used,kmax_ahead,speed_limit,lane_left,lane_right,edge_margin,"
-            "solve_time_s,iterations,status,fallback,x,y,yaw,lane_id");
+            "solve_time_s,iterations,status,fallback,x,y,yaw,lane_id,terminal_relaxed,kmax_gap,candidate,candidate_violation,"
+            "solver_failure,network_fallback");
   const std::vector<StepRecord> back = read_log_csv(log.string());
   ASSERT_EQ(back.size(), 2u);
   EXPECT_DOUBLE_EQ(back[1].t, 0.05);
@@ -67,7 +74,36 @@ TEST_F(LogCsv, RoundTripKeepsEveryColumn) {
   EXPECT_EQ(back[1].iterations, 7);
   EXPECT_EQ(back[1].status, "Solve_Succeeded");
   EXPECT_EQ(back[1].fallback, Fallback::plan_backup);
+  EXPECT_EQ(back[1].network_fallback, "narrower-lane");
   EXPECT_EQ(back[1].lane_id, "k1_0");
+  EXPECT_EQ(back[1].terminal_relaxed, 1);
+  EXPECT_DOUBLE_EQ(back[1].kmax_gap, 0.0125);
+  EXPECT_EQ(back[1].candidate, "road");
+  EXPECT_DOUBLE_EQ(back[1].candidate_violation, 0.0625);
+  EXPECT_EQ(back[1].solver_failure, 0);
+}
+
+// A log written before the guarantee's columns existed still reads, with their
+// defaults (no relaxation, no candidate).
+TEST_F(LogCsv, AnOlderLogWithoutTheGuaranteeColumnsReads) {
+  const fs::path log = dir / "log.csv", old = dir / "old.csv";
+  write_log_csv(log.string(), {sample(0.0)});
+  std::ifstream in(log);
+  std::ofstream out(old);
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> f = split(line);
+    f.resize(24);  // up to lane_id
+    std::string joined;
+    for (const std::string& x : f) joined += (joined.empty() ? "" : ",") + x;
+    out << joined << '\n';
+  }
+  out.close();
+  const std::vector<StepRecord> back = read_log_csv(old.string());
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].lane_id, "k1_0");
+  EXPECT_EQ(back[0].terminal_relaxed, 0);
+  EXPECT_EQ(back[0].candidate, "none");
+  EXPECT_EQ(back[0].solver_failure, 0);
 }
 
 // The columns reversed and one added: the same records.
@@ -79,7 +115,7 @@ TEST_F(LogCsv, ColumnsAreFoundByName) {
   for (std::string line; std::getline(in, line);) {
     std::vector<std::string> f = split(line);
     std::reverse(f.begin(), f.end());
-    f.push_back(f.size() == 24 && f.back() == "t" ? "extra" : "1");
+    f.push_back(f.back() == "t" ? "extra" : "1");
     std::string joined;
     for (const std::string& x : f) joined += (joined.empty() ? "" : ",") + x;
     out << joined << '\n';
@@ -106,6 +142,34 @@ TEST_F(LogCsv, AMissingColumnIsNamed) {
     EXPECT_NE(std::string(e.what()).find(log.string() + ": not an advroad log: its header has no column 'mu'"), std::string::npos)
         << e.what();
   }
+}
+
+// The guarantee's counts of a run: relaxed steps, the largest kmax gap, candidate-
+// infeasible steps and the solver's failures (fallbacks with a feasible candidate or
+// none), disjoint from the candidate-infeasible fallbacks.
+TEST(RunMetricsOfTheGuarantee, CountsEachStepOnce) {
+  std::vector<StepRecord> rs(6, sample(0.0));
+  for (StepRecord& r : rs) {
+    r.fallback = Fallback::none;
+    r.terminal_relaxed = 0;
+    r.kmax_gap = 0.0;
+    r.candidate = "ok";
+  }
+  rs[0].candidate = "none";
+  rs[1].terminal_relaxed = 1;
+  rs[1].kmax_gap = 0.02;
+  rs[2].kmax_gap = 0.005;
+  rs[3].candidate = "speed:v";                      // infeasible, solved
+  rs[4].candidate = "terminal:envelope-row";        // infeasible, fell back
+  rs[4].fallback = Fallback::plan_backup;
+  rs[5].fallback = Fallback::plan_backup;          // feasible candidate, fell back
+  rs[5].solver_failure = 1;
+  const RunMetrics m = compute_metrics(rs, true);
+  EXPECT_EQ(m.terminal_relaxed_steps, 1);
+  EXPECT_DOUBLE_EQ(m.max_kmax_gap, 0.02);
+  EXPECT_EQ(m.candidate_infeasible_steps, 2);
+  EXPECT_EQ(m.solver_failure_steps, 1);
+  EXPECT_EQ(m.fallback_steps, 2);
 }
 
 }  // namespace
