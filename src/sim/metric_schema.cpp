@@ -90,6 +90,10 @@ std::vector<MetricSpec> build_schema() {
        "fallback steps more than N steps after the last accepted plan, or without one (the fail-safe policy: "
        "the same manoeuvre)",  //
        tolerance(5, {}, "higher"), no_row()},
+      {"plan_backup_steps", kInt, "", kLoop, field<&RunMetrics::plan_backup_steps>,
+       "fallback steps within N steps of the last accepted plan (fallback_steps = plan_backup_steps + "
+       "failsafe_steps; log.csv's fallback names each step's)",  //
+       shown(), no_row()},
       {"terminal_relaxed_steps", kInt, "", kLoop, field<&RunMetrics::terminal_relaxed_steps>,
        "steps whose terminal set was relaxed to what the previous plan can still reach (Z_DD's speed bound raised, "
        "kmax_used lowered): the set used was no discriminating domain of the road ahead",

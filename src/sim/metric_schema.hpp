@@ -92,6 +92,7 @@ inline constexpr const char* v_max_mps = "v_max_mps";
 inline constexpr const char* comb_acc_mean = "comb_acc_mean";
 inline constexpr const char* fallback_steps = "fallback_steps";
 inline constexpr const char* failsafe_steps = "failsafe_steps";
+inline constexpr const char* plan_backup_steps = "plan_backup_steps";
 inline constexpr const char* solve_time_mean_s = "solve_time_mean_s";
 inline constexpr const char* collisions = "collisions";
 inline constexpr const char* teleports = "teleports";

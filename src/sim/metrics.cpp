@@ -29,6 +29,7 @@ RunMetrics compute_metrics(const std::vector<StepRecord>& records, bool complete
     m.lat_acc_max = std::max(m.lat_acc_max, std::abs(r.a_lat));
     if (r.fallback != Fallback::none) ++m.fallback_steps;
     if (r.fallback == Fallback::failsafe) ++m.failsafe_steps;
+    if (r.fallback == Fallback::plan_backup) ++m.plan_backup_steps;
     if (r.full_accel) ++m.full_accel_steps;
     m.terminal_relaxed_steps += r.terminal_relaxed != 0;
     m.max_kmax_gap = std::max(m.max_kmax_gap, r.kmax_gap);

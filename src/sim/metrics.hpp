@@ -22,6 +22,7 @@ struct RunMetrics {
   double lat_acc_max = 0.0;
   int fallback_steps = 0;       // steps whose solve was not accepted: the backup manoeuvre applied
   int failsafe_steps = 0;       // ... of which more than N steps after the last accepted plan (or without one)
+  int plan_backup_steps = 0;    // ... the others (fallback_steps = plan_backup_steps + failsafe_steps)
   int full_accel_steps = 0;     // steps whose plan needed the full a_max (margin given up)
   // What the guarantee depends on (StepRecord): relaxed terminal sets, the largest
   // kmax_ahead - kmax_used, steps whose candidate violated a constraint, and fallback

@@ -135,10 +135,13 @@ TEST_F(CoSimTest, SolverFaultsAreDrivenThroughTheFallbackChain) {
   EXPECT_EQ(result.outcome, RunOutcome::completed) << result.message;
   const RunMetrics& m = result.run.metrics;
   EXPECT_EQ(m.fallback_steps, 40);
-  EXPECT_EQ(m.failsafe_steps, 10);  // the shifted plan lasts N steps
+  EXPECT_EQ(m.failsafe_steps, 10);    // beyond N steps of the last accepted plan
+  EXPECT_EQ(m.plan_backup_steps, 30);  // within them
   EXPECT_EQ(m.road_departures, 0);
   expect_outputs(result);
   EXPECT_EQ(metrics().at("fallback_steps"), 40);
+  EXPECT_EQ(metrics().at("failsafe_steps"), 10);
+  EXPECT_EQ(metrics().at("plan_backup_steps"), 30);
 }
 
 TEST_F(CoSimTest, BadInputWritesNothing) {

@@ -14,7 +14,8 @@ add_test(NAME fault.ipopt_failures.run
          COMMAND ${ADVROAD} run ${CITY} --test-fault 300,359,0 --out ${FAULT_RUNS}/ipopt-failures)
 add_test(NAME fault.ipopt_failures.check
          COMMAND ${Python3_EXECUTABLE} ${CHECK_RUN} ${FAULT_RUNS}/ipopt-failures --fcd outcome == completed
-                 road_departures == 0 fallback_steps == 60 failsafe_steps == 20 collisions == 0)
+                 road_departures == 0 fallback_steps == 60 failsafe_steps == 20 plan_backup_steps == 40
+                 collisions == 0)
 set_tests_properties(fault.ipopt_failures.run PROPERTIES LABELS "reliability;fault;sumo" TIMEOUT 900
                      FIXTURES_SETUP fault_ipopt)
 set_tests_properties(fault.ipopt_failures.check PROPERTIES LABELS "reliability;fault;sumo" FIXTURES_REQUIRED fault_ipopt)

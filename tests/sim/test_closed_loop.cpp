@@ -223,9 +223,11 @@ TEST(ClosedLoop, InjectedSolverFailuresAreCaughtByTheFallbackChainAndCounted) {
   EXPECT_GT(run.metrics.min_edge_margin_m, 0.0);
   EXPECT_EQ(run.metrics.fallback_steps, injected);
   EXPECT_EQ(run.metrics.failsafe_steps, injected - N);
+  EXPECT_EQ(run.metrics.plan_backup_steps, N);
   const nlohmann::json json = to_json(run.metrics);
   EXPECT_EQ(json.at(metric_key::fallback_steps), injected);
   EXPECT_EQ(json.at(metric_key::failsafe_steps), injected - N);
+  EXPECT_EQ(json.at(metric_key::plan_backup_steps), N);
   EXPECT_EQ(json.at(metric_key::road_departures), 0);
   EXPECT_FALSE(json.contains("infeasible_solves"));  // retired: it always equalled fallback_steps
   EXPECT_EQ(mpc.counters().plan_backup, N);
