@@ -210,8 +210,14 @@ void WarmStart::cold(PrimalDual& start, const PathState<double>& measured, const
 // After a fallback step: the backup manoeuvre it predicted, one step on (the car
 // followed it by feedback, so it is close to the measurement, where the older plan is
 // not). No multipliers: they belong to the plan's optimum, not to the manoeuvre.
-// Measured, country road at 2 s with dd-adaptive: the older plan shifted instead
-// made a single failed solve a run of 7.
+// Measured, country road at 2 s with dd-adaptive: 3 fallback steps, 22 with the older
+// plan shifted instead (a single failed solve became a run of several). Only up to
+// kBackupWarmStartMaxHorizonS: over a long horizon the backup brakes towards a
+// standstill where the optimum cruises, so the start is far from it (country road at
+// 14 s, dd-adaptive: from the backup, failing episodes of hundreds of steps, 330
+// fallback steps; from the older plan shifted, 22 in 14 episodes of at most 4 steps).
+constexpr double kBackupWarmStartMaxHorizonS = 4.0;
+
 void WarmStart::from_backup(PrimalDual& start, const Plan& plan) const {
   shift_nodes(plan.backup_x, start.x, 1, false);
   start.has_duals = false;
@@ -221,7 +227,7 @@ void WarmStart::build(PrimalDual& start, const Plan& plan, const PathState<doubl
                       const TerminalSet& terminal_set, const TerminalChoice& terminal) const {
   if (plan.valid && plan.age == 0)
     inserting(start, plan, road, terminal_set, terminal);
-  else if (!plan.backup_x.empty())
+  else if (!plan.backup_x.empty() && config_.horizon_s <= kBackupWarmStartMaxHorizonS)
     from_backup(start, plan);
   else if (plan.valid)
     from_plan(start, plan, true, road, terminal_set, terminal);

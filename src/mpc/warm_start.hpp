@@ -18,7 +18,7 @@ struct Plan {
   bool full_accel = false;  // solved with the full a_max (the planning margin's retry)
   // The backup manoeuvre the last fallback step predicted (states and inputs in the
   // NLP's layout, no multipliers), empty after an accepted solve: the warm start
-  // after a fallback, since the car followed it and not the plan.
+  // after a fallback at short horizons, since the car followed it and not the plan.
   std::vector<double> backup_x;
   // The lateral offset the backup holds: the measured d at the first fallback step
   // after an accepted solve (set when backup_x is empty).
@@ -37,7 +37,9 @@ class WarmStart {
 
   // The start of the next solve, x_0 = measured: the plan of the previous step with one
   // stage inserted (inserting), after a fallback the backup manoeuvre it predicted
-  // shifted by one step (from_backup), or without either the model rolled out (cold).
+  // shifted by one step (from_backup; horizons up to 4 s, warm_start.cpp says why) or
+  // the older plan shifted by its age + 1 (from_plan), or without either the model
+  // rolled out (cold).
   void build(PrimalDual& start, const Plan& plan, const PathState<double>& measured, const RoadView& road,
              const TerminalSet& terminal_set, const TerminalChoice& terminal) const;
 

@@ -212,6 +212,31 @@ TEST_F(PlanParts, AnOlderPlanIsShiftedByItsAgePlusOne) {
   for (int k = 1; k + 3 <= N() + 1; ++k) EXPECT_EQ(state(start_, k).s, 10.0 * (k + 3)) << k;
 }
 
+// After a fallback step the next solve starts from the backup it rolled out, shifted by
+// one step, at short horizons; beyond 4 s from the older plan shifted by its age + 1
+// (warm_start.cpp: the backup is far from a long horizon's optimum).
+TEST_F(PlanParts, AfterAFallbackTheStartIsTheBackupOnlyAtShortHorizons) {
+  mpc::Plan plan;
+  plan.valid = true;
+  plan.age = 1;
+  plan.point = start_;
+  plan.backup_x.assign(layout_.num_vars(), 0.0);
+  for (int k = 0; k <= N() + 1; ++k) {
+    plan.point.x[layout_.var(k, mpc::kS)] = 10.0 * k;
+    plan.backup_x[layout_.var(k, mpc::kS)] = 1.0 * k;
+  }
+  const PathState<double> x0{0.5, 0.0, 0.0, 8.0};
+  const mpc::WarmStart warm(layout_, config_, car_);
+  warm.build(start_, plan, x0, road_, *terminal_, terminal_->choose({x0, &road_}));
+  EXPECT_FALSE(start_.has_duals);
+  for (int k = 1; k + 1 <= N() + 1; ++k) EXPECT_EQ(state(start_, k).s, 1.0 * (k + 1)) << k;
+  MpcConfig long_horizon = config_;
+  long_horizon.horizon_s = 5.0;  // the layout's N stays: only the horizon decides
+  const mpc::WarmStart warm_long(layout_, long_horizon, car_);
+  warm_long.build(start_, plan, x0, road_, *terminal_, terminal_->choose({x0, &road_}));
+  for (int k = 1; k + 2 <= N() + 1; ++k) EXPECT_EQ(state(start_, k).s, 10.0 * (k + 2)) << k;
+}
+
 // Every fallback step applies the backup manoeuvre from the measured state, holding
 // the d measured at the episode's first step, and predicts it rolled out; it counts
 // as plan-backup for N steps after the last plan, then as fail-safe (and the plan
