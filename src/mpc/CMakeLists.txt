@@ -14,6 +14,7 @@ add_library(advroad_mpc
   warm_start.cpp
   solve_attempts.cpp
   fallback_policy.cpp
+  backup_tracker.cpp
   candidate_check.cpp
   ipopt_session.cpp
   controller.cpp

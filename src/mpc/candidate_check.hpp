@@ -15,11 +15,12 @@
 //    own implicit trapezoid (fixed-point iteration to machine precision, curvature at
 //    each node's s as the NLP samples it), so the dynamics rows hold by construction
 //    and every other row sees a dynamically consistent trajectory.
-// Why not the fail-safe policy's inputs (FallbackPolicy::extend_with_failsafe): that
-// policy steers back to the centre line (-mu - atan(d/v)), which is right for a
-// drifting plant but leaves mu_{N+1} = 0 of the Z_DD and envelope sets by up to
-// 1.8e-3 rad where d_{N+1} != 0 (measured with the model as plant, dd-envelope, at
-// every bend exit): the count would charge the construction, not the plant.
+// Why not the fallback's feedback law (BackupTracker, FallbackPolicy::extend_with_backup):
+// it brings mu to 0 only asymptotically (a second-order response, mpc.backup), rolled
+// out with RK4, while the Z_DD and envelope sets fix mu_{N+1} = 0 at the node, and the
+// count would charge the construction, not the plant. (The earlier fail-safe policy,
+// which steered back to the centre line, left mu_{N+1} = 0 by up to 1.8e-3 rad where
+// d_{N+1} != 0, with the model as plant, dd-envelope, at every bend exit.)
 #include <string_view>
 #include <vector>
 

@@ -35,7 +35,7 @@ using mpc::TerminalChoice;
 std::string fallback_name(Fallback fallback) {
   switch (fallback) {
     case Fallback::none: return "none";
-    case Fallback::shifted_plan: return "shifted-plan";
+    case Fallback::plan_backup: return "plan-backup";
     case Fallback::failsafe: return "failsafe";
   }
   return "?";
@@ -139,7 +139,7 @@ struct MpcController::Impl {
       return result;
     }
     fallback->apply(plan, measured, road, result);
-    ++(result.fallback == Fallback::shifted_plan ? counters.shifted_plan : counters.failsafe);
+    ++(result.fallback == Fallback::plan_backup ? counters.plan_backup : counters.failsafe);
     return result;
   }
 
@@ -251,6 +251,7 @@ struct MpcController::Impl {
     plan.full_accel = result.full_accel;
     plan.age = 0;
     plan.valid = true;
+    plan.backup_x.clear();
     result.solved = true;
     result.terminal_network = terminal.network;
     result.terminal_fallback_reason = terminal.network_fallback;

@@ -1,34 +1,41 @@
 #include "mpc/fallback_policy.hpp"
 
+#include <algorithm>
 #include <cmath>
 
-#include "mpc/admissible.hpp"
-
 namespace advroad::mpc {
+
+FallbackPolicy::FallbackPolicy(const OcpLayout& layout, const MpcConfig& config, const VehicleParams& car)
+    : layout_(layout),
+      config_(config),
+      car_(car),
+      // The braking profile of the envelope: U(v) at the planning a_max, at the
+      // feasibility brake fraction (terminal_envelope.cpp computes V(s) for the same).
+      tracker_(car, config.backup, car.a_comb_max * config.planning_accel_fraction,
+               config.feasibility_brake_fraction, config.ts) {}
 
 void FallbackPolicy::apply(Plan& plan, const PathState<double>& measured, const RoadView& road,
                            MpcStepResult& result) const {
   result.status = "fallback";
-  if (plan.valid && plan.age + 1 <= N() && plan_still_describes(plan, measured, plan.age + 1)) {
-    ++plan.age;
-    result.fallback = Fallback::shifted_plan;
-    const int b = layout_.var(plan.age, 0);
-    result.input = project_to_admissible({plan.point.x[b + kDelta], plan.point.x[b + kA]}, measured.v, car_);
-    copy_plan(plan.point.x, plan.age, result);
-    result.plan_states.front() = measured;
-    result.plan_inputs.front() = result.input;
-  } else {
-    plan.valid = false;
-    result.fallback = Fallback::failsafe;
-    result.input = failsafe_input(measured, road, car_, config_.ts);
-    result.plan_states.push_back(measured);
+  if (plan.valid && ++plan.age > N()) plan.valid = false;
+  result.fallback = plan.valid ? Fallback::plan_backup : Fallback::failsafe;
+  if (plan.backup_x.empty()) plan.backup_d = tracker_.held_offset(measured.d, measured.s, road);
+  const double d_b = plan.backup_d;
+  result.plan_states.assign(1, measured);
+  result.plan_inputs.clear();
+  extend_with_backup(result, d_b, road);
+  result.input = result.plan_inputs.front();
+  plan.backup_x.assign(layout_.num_vars(), 0.0);
+  for (int k = 0; k <= N() + 1; ++k) {
+    const int b = layout_.var(k, 0);
+    const PathState<double>& x = result.plan_states[k];
+    plan.backup_x[b + kS] = x.s, plan.backup_x[b + kD] = x.d, plan.backup_x[b + kMu] = x.mu, plan.backup_x[b + kV] = x.v;
+    if (k > N()) break;
+    plan.backup_x[b + kDelta] = result.plan_inputs[k].delta, plan.backup_x[b + kA] = result.plan_inputs[k].a;
   }
-  extend_with_failsafe(result, road);
-}
-
-bool FallbackPolicy::plan_still_describes(const Plan& plan, const PathState<double>& measured, int node) const {
-  const double tolerance = config_.shifted_plan_max_deviation;
-  return tolerance <= 0.0 || std::abs(measured.d - plan.point.x[layout_.var(node, kD)]) <= tolerance;
+  // A non-finite measurement rolls out a non-finite manoeuvre: no warm start.
+  if (!std::all_of(plan.backup_x.begin(), plan.backup_x.end(), [](double v) { return std::isfinite(v); }))
+    plan.backup_x.clear();
 }
 
 void FallbackPolicy::copy_plan(const std::vector<double>& x, int first_node, MpcStepResult& result) const {
@@ -41,9 +48,15 @@ void FallbackPolicy::copy_plan(const std::vector<double>& x, int first_node, Mpc
 
 void FallbackPolicy::extend_with_failsafe(MpcStepResult& result, const RoadView& road) const {
   if (result.plan_states.empty()) return;
+  extend_with_backup(result, result.plan_states.back().d, road);
+}
+
+void FallbackPolicy::extend_with_backup(MpcStepResult& result, double d_b, const RoadView& road) const {
+  if (result.plan_states.empty()) return;
+  result.plan_states.resize(result.plan_inputs.size() + 1);
   while (static_cast<int>(result.plan_inputs.size()) < N() + 1) {
     const PathState<double> x = result.plan_states.back();
-    const Input<double> u = failsafe_input(x, road, car_, config_.ts);
+    const Input<double> u = tracker_.input(x, d_b, road);
     result.plan_inputs.push_back(u);
     result.plan_states.push_back(rk4_path_step(x, u, road, car_.wheelbase, config_.ts));
   }

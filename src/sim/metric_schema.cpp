@@ -87,12 +87,17 @@ std::vector<MetricSpec> build_schema() {
        "maximum over the steps of abs(a_lat)",  //
        tolerance({}, 0.3, "higher"), no_row()},
       {"fallback_steps", kInt, "", kLoop, field<&RunMetrics::fallback_steps>,
-       "steps whose solve was not accepted, so that a fallback was applied (the previous plan shifted, or the "
-       "fail-safe policy)",
+       "steps whose solve was not accepted, so that a fallback was applied (the braking envelope's backup "
+       "manoeuvre, tracked by feedback from the measured state)",
        tolerance(30, 1.0, "higher"), row(8, "fallback steps")},
       {"failsafe_steps", kInt, "", kLoop, field<&RunMetrics::failsafe_steps>,
-       "fallback steps that applied the fail-safe policy (no plan left)",  //
+       "fallback steps more than N steps after the last accepted plan, or without one (the fail-safe policy: "
+       "the same manoeuvre)",  //
        tolerance(5, {}, "higher"), no_row()},
+      {"plan_backup_steps", kInt, "", kLoop, field<&RunMetrics::plan_backup_steps>,
+       "fallback steps within N steps of the last accepted plan (fallback_steps = plan_backup_steps + "
+       "failsafe_steps; log.csv's fallback names each step's)",  //
+       shown(), no_row()},
       {"terminal_relaxed_steps", kInt, "", kLoop, field<&RunMetrics::terminal_relaxed_steps>,
        "steps whose terminal set was relaxed to what the previous plan can still reach (Z_DD's speed bound raised, "
        "kmax_used lowered): the set used was no discriminating domain of the road ahead",

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "model/error.hpp"
+#include "mpc/admissible.hpp"
 #include "mpc/fallback_policy.hpp"
 #include "mpc/ipopt_session.hpp"
 #include "mpc/solve_attempts.hpp"
@@ -211,28 +212,100 @@ TEST_F(PlanParts, AnOlderPlanIsShiftedByItsAgePlusOne) {
   for (int k = 1; k + 3 <= N() + 1; ++k) EXPECT_EQ(state(start_, k).s, 10.0 * (k + 3)) << k;
 }
 
-TEST_F(PlanParts, FallbackShiftsThePlanWhileItDescribesTheCarThenFailsSafe) {
+// After a fallback step the next solve starts from the backup it rolled out, shifted by
+// one step, at short horizons; beyond 4 s from the older plan shifted by its age + 1
+// (warm_start.cpp: the backup is far from a long horizon's optimum).
+TEST_F(PlanParts, AfterAFallbackTheStartIsTheBackupOnlyAtShortHorizons) {
+  mpc::Plan plan;
+  plan.valid = true;
+  plan.age = 1;
+  plan.point = start_;
+  plan.backup_x.assign(layout_.num_vars(), 0.0);
+  for (int k = 0; k <= N() + 1; ++k) {
+    plan.point.x[layout_.var(k, mpc::kS)] = 10.0 * k;
+    plan.backup_x[layout_.var(k, mpc::kS)] = 1.0 * k;
+  }
+  const PathState<double> x0{0.5, 0.0, 0.0, 8.0};
+  const mpc::WarmStart warm(layout_, config_, car_);
+  warm.build(start_, plan, x0, road_, *terminal_, terminal_->choose({x0, &road_}));
+  EXPECT_FALSE(start_.has_duals);
+  for (int k = 1; k + 1 <= N() + 1; ++k) EXPECT_EQ(state(start_, k).s, 1.0 * (k + 1)) << k;
+  MpcConfig long_horizon = config_;
+  long_horizon.horizon_s = 5.0;  // the layout's N stays: only the horizon decides
+  const mpc::WarmStart warm_long(layout_, long_horizon, car_);
+  warm_long.build(start_, plan, x0, road_, *terminal_, terminal_->choose({x0, &road_}));
+  for (int k = 1; k + 2 <= N() + 1; ++k) EXPECT_EQ(state(start_, k).s, 10.0 * (k + 2)) << k;
+}
+
+// Every fallback step applies the backup manoeuvre from the measured state, holding
+// the d measured at the episode's first step, and predicts it rolled out; it counts
+// as plan-backup for N steps after the last plan, then as fail-safe (and the plan
+// stops being a warm start; the rolled-out backup is one instead).
+TEST_F(PlanParts, FallbackFollowsTheBackupManoeuvreFromTheMeasuredState) {
   const mpc::FallbackPolicy fallback(layout_, config_, car_);
   mpc::Plan plan;
   plan.valid = true;
   plan.point = start_;
   for (int k = 0; k <= N() + 1; ++k) {
     plan.point.x[layout_.var(k, mpc::kS)] = 5.0 + 0.4 * k;
+    plan.point.x[layout_.var(k, mpc::kD)] = 0.1;
     plan.point.x[layout_.var(k, mpc::kV)] = 8.0;
   }
-  MpcStepResult shifted;
-  fallback.apply(plan, {5.4, 0.05, 0.0, 8.0}, road_, shifted);
-  EXPECT_EQ(shifted.fallback, Fallback::shifted_plan);
-  EXPECT_EQ(plan.age, 1);
-  EXPECT_EQ(shifted.plan_states.size(), static_cast<std::size_t>(N() + 2));
-  EXPECT_EQ(shifted.plan_inputs.size(), static_cast<std::size_t>(N() + 1));
-  EXPECT_EQ(shifted.status, "fallback");
-  // The car drifted more than shifted_plan_max_deviation from the plan's d.
-  MpcStepResult failsafe;
-  fallback.apply(plan, {5.8, config_.shifted_plan_max_deviation + 0.01, 0.0, 8.0}, road_, failsafe);
-  EXPECT_EQ(failsafe.fallback, Fallback::failsafe);
-  EXPECT_FALSE(plan.valid);
-  EXPECT_EQ(failsafe.plan_states.size(), static_cast<std::size_t>(N() + 2));
+  for (int step = 1; step <= N() + 2; ++step) {
+    // From the second step on the car is 0.1 m further left: the backup steers back.
+    const PathState<double> measured{5.4, step == 1 ? 0.05 : 0.15, 0.0, 8.0};
+    MpcStepResult r;
+    fallback.apply(plan, measured, road_, r);
+    EXPECT_EQ(r.fallback, step <= N() ? Fallback::plan_backup : Fallback::failsafe) << step;
+    EXPECT_EQ(plan.valid, step <= N()) << step;
+    EXPECT_EQ(r.status, "fallback");
+    ASSERT_EQ(r.plan_states.size(), static_cast<std::size_t>(N() + 2));
+    ASSERT_EQ(r.plan_inputs.size(), static_cast<std::size_t>(N() + 1));
+    EXPECT_EQ(r.plan_states.front().s, measured.s);
+    EXPECT_EQ(plan.backup_d, 0.05);
+    const Input<double> expected = fallback.tracker().input(measured, 0.05, road_);
+    EXPECT_EQ(r.input.delta, expected.delta);
+    EXPECT_EQ(r.input.a, expected.a);
+    EXPECT_LT(r.input.a, 0.0);  // it brakes
+    if (step == 1) {
+      EXPECT_EQ(r.input.delta, 0.0);  // holding d on the straight at mu = 0
+    } else {
+      EXPECT_LT(r.input.delta, 0.0);  // back to d_b = 0.05
+    }
+    ASSERT_EQ(plan.backup_x.size(), static_cast<std::size_t>(layout_.num_vars()));
+    EXPECT_EQ(plan.backup_x[layout_.var(N() + 1, mpc::kS)], r.plan_states.back().s);
+    for (int k = 0; k <= N(); ++k) {
+      EXPECT_TRUE(is_admissible(r.plan_inputs[k], r.plan_states[k].v, car_, 1e-12)) << k;
+      const PathState<double> next = mpc::rk4_path_step(r.plan_states[k], r.plan_inputs[k], road_, car_.wheelbase, config_.ts);
+      EXPECT_EQ(r.plan_states[k + 1].d, next.d) << k;
+    }
+    EXPECT_LT(r.plan_states.back().v, measured.v);
+  }
+  // Without any plan: the fail-safe policy, the same manoeuvre; heading left, it
+  // steers right to hold its d.
+  mpc::Plan none;
+  MpcStepResult r;
+  fallback.apply(none, {5.4, 0.05, 0.05, 8.0}, road_, r);
+  EXPECT_EQ(r.fallback, Fallback::failsafe);
+  EXPECT_LT(r.input.delta, 0.0);
+  ASSERT_EQ(r.plan_states.size(), static_cast<std::size_t>(N() + 2));
+}
+
+// extend_with_failsafe keeps the given part and fills in the backup holding the last
+// state's d: from mu = 0 on the lane's straight, d stays where it is.
+TEST_F(PlanParts, ExtendingAPlanHoldsItsLastOffset) {
+  const mpc::FallbackPolicy fallback(layout_, config_, car_);
+  MpcStepResult r;
+  r.plan_states = {{2.0, 0.2, 0.0, 6.0}, {2.3, 0.2, 0.0, 6.0}};
+  r.plan_inputs = {{0.0, 0.0}};
+  fallback.extend_with_failsafe(r, road_);
+  ASSERT_EQ(r.plan_states.size(), static_cast<std::size_t>(N() + 2));
+  ASSERT_EQ(r.plan_inputs.size(), static_cast<std::size_t>(N() + 1));
+  EXPECT_EQ(r.plan_states[1].s, 2.3);
+  for (int k = 1; k <= N() + 1; ++k) {
+    EXPECT_NEAR(r.plan_states[k].d, 0.2, 1e-9) << k;
+    EXPECT_LE(r.plan_states[k].v, r.plan_states[k - 1].v) << k;
+  }
 }
 
 // --- terminal sets' policies ----------------------------------------------------------

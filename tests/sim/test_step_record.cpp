@@ -27,7 +27,7 @@ StepRecord sample(double t) {
   r.solve_time_s = 0.012;
   r.iterations = 7;
   r.status = "Solve_Succeeded";
-  r.fallback = Fallback::shifted_plan;
+  r.fallback = Fallback::plan_backup;
   r.network_fallback = "narrower-lane";
   r.lane_id = "k1_0";
   r.terminal_relaxed = 1;
@@ -80,7 +80,7 @@ TEST_F(LogCsv, RoundTripKeepsEveryColumn) {
   EXPECT_DOUBLE_EQ(back[1].kappa, 0.0123456);
   EXPECT_EQ(back[1].iterations, 7);
   EXPECT_EQ(back[1].status, "Solve_Succeeded");
-  EXPECT_EQ(back[1].fallback, Fallback::shifted_plan);
+  EXPECT_EQ(back[1].fallback, Fallback::plan_backup);
   EXPECT_EQ(back[1].network_fallback, "narrower-lane");
   EXPECT_EQ(back[1].lane_id, "k1_0");
   EXPECT_EQ(back[1].terminal_relaxed, 1);
@@ -190,8 +190,8 @@ TEST(RunMetricsOfTheGuarantee, CountsEachStepOnce) {
   rs[2].kmax_gap = 0.005;
   rs[3].candidate = "speed:v";                      // infeasible, solved
   rs[4].candidate = "terminal:envelope-row";        // infeasible, fell back
-  rs[4].fallback = Fallback::shifted_plan;
-  rs[5].fallback = Fallback::shifted_plan;          // feasible candidate, fell back
+  rs[4].fallback = Fallback::plan_backup;
+  rs[5].fallback = Fallback::plan_backup;          // feasible candidate, fell back
   rs[5].solver_failure = 1;
   const RunMetrics m = compute_metrics(rs, true);
   EXPECT_EQ(m.terminal_relaxed_steps, 1);
