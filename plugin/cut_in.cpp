@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "mpc/admissible.hpp"
+#include "safeset/discriminating_domain.hpp"  // steady_state_policy
 
 namespace advroad {
 namespace {
@@ -46,8 +47,21 @@ std::optional<CutInEvent> CutInGuard::update(const TrafficSnapshot& seen, const 
   return event;
 }
 
+// Braking as hard as U(v) allows: a cut-in leaves no plan and no backup profile to
+// follow (the leader is already closer than any of them assumed), so every bit of
+// deceleration the steering leaves goes into braking. The steering holds the lane:
+// the steady state for the curvature at the car's offset, plus a correction of the
+// heading and offset so the car does not drift while it brakes.
 Input<double> cut_in_input(const PathState<double>& measured, const RoadView& road, const VehicleParams& car, double ts) {
-  return failsafe_input(measured, road, car, ts);
+  const double kappa = road.curvature(measured.s).kappa;
+  const Input<double> steady = steady_state_policy(measured.d, kappa, car);
+  const double v = std::max(0.0, measured.v);
+  const double feedback = -measured.mu - std::atan(measured.d / std::max(v, 1.0));
+  const double delta = std::isfinite(steady.delta + feedback) ? steady.delta + feedback : 0.0;
+  // Full braking first (never past a standstill in one period); the projection trims
+  // it to the budget the steering leaves.
+  const double brake = std::max(car.accel_min, -v / ts);
+  return project_to_admissible({delta, brake}, measured.v, car);
 }
 
 }  // namespace advroad

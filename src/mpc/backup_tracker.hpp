@@ -20,8 +20,11 @@
 //
 // Braking: the deceleration U(v) leaves to the backup at the current speed and
 // curvature, b = f sqrt(a_plan^2 - a_lat^2) with a_lat = v^2 |kappa| / (1 - |d kappa|),
-// a_plan the planning a_max and f = feasibility_brake_fraction, as the envelope V(s) is
-// computed for (BrakingEnvelope); never below a standstill within one period.
+// a_plan the planning a_max and f = feasibility_brake_fraction; never below a
+// standstill within one period. The envelope V(s) assumes the backup brakes with
+// sqrt(a_plan^2 - a_lat^2) - (1 - f) a_plan (BrakingEnvelope), which is never more:
+// with r = sqrt(a_plan^2 - a_lat^2) <= a_plan, f r - (r - (1 - f) a_plan)
+// = (1 - f)(a_plan - r) >= 0, so this law brakes at least at the envelope's rate.
 // Above the planning margin (a_lat > a_plan: the car is faster than the backup
 // assumes, because the plan cut the bend or the plant drifted), that leaves nothing,
 // and steering alone would hold the overspeed; there the law brakes with the
