@@ -31,6 +31,7 @@
 #include "process_pool.hpp"
 #include "scenario.hpp"
 #include "sim/metric_schema.hpp"
+#include "subcommand_program.hpp"
 
 namespace advroad::cli {
 namespace {
@@ -74,15 +75,8 @@ void check_run_settings(const Scenario& sc, const std::string& terminal, double 
     throw InputError(origin + ": nndk-adaptive needs the network file (key controller.network, e.g. ../models/nndk_elu_3x16.json)");
 }
 
-fs::path self_executable() {
-  std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) throw std::runtime_error("cannot find the advroad executable through /proc/self/exe: " + ec.message());
-  return self;
-}
-
-// In the forked child: execs `advroad run`, its output going to DIR/run.log.
-int exec_run(const Job& job, const Scenario& sc, const fs::path& self) {
+// In the forked child: execs `advroad run` (its program, advroad-run), its output going to DIR/run.log.
+int exec_run(const Job& job, const Scenario& sc, const fs::path& program) {
   std::vector<std::string> args = {"advroad",     "run", sc.file, "--terminal", job.terminal, "--horizon-s", format_seconds(job.horizon_s),
                                    "--out",       job.dir.string()};
   std::vector<char*> argv;
@@ -95,8 +89,8 @@ int exec_run(const Job& job, const Scenario& sc, const fs::path& self) {
     ::dup2(fd, STDERR_FILENO);
     ::close(fd);
   }
-  ::execv(self.c_str(), argv.data());
-  std::fprintf(stderr, "advroad compare: cannot run %s: %s\n", self.c_str(), std::strerror(errno));
+  ::execv(program.c_str(), argv.data());
+  std::fprintf(stderr, "advroad compare: cannot run %s: %s\n", program.c_str(), std::strerror(errno));
   return 127;
 }
 
@@ -153,9 +147,9 @@ std::string summary(const Job& job) {
 
 // Runs the jobs, at most `parallel` at a time, printing a line per finished run.
 void run_jobs(std::vector<Job>& jobs, const std::vector<Road>& roads, int parallel) {
-  const fs::path self = self_executable();
+  const fs::path run_program = subcommand_program("run");
   run_in_processes(
-      jobs.size(), parallel, [&](std::size_t i, int) { return exec_run(jobs[i], roads[jobs[i].road].scenario, self); },
+      jobs.size(), parallel, [&](std::size_t i, int) { return exec_run(jobs[i], roads[jobs[i].road].scenario, run_program); },
       [&](const TaskEnd& end) {
         Job& job = jobs[end.task];
         job.wall_s = end.wall_s;

@@ -1,61 +1,75 @@
 // advroad: one command line with git-style subcommands.
 //
-// `advroad train` is a separate program, advroad-train, installed beside advroad
-// (as git runs git-foo): it is the only one that links libtorch, so that running a
-// scenario never loads it.
+// This program only dispatches: `advroad <name> ...` execs the subcommand's own program,
+// advroad-<name> (subcommand_main.cpp; installed in libexec/advroad, as git runs
+// git-<name>), with the same arguments. Each of those links only what its subcommand
+// uses, so `advroad --help` and `advroad kernel` start without loading SUMO, Ipopt or
+// OpenCV (their ~250 shared libraries took most of a quarter second to relocate).
+// The list below (name and description of each) is written by the build from the
+// programs themselves (describe_subcommands.cmake).
+//
+// `advroad train` is advroad-train, built only when libtorch was found: it is the only
+// program that links libtorch.
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "cli_common.hpp"
+#include "subcommand_program.hpp"
 
 namespace {
 
-// advroad-train beside this executable (found through /proc/self/exe, not PATH, so
-// that a build tree's advroad runs its own advroad-train).
-int exec_train(int argc, char** argv) {
-  std::error_code ec;
-  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
-  const auto train = (ec ? std::filesystem::path(argv[0]) : self).parent_path() / "advroad-train";
+struct Subcommand {
+  const char* name;
+  const char* description;
+};
+
+constexpr Subcommand kSubcommands[] = {
+#include "subcommands.inc"
+};
+
+constexpr Subcommand kTrain{"train",
+                            "Train the neural-network discriminating kernel with libtorch (runs advroad-train; see advroad train --help)"};
+
+// Replaces this process with the subcommand's program; returns only when that fails.
+// advroad-train takes the arguments after `train` (its app is the subcommand's), the
+// others the whole command line.
+int exec_subcommand(const std::string& name, int argc, char** argv) {
+  const auto program = advroad::cli::subcommand_program(name);
+  const bool train = name == kTrain.name;
+  std::string train_name = "advroad train";
   std::vector<char*> args;
-  std::string name = "advroad train";
-  args.push_back(name.data());
-  for (int i = 2; i < argc; ++i) args.push_back(argv[i]);
+  if (train) args.push_back(train_name.data());
+  for (int i = train ? 2 : 0; i < argc; ++i) args.push_back(argv[i]);
   args.push_back(nullptr);
-  ::execv(train.c_str(), args.data());
-  if (errno == ENOENT)
+  ::execv(program.c_str(), args.data());
+  if (train && errno == ENOENT)
     std::fprintf(stderr,
                  "advroad: error: advroad train needs %s, which is built only when libtorch is found "
                  "(Debian: apt-get install libtorch-dev, then rebuild)\n",
-                 train.c_str());
+                 program.c_str());
   else
-    std::fprintf(stderr, "advroad: error: cannot run %s: %s\n", train.c_str(), std::strerror(errno));
-  return advroad::cli::kBadInput;
+    std::fprintf(stderr, "advroad: error: cannot run %s: %s\n", program.c_str(), std::strerror(errno));
+  return train ? advroad::cli::kBadInput : advroad::cli::kFailed;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace advroad::cli;
-  if (argc > 1 && std::strcmp(argv[1], "train") == 0) return exec_train(argc, argv);
-
+  if (argc > 1) {
+    if (std::strcmp(argv[1], kTrain.name) == 0) return exec_subcommand(kTrain.name, argc, argv);
+    for (const Subcommand& s : kSubcommands)
+      if (std::strcmp(argv[1], s.name) == 0) return exec_subcommand(s.name, argc, argv);
+  }
+  // No subcommand, an unknown one, or --help: CLI11 says which, as each program would.
   CLI::App app{"advroad: provably safe path following (Liniger & Van Gool, RSS 2020) in SUMO traffic"};
   app.require_subcommand(1);
-  Action action;
-  add_kernel_command(app, action);
-  add_plot_command(app, action);
-  add_run_command(app, action);
-  add_stress_command(app, action);
-  add_compare_command(app, action);
-  add_check_command(app, action);
-  add_schema_command(app, action);
-  add_nn_certify_command(app, action);
-  // Listed for --help only; the call itself is forwarded above.
-  app.add_subcommand("train", "Train the neural-network discriminating kernel with libtorch (runs advroad-train; see advroad train --help)");
-  return parse_and_run(app, action, argc, argv, "advroad");
+  for (const Subcommand& s : kSubcommands) app.add_subcommand(s.name, s.description);
+  app.add_subcommand(kTrain.name, kTrain.description);
+  return parse_and_run(app, Action{}, argc, argv, "advroad");
 }
