@@ -48,9 +48,12 @@ find_package(OpenMP REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT IMPORTED_TARGET ipopt)
 
-# Where the default configuration files live, compiled in so the CLI finds them
-# from any working directory; every tool still takes an explicit file.
-set(ADVROAD_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/config")
+# Installed: bin/advroad, libexec/advroad/ (the subcommands' programs) and the data
+# folder share/advroad/ (config, models, scenarios, sumo_nets), which the programs find
+# relative to themselves (src/model/data_dir.hpp; ADVROAD_DATA_DIR overrides it).
+include(GNUInstallDirs)
+set(ADVROAD_INSTALL_DATADIR "${CMAKE_INSTALL_DATADIR}/advroad")
+set(ADVROAD_INSTALL_FULL_DATADIR "${CMAKE_INSTALL_FULL_DATADIR}/advroad")
 
 add_subdirectory(src)
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/sumo_nets/CMakeLists.txt" AND NOT "sumo_nets" IN_LIST ADVROAD_SKIP)
@@ -68,3 +71,5 @@ if(BUILD_TESTING)
     include(tests/sanitizers/sanitizers.cmake)
   endif()
 endif()
+
+include(cmake/package.cmake)

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "model/config.hpp"
+#include "model/data_dir.hpp"
 #include "model/error.hpp"
 #include "model/vehicle.hpp"
 
@@ -94,7 +95,7 @@ Scenario load_scenario(const std::string& path) {
       .section("args")
       .reject_unknown();
   if (sc.sumo.net.empty()) throw InputError(path + ": key 'sumo.net' is required");
-  sc.sumo.net = resolve(base, sc.sumo.net);
+  sc.sumo.net = locate_generated_file(resolve(base, sc.sumo.net));  // the bundled nets are built in the build tree
   require_file(path, "sumo.net", sc.sumo.net);
   for (const std::string& r : string_list(child(sumo, "routes"), path, "sumo.routes")) sc.sumo.routes.push_back(resolve(base, r));
   for (const std::string& r : string_list(child(sumo, "additional"), path, "sumo.additional")) sc.sumo.additional.push_back(resolve(base, r));

@@ -16,5 +16,4 @@ foreach(t c10 torch_cpu torch_cpu_library torch torch_library)
 endforeach()
 
 add_library(advroad_learn nn_config.cpp kernel_set.cpp torch_mlp.cpp train.cpp ablation.cpp)
-target_compile_definitions(advroad_learn PRIVATE ADVROAD_CONFIG_DIR="${ADVROAD_CONFIG_DIR}")
 target_link_libraries(advroad_learn PUBLIC advroad_safeset ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json fmt::fmt)

@@ -3,11 +3,8 @@
 #include <cmath>
 
 #include "model/config.hpp"
+#include "model/data_dir.hpp"
 #include "model/error.hpp"
-
-#ifndef ADVROAD_CONFIG_DIR
-#define ADVROAD_CONFIG_DIR "config"
-#endif
 
 namespace advroad::learn {
 namespace {
@@ -46,7 +43,7 @@ void grid_list(const YAML::Node& parent, const std::string& key, const std::stri
 
 }  // namespace
 
-std::string default_nn_config_file() { return std::string(ADVROAD_CONFIG_DIR) + "/nn.yaml"; }
+std::string default_nn_config_file() { return default_data_file("config/nn.yaml"); }
 
 std::string variant_name(const NetworkConfig& n) {
   return std::string(activation_name(n.activation)) + " " + std::to_string(n.depth) + "x" + std::to_string(n.width);

@@ -3,11 +3,8 @@
 #include <cmath>
 
 #include "model/config.hpp"
+#include "model/data_dir.hpp"
 #include "model/error.hpp"
-
-#ifndef ADVROAD_CONFIG_DIR
-#define ADVROAD_CONFIG_DIR "config"
-#endif
 
 namespace advroad {
 
@@ -54,6 +51,6 @@ VehicleParams load_vehicle(const std::string& path) {
   return p;
 }
 
-std::string default_vehicle_file() { return std::string(ADVROAD_CONFIG_DIR) + "/vehicle.yaml"; }
+std::string default_vehicle_file() { return default_data_file("config/vehicle.yaml"); }
 
 }  // namespace advroad

@@ -24,6 +24,5 @@ add_library(advroad_mpc
   sparse_ldlt.cpp
   ipopt_interposition.cpp
 )
-target_compile_definitions(advroad_mpc PRIVATE ADVROAD_CONFIG_DIR="${ADVROAD_CONFIG_DIR}")
 target_link_libraries(advroad_mpc PUBLIC advroad_safeset PkgConfig::IPOPT)
 target_link_libraries(advroad_mpc PRIVATE ${CMAKE_DL_LIBS})

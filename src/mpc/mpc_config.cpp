@@ -6,14 +6,11 @@
 #include <sstream>
 
 #include "model/config.hpp"
+#include "model/data_dir.hpp"
 #include "model/error.hpp"
 #include "model/vehicle.hpp"
 #include "safeset/discriminating_domain.hpp"
 #include "mpc/terminal_set.hpp"
-
-#ifndef ADVROAD_CONFIG_DIR
-#define ADVROAD_CONFIG_DIR "config"
-#endif
 
 namespace advroad {
 
@@ -256,6 +253,6 @@ MpcConfig load_mpc_config(const std::string& path) {
   return c;
 }
 
-std::string default_mpc_file() { return std::string(ADVROAD_CONFIG_DIR) + "/mpc.yaml"; }
+std::string default_mpc_file() { return default_data_file("config/mpc.yaml"); }
 
 }  // namespace advroad

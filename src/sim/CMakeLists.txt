@@ -8,5 +8,4 @@ add_library(advroad_sim
   random_road.cpp
   stress.cpp
 )
-target_compile_definitions(advroad_sim PRIVATE ADVROAD_CONFIG_DIR="${ADVROAD_CONFIG_DIR}")
 target_link_libraries(advroad_sim PUBLIC advroad_model advroad_road advroad_mpc nlohmann_json::nlohmann_json PRIVATE fmt::fmt)

@@ -4,11 +4,8 @@
 #include <sstream>
 
 #include "model/config.hpp"
+#include "model/data_dir.hpp"
 #include "model/error.hpp"
-
-#ifndef ADVROAD_CONFIG_DIR
-#define ADVROAD_CONFIG_DIR "config"
-#endif
 
 namespace advroad {
 
@@ -88,7 +85,7 @@ PlantParams load_plant(const std::string& path) {
   return p;
 }
 
-std::string default_plant_file() { return std::string(ADVROAD_CONFIG_DIR) + "/plant.yaml"; }
+std::string default_plant_file() { return default_data_file("config/plant.yaml"); }
 
 Plant::Plant(const PlantParams& params, const State& initial) : params_(params) {
   validate(params_, "Plant");

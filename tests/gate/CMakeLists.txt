@@ -63,7 +63,7 @@ set(COMPARE ${CMAKE_CURRENT_BINARY_DIR}/compare)
 file(WRITE ${COMPARE}/city-short.yaml
 "name: city
 sumo:
-  net: ${PROJECT_SOURCE_DIR}/sumo_nets/city.net.xml
+  net: ${ADVROAD_SUMO_NET_DIR}/city.net.xml
   routes: [${PROJECT_SOURCE_DIR}/sumo_nets/city.rou.xml]
 ego:
   route: [k0, k1, k2, k3, k4, k5, k6, k7]
