@@ -23,6 +23,5 @@ foreach(program IN LISTS PROGRAMS)
   endforeach()
   string(APPEND table "{\"${name}\", \"${description}\"},\n")
 endforeach()
-file(WRITE "${OUT}.tmp" "${table}")
-file(COPY_FILE "${OUT}.tmp" "${OUT}" ONLY_IF_DIFFERENT)
-file(REMOVE "${OUT}.tmp")
+# Newer than the programs either way, so the build does not ask them again.
+file(WRITE "${OUT}" "${table}")

@@ -10,6 +10,11 @@
 
 #include "cli_common.hpp"
 
+namespace advroad::cli {
+// Declared here too, so that a new subcommand needs no line in cli_common.hpp.
+void ADVROAD_ADD_COMMAND(CLI::App& app, Action& action);
+}  // namespace advroad::cli
+
 int main(int argc, char** argv) {
   using namespace advroad::cli;
   CLI::App app{"advroad"};
