@@ -83,8 +83,9 @@ mpc:
   # The fallback (every step without an accepted solve) and the fail-safe policy: the
   # braking envelope's backup manoeuvre tracked from the measured state
   # (src/mpc/backup_tracker.hpp): steady-state steering for the curvature at s plus
-  # proportional-derivative terms that hold d at the backup's offset (the last plan's
-  # d_{N+1}) with mu -> 0, braking with f sqrt(a_plan^2 - a_lat^2). Gains scheduled
+  # proportional-derivative terms that hold d at the backup's offset (the d measured
+  # at the episode's first fallback step) with mu -> 0, braking with
+  # f sqrt(a_plan^2 - a_lat^2). Gains scheduled
   # with the speed so that d - d_b follows a second-order response:
   backup:
     natural_frequency: 1.5  # [rad/s], in (0, 0.2 / ts]

@@ -23,13 +23,16 @@ double BackupTracker::steady_lateral(const PathState<double>& x, double kappa) c
 }
 
 double BackupTracker::braking(const PathState<double>& x, double kappa) const {
-  // Beyond the centre of curvature (no steady state) the margin itself: no braking.
-  const double steady = steady_lateral(x, kappa);
-  const double a_lat = std::isfinite(steady) ? steady : brake_a_max_;
+  return braking_at(steady_lateral(x, kappa));
+}
+
+double BackupTracker::braking_at(double steady) const {
   const double a_plan = brake_a_max_;
-  if (a_lat <= a_plan) return brake_fraction_ * std::sqrt(a_plan * a_plan - a_lat * a_lat);
+  // Beyond the centre of curvature (no steady state) the margin itself: no braking.
+  if (!std::isfinite(steady)) return 0.0;
+  if (steady <= a_plan) return brake_fraction_ * std::sqrt(a_plan * a_plan - steady * steady);
   // Above the margin: the overspeed's excess, at most what the car's U(v) leaves there.
-  const double excess = std::sqrt(a_lat * a_lat - a_plan * a_plan);
+  const double excess = std::sqrt(steady * steady - a_plan * a_plan);
   const double reserve = std::sqrt(std::max(0.0, car_.a_comb_max * car_.a_comb_max - a_plan * a_plan));
   return brake_fraction_ * std::min(excess, reserve);
 }
@@ -48,23 +51,22 @@ Input<double> BackupTracker::input(const PathState<double>& x, double d_b, const
   const double steady = room > 0.0 ? kappa * L * std::cos(x.mu) / room : 0.0;
   double delta = std::atan(steady - k_d * e - k_mu * std::sin(x.mu));
   const double v = std::max(0.0, x.v);
-  double brake = std::min(braking(x, kappa), v / ts_);
+  const double a_lat = steady_lateral(x, kappa);
+  double brake = std::min(braking_at(a_lat), v / ts_);
   if (v > 0.0 && std::isfinite(delta)) {
     const double a_max = car_.a_comb_max;
-    if (steady_lateral(x, kappa) <= brake_a_max_) {
+    if (a_lat <= brake_a_max_) {
       // Within the margin the correction comes first up to the planning margin's
       // lateral a_plan: the braking gets what such a steering leaves in U(v), at least
       // sqrt(a_max^2 - a_plan^2), and the steering the room that braking leaves.
       const double a_steer = std::min(v * v * std::abs(std::tan(delta)) / L, brake_a_max_);
       brake = std::min(brake, std::sqrt(std::max(0.0, a_max * a_max - a_steer * a_steer)));
     }
-    {
-      // The steering gets its room in U(v) (lateral at most sqrt(a_max^2 - b^2)); above
-      // the margin that is all: the overspeed braking comes first.
-      const double lateral_room = std::sqrt(std::max(0.0, a_max * a_max - brake * brake));
-      const double delta_room = std::atan(lateral_room * L / (v * v));
-      delta = std::clamp(delta, -delta_room, delta_room);
-    }
+    // The steering gets its room in U(v) (lateral at most sqrt(a_max^2 - b^2)); above
+    // the margin that is all: the overspeed braking comes first.
+    const double lateral_room = std::sqrt(std::max(0.0, a_max * a_max - brake * brake));
+    const double delta_room = std::atan(lateral_room * L / (v * v));
+    delta = std::clamp(delta, -delta_room, delta_room);
   }
   // The projection clips the steering to its range and the lateral budget and trims
   // the braking to what U(v) leaves (a few ulps at most); a non-finite component

@@ -49,7 +49,8 @@
 // than that there does not help: at a lateral acceleration near a_max, a braking b
 // costs about b^2 / (2 a_max) of lateral authority at once, while the speed it takes
 // off lowers v^2 kappa only by 2 v kappa b per second, so the outward drift grows.
-// The replays in tests/sim/test_fallback_sweep.cpp measure both choices. The input is
+// (With braking first, the country road at 14 s with dd-adaptive left the road at
+// s = 1170 m; tests/sim/test_fallback_replay.cpp replays this law in such bends.) The input is
 // then projected into the car's limits and U(v), so it is always finite and
 // admissible.
 //
@@ -66,7 +67,10 @@
 // backup), and the dynamic plant is not the model (tyre slip, the front tyres' drag,
 // the steering held over a period): the feedback on d and mu absorbs that mismatch
 // instead of accumulating it like stored inputs driven open loop, but no bound on it
-// is proven. The fault-injection sweep (tests/sim) measures it.
+// is proven. The fault-injection sweep (tests/sim) measures it. Nor does it hold where
+// the lane narrows ahead: d_b is clamped into the lane at the car (held_offset), the
+// envelope's d_max is the narrowest lane's, so there |d_b| may exceed d_max and the
+// backup's lateral acceleration the envelope's.
 #include "model/curvilinear.hpp"
 #include "model/vehicle.hpp"
 #include "mpc/mpc_config.hpp"
@@ -95,6 +99,9 @@ class BackupTracker {
   double braking(const PathState<double>& x, double kappa) const;
 
  private:
+  // braking() for the steady state's lateral acceleration a_lat at x.
+  double braking_at(double a_lat) const;
+
   // v^2 |kappa| / (1 - |d kappa|): the lateral acceleration of the steady state at x
   // (infinite beyond the road's centre of curvature).
   double steady_lateral(const PathState<double>& x, double kappa) const;

@@ -42,14 +42,12 @@ double backward_speed_sq(double x1, double m, double h, double a, double c, doub
   return std::max(x1, (y1 + std::sqrt(disc)) / (1.0 + q) - m);
 }
 
-// What the backup may brake with at lateral acceleration a_lat: U(v)'s rest less the
-// reserve (1 - f) a_max (see EnvelopeInput::brake_fraction).
-double backup_brake(double a_lat, const EnvelopeInput& in) {
-  const double rest = std::sqrt(std::max(0.0, in.a_max * in.a_max - a_lat * a_lat));
-  return std::max(0.0, rest - (1.0 - in.brake_fraction) * in.a_max);
-}
-
 }  // namespace
+
+double envelope_backup_brake(double a_lat, double a_max, double brake_fraction) {
+  const double rest = std::sqrt(std::max(0.0, a_max * a_max - a_lat * a_lat));
+  return std::max(0.0, rest - (1.0 - brake_fraction) * a_max);
+}
 
 BrakingEnvelope BrakingEnvelope::compute(const EnvelopeInput& in) {
   BrakingEnvelope env;
@@ -84,7 +82,7 @@ BrakingEnvelope BrakingEnvelope::compute(const EnvelopeInput& in) {
   // smooth envelope falls faster than the backup can brake where b grows along s: on
   // a bend's exit at its lateral limit while braking for a tighter bend, measured on
   // the country road with the model as the plant, 5 infeasible candidates.)
-  const double follow_margin_sq = 4.0 * h * in.brake_fraction * in.a_max;
+  const double follow_margin_sq = 2.0 * (kSlopeReach - 1) * h * in.brake_fraction * in.a_max;
   for (int i = n - 2; i >= 0; --i) {
     const double s0 = env.grid_s(i), s1 = env.grid_s(i + 1);
     const double k = road.max_abs_curvature(s0, s1);
@@ -98,7 +96,7 @@ BrakingEnvelope BrakingEnvelope::compute(const EnvelopeInput& in) {
         std::min(cap, std::sqrt(backward_speed_sq(x1, follow_margin_sq, s1 - s0, in.a_max, c, in.brake_fraction)));
     env.values_[i] = v;
     const double a_lat = std::min(in.a_max, lateral_factor(k, in.d_max) * v * v);
-    env.brake_[i] = backup_brake(a_lat, in);
+    env.brake_[i] = envelope_backup_brake(a_lat, in.a_max, in.brake_fraction);
   }
   // Control point m of the padded grid (ghost points hold the end values) is used by
   // the spline's intervals m-3..m, whose grid points are m-3..m+1: its value is the

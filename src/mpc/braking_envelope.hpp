@@ -41,6 +41,12 @@ struct EnvelopeInput {
   double brake_fraction = 1.0;
 };
 
+// What the envelope's backup brakes with at lateral acceleration a_lat: what U(v) of
+// a_max leaves, less the reserve (1 - brake_fraction) a_max (EnvelopeInput says why
+// the reserve is absolute); never negative. The fallback's law (BackupTracker) must
+// brake at least this much for the envelope's argument to hold.
+double envelope_backup_brake(double a_lat, double a_max, double brake_fraction);
+
 class BrakingEnvelope {
  public:
   BrakingEnvelope() = default;

@@ -46,11 +46,6 @@ void FallbackPolicy::copy_plan(const std::vector<double>& x, int first_node, Mpc
   }
 }
 
-void FallbackPolicy::extend_with_failsafe(MpcStepResult& result, const RoadView& road) const {
-  if (result.plan_states.empty()) return;
-  extend_with_backup(result, result.plan_states.back().d, road);
-}
-
 void FallbackPolicy::extend_with_backup(MpcStepResult& result, double d_b, const RoadView& road) const {
   if (result.plan_states.empty()) return;
   result.plan_states.resize(result.plan_inputs.size() + 1);

@@ -36,10 +36,8 @@ class FallbackPolicy {
 
   // The plan's states and inputs from first_node on, into result.
   void copy_plan(const std::vector<double>& x, int first_node, MpcStepResult& result) const;
-  // Extends the predicted plan to N+2 states and N+1 inputs with the fail-safe policy:
-  // the backup manoeuvre holding the d of the plan's last state.
-  void extend_with_failsafe(MpcStepResult& result, const RoadView& road) const;
-  // The same, holding the offset d_b.
+  // Extends the predicted plan to N+2 states and N+1 inputs with the backup manoeuvre
+  // holding the offset d_b.
   void extend_with_backup(MpcStepResult& result, double d_b, const RoadView& road) const;
 
   const BackupTracker& tracker() const { return tracker_; }

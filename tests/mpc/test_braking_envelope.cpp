@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "model/error.hpp"
+#include "mpc/backup_tracker.hpp"
 #include "mpc/braking_envelope.hpp"
 #include "mpc/controller.hpp"
 #include "mpc/lookahead.hpp"
@@ -60,9 +61,13 @@ TEST(BrakingEnvelope, ABendCapsItAndBrakingForItStartsEarlier) {
   const double cap = std::sqrt(kAPlan * (1.0 - d_max * k) / k);
   for (int i = 0; i < env.grid_points(); ++i) {
     const double s = env.grid_s(i);
-    if (s >= 105.0 && s <= 131.0) EXPECT_LE(env.grid_value(i), cap + 1e-12) << "s " << s;
+    if (s >= 105.0 && s <= 131.0) {
+      EXPECT_LE(env.grid_value(i), cap + 1e-12) << "s " << s;
+    }
     // Before the bend (its curvature is full from 105 m): no faster than braking to the cap there.
-    if (s <= 105.0) EXPECT_LE(env.grid_value(i), std::sqrt(cap * cap + 2.0 * kAPlan * (105.0 - s)) + 1e-9);
+    if (s <= 105.0) {
+      EXPECT_LE(env.grid_value(i), std::sqrt(cap * cap + 2.0 * kAPlan * (105.0 - s)) + 1e-9);
+    }
   }
   EXPECT_NEAR(env.grid_at(120.0), cap, 1e-9);  // inside the bend the cap itself
   EXPECT_GT(env.grid_at(0.0), 17.0);           // far before it much faster
@@ -139,8 +144,27 @@ TEST(BrakingEnvelope, SmoothEnvelopeCanBeFollowedByBraking) {
 double backup_brake(const RoadView& road, double s, double v, const EnvelopeInput& in) {
   const double k = std::abs(road.curvature(s).kappa);
   const double a_lat = v * v * k / (1.0 - in.d_max * k);
-  const double rest = std::sqrt(std::max(0.0, in.a_max * in.a_max - a_lat * a_lat));
-  return std::max(0.0, rest - (1.0 - in.brake_fraction) * in.a_max);
+  return mpc::envelope_backup_brake(a_lat, in.a_max, in.brake_fraction);
+}
+
+// The fallback's law brakes at least at the rate the envelope grants its backup, at
+// every speed and curvature (at the same lateral acceleration; the envelope's is
+// taken at the band's d_max >= |d|, which only lowers its rate further): the
+// condition under which the envelope's argument covers the fallback.
+TEST(BrakingEnvelope, TheFallbackBrakesAtLeastAtTheEnvelopesRate) {
+  const VehicleParams car;
+  const double a_plan = 0.9 * car.a_comb_max;
+  for (double f : {0.5, 0.8, 1.0}) {
+    const mpc::BackupTracker tracker(car, BackupConfig{}, a_plan, f, 0.05);
+    for (double v = 0.0; v <= 30.0; v += 0.25) {
+      for (double kappa = 0.0; kappa <= 0.2; kappa += 0.0025) {
+        const PathState<double> x{0.0, 0.0, 0.0, v};
+        const double a_lat = v * v * kappa;
+        EXPECT_GE(tracker.braking(x, kappa), mpc::envelope_backup_brake(a_lat, a_plan, f) - 1e-12)
+            << "f " << f << " v " << v << " kappa " << kappa;
+      }
+    }
+  }
 }
 
 // The smooth envelope is one the backup can follow in bends as well: from v = V_s(s),

@@ -153,7 +153,7 @@ TEST(MpcClosedLoop, FaultInjectionCountsPlanBackupThenFailsafeSteps) {
 
 // A plant that drifts off the model (here a lateral push of 2.5 mm per step while it
 // moves, as from a model mismatch) during a long failure: the backup's feedback holds
-// d near its offset (the last plan's d_{N+1}; a constant lateral velocity c leaves
+// d near its offset (the d measured at the first failed step; a constant lateral velocity c leaves
 // the proportional-derivative law an offset of 2 zeta c / w = 0.067 m), where the
 // previous plan's stored inputs, driven open loop, would have let it run off by the
 // whole push.
@@ -169,8 +169,10 @@ TEST(MpcClosedLoop, TheBackupHoldsADriftingPlantNearItsOffset) {
   double d_b = 0.0, worst = 0.0, v_at_first = 0.0, pushed = 0.0;
   for (int step = 0; step <= last; ++step) {
     const MpcStepResult r = controller.step(x, u, road);
-    if (step == first - 1) d_b = r.plan_states.back().d;
-    if (step == first) v_at_first = x.v;
+    if (step == first) {
+      d_b = x.d;
+      v_at_first = x.v;
+    }
     if (step >= first) {
       ASSERT_FALSE(r.solved);
       expect_admissible(x, r);

@@ -291,14 +291,14 @@ TEST_F(PlanParts, FallbackFollowsTheBackupManoeuvreFromTheMeasuredState) {
   ASSERT_EQ(r.plan_states.size(), static_cast<std::size_t>(N() + 2));
 }
 
-// extend_with_failsafe keeps the given part and fills in the backup holding the last
-// state's d: from mu = 0 on the lane's straight, d stays where it is.
+// extend_with_backup keeps the given part and fills in the backup holding d_b: from
+// d = d_b and mu = 0 on the lane's straight, d stays where it is.
 TEST_F(PlanParts, ExtendingAPlanHoldsItsLastOffset) {
   const mpc::FallbackPolicy fallback(layout_, config_, car_);
   MpcStepResult r;
   r.plan_states = {{2.0, 0.2, 0.0, 6.0}, {2.3, 0.2, 0.0, 6.0}};
   r.plan_inputs = {{0.0, 0.0}};
-  fallback.extend_with_failsafe(r, road_);
+  fallback.extend_with_backup(r, 0.2, road_);
   ASSERT_EQ(r.plan_states.size(), static_cast<std::size_t>(N() + 2));
   ASSERT_EQ(r.plan_inputs.size(), static_cast<std::size_t>(N() + 1));
   EXPECT_EQ(r.plan_states[1].s, 2.3);
