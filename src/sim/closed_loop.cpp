@@ -75,13 +75,14 @@ RunResult run_closed_loop(const Road& road, MpcController& mpc, Plant& plant, co
                           const ClosedLoopOptions& options, const StepObserver& observer) {
   plant.set_state(plant_state_at(road, options.start_s, options.start_d, options.start_mu, options.start_v, plant.params()));
   const double ts = mpc.config().ts;
-  const double end_s = options.end_s >= 0 ? options.end_s : road.length() - options.end_margin_m;
   ClosedLoop loop(mpc, plant, car, ts);
   RunResult out;
   out.end = RunOutcome::time_limit;
   while (loop.time() < options.time_limit_s - 1e-9) {
     const FrenetPose now = loop.measure(road);
-    if (now.s >= end_s) {
+    const bool growing = options.grow_road && options.grow_road(now);
+    const double end_s = options.end_s >= 0 ? options.end_s : road.length() - options.end_margin_m;
+    if (!growing && now.s >= end_s) {
       out.end = RunOutcome::completed;
       break;
     }

@@ -26,6 +26,11 @@ struct ClosedLoopOptions {
   bool stop_at_departure = false;
   // Start: Frenet pose of the rear axle and speed.
   double start_s = 0.0, start_d = 0.0, start_mu = 0.0, start_v = 0.0;
+  // A road that grows as the car drives (the falsifier reveals it as the look-ahead
+  // reaches its end): called with the measured pose before each step's end checks,
+  // it may extend the road and returns whether it may still grow. While it may, the
+  // run does not end at the road's end; the end s follows the road's length.
+  std::function<bool(const FrenetPose&)> grow_road;
 };
 
 // An input applied instead of the controller's for one period (the SUMO plugin's

@@ -172,41 +172,14 @@ FalsifyCase read_falsify_case(const std::string& path) {
   return falsify_case_from_json(j, path);
 }
 
-nlohmann::json to_json(const FalsifyOutcome& o) {
-  return {{"end", o.end},
-          {"completed", o.completed},
-          {"start_feasible", o.start_feasible},
-          {"min_edge_margin_m", o.min_edge_margin_m},
-          {"road_margin_m", o.road_margin_m},
-          {"road_departures", o.road_departures},
-          {"fallback_steps", o.fallback_steps},
-          {"failsafe_steps", o.failsafe_steps},
-          {"terminal_relaxed_steps", o.terminal_relaxed_steps},
-          {"candidate_infeasible_steps", o.candidate_infeasible_steps},
-          {"solver_failure_steps", o.solver_failure_steps},
-          {"distance_m", o.distance_m},
-          {"sim_time_s", o.sim_time_s},
-          {"max_speed_mps", o.max_speed_mps}};
-}
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FalsifyOutcome, end, completed, start_feasible, min_edge_margin_m, road_margin_m,
+                                   road_departures, fallback_steps, failsafe_steps, terminal_relaxed_steps,
+                                   candidate_infeasible_steps, solver_failure_steps, distance_m, sim_time_s,
+                                   max_speed_mps)
 
-FalsifyOutcome falsify_outcome_from_json(const nlohmann::json& j) {
-  FalsifyOutcome o;
-  o.end = j.at("end");
-  o.completed = j.at("completed");
-  o.start_feasible = j.at("start_feasible");
-  o.min_edge_margin_m = j.at("min_edge_margin_m");
-  o.road_margin_m = j.at("road_margin_m");
-  o.road_departures = j.at("road_departures");
-  o.fallback_steps = j.at("fallback_steps");
-  o.failsafe_steps = j.at("failsafe_steps");
-  o.terminal_relaxed_steps = j.at("terminal_relaxed_steps");
-  o.candidate_infeasible_steps = j.at("candidate_infeasible_steps");
-  o.solver_failure_steps = j.at("solver_failure_steps");
-  o.distance_m = j.at("distance_m");
-  o.sim_time_s = j.at("sim_time_s");
-  o.max_speed_mps = j.at("max_speed_mps");
-  return o;
-}
+nlohmann::json to_json(const FalsifyOutcome& o) { return o; }
+
+FalsifyOutcome falsify_outcome_from_json(const nlohmann::json& j) { return j.get<FalsifyOutcome>(); }
 
 FalsifyContext load_falsify_context(const FalsifyCase& c) {
   FalsifyContext context;
@@ -234,61 +207,42 @@ FalsifyRun run_falsify_case(const FalsifyCase& c, const FalsifyContext& context,
 
   const bool whole = c.reveal == RoadReveal::whole;
   if (whole) {
-    for (RoadSegment s = source.next({c.start_s, c.start_d, c.start_mu, c.start_v, 0.0, 0.0}); !s.empty();
-         s = source.next({c.start_s, c.start_d, c.start_mu, c.start_v, 0.0, 0.0}))
-      out.segments.push_back(s);
+    const RevealState at_start{c.start_s, c.start_d, c.start_mu, c.start_v, 0.0, 0.0};
+    for (RoadSegment s = source.next(at_start); !s.empty(); s = source.next(at_start)) out.segments.push_back(s);
   }
   GrowingRoad growing(whole ? concatenated(out.segments) : out.segments[0], !whole);
   Road& road = growing.road();
   bool finished = whole;
-  plant.set_state(plant_state_at(road, c.start_s, c.start_d, c.start_mu, c.start_v, plant.params()));
-  ClosedLoop loop(mpc, plant, car, config.ts);
   const double a_plan = car.a_comb_max * config.planning_accel_fraction;
+  ClosedLoopOptions options;
+  options.time_limit_s = c.time_limit_s;
+  options.stop_at_departure = true;
+  options.start_s = c.start_s;
+  options.start_d = c.start_d;
+  options.start_mu = c.start_mu;
+  options.start_v = c.start_v;
   // Reveals segments while the known road ends within the car's look-ahead.
-  const auto reveal = [&](const FrenetPose& now) {
+  options.grow_road = [&](const FrenetPose& now) {
     while (!finished) {
       const double v = plant.rear_axle_speed();
       const double ahead = road_lookahead_m(std::max(growing.top_speed_limit(), v), config.horizon_s, a_plan,
                                             config.adaptive_kmax.stop_distance_factor) -
                            kLookaheadMarginM + c.reveal_margin_m;
-      if (road.length() - now.s >= ahead) return;
+      if (road.length() - now.s >= ahead) break;
       const RoadSegment next = source.next({now.s, now.d, now.mu, v, growing.kappa_end(), road.length()});
       if (next.empty()) {
         finished = true;
         growing.close();
-        return;
+        break;
       }
       growing.append(next);
       out.segments.push_back(next);
     }
+    return !finished;
   };
-
-  RunResult& run = out.run;
-  run.end = RunOutcome::time_limit;
-  while (loop.time() < c.time_limit_s - 1e-9) {
-    const FrenetPose now = loop.measure(road);
-    reveal(now);
-    if (finished && now.s >= road.length() - 1.0) {
-      run.end = RunOutcome::completed;
-      break;
-    }
-    const LaneWidths lane = road.widths(now.s);
-    if (now.d > lane.left + car.width || -now.d > lane.right + car.width) {
-      run.end = RunOutcome::left_road;
-      break;
-    }
-    try {
-      run.records.push_back(loop.step(road));
-    } catch (const PlantDiverged&) {
-      run.end = RunOutcome::plant_failed;
-      break;
-    }
-    if (run.records.back().edge_margin < 0) {
-      run.end = RunOutcome::road_departure;
-      break;
-    }
-  }
-  run.metrics = compute_metrics(run.records, run.end == RunOutcome::completed);
+  out.run = run_closed_loop(road, mpc, plant, car, options);
+  out.road = road;
+  const RunResult& run = out.run;
   double run_up_end = 0.0;
   for (const RoadPiece& p : c.segments[0]) run_up_end += p.length;
   const LaneWidths lane0 = c.segments[0].front().widths;

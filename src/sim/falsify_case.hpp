@@ -13,6 +13,7 @@
 // evaluation bit for bit.
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -109,6 +110,9 @@ struct FalsifyRun {
   RunResult run;
   // The segments revealed, in order (segments[0] first): the case to replay.
   std::vector<RoadSegment> segments;
+  // The road as driven (revealed segment by segment, it is not the road of all
+  // segments fitted at once).
+  std::optional<Road> road;
 };
 
 // The closed loop of one case, its later segments taken from `source` (whole: all

@@ -46,24 +46,19 @@ RoadSegment knot(const FalsifySpaceSpec& spec, const VehicleParams& car, double 
           target == 0.0 ? RoadPiece::straight(hold, speed_limit, w) : RoadPiece::arc(hold, target, speed_limit, w)};
 }
 
-class FixedKnots final : public SegmentSource {
- public:
-  FixedKnots(const FalsifySpaceSpec& spec, const VehicleParams& car, const std::vector<double>& x) {
-    const double limit = speed_limit_of(spec, x);
-    double kappa = 0.0;
-    for (int k = 0; k < spec.knots; ++k) {
-      const std::size_t i = kLeading + 2 * static_cast<std::size_t>(k);
-      const double target = (2.0 * unit(x, i) - 1.0) * spec.kappa_max;
-      segments_.push_back(knot(spec, car, limit, kappa, target, hold_of(spec, unit(x, i + 1))));
-      kappa = target;
-    }
+// The road space: every knot fixed by x, handed out in order.
+std::vector<RoadSegment> fixed_knots(const FalsifySpaceSpec& spec, const VehicleParams& car, const std::vector<double>& x) {
+  std::vector<RoadSegment> segments;
+  const double limit = speed_limit_of(spec, x);
+  double kappa = 0.0;
+  for (int k = 0; k < spec.knots; ++k) {
+    const std::size_t i = kLeading + 2 * static_cast<std::size_t>(k);
+    const double target = (2.0 * unit(x, i) - 1.0) * spec.kappa_max;
+    segments.push_back(knot(spec, car, limit, kappa, target, hold_of(spec, unit(x, i + 1))));
+    kappa = target;
   }
-  RoadSegment next(const RevealState&) override { return next_ < segments_.size() ? segments_[next_++] : RoadSegment{}; }
-
- private:
-  std::vector<RoadSegment> segments_;
-  std::size_t next_ = 0;
-};
+  return segments;
+}
 
 class ReactiveKnots final : public SegmentSource {
  public:
@@ -145,7 +140,7 @@ FalsifyCase decode_case(const FalsifySpaceSpec& spec, const VehicleParams& car, 
 
 std::unique_ptr<SegmentSource> decode_source(const FalsifySpaceSpec& spec, const VehicleParams& car,
                                              const std::vector<double>& x) {
-  if (spec.space == FalsifySpace::road) return std::make_unique<FixedKnots>(spec, car, x);
+  if (spec.space == FalsifySpace::road) return std::make_unique<RecordedSegments>(fixed_knots(spec, car, x));
   return std::make_unique<ReactiveKnots>(spec, car, x);
 }
 

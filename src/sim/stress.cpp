@@ -39,41 +39,14 @@ StressOutcome run_stress_case(const StressSetup& setup, const StressCase& c) {
   return o;
 }
 
-nlohmann::json to_json(const StressOutcome& o) {
-  return {{"road", o.road},
-          {"variant", o.variant},
-          {"completed", o.completed},
-          {"end", o.end},
-          {"road_departures", o.road_departures},
-          {"fallback_steps", o.fallback_steps},
-          {"failsafe_steps", o.failsafe_steps},
-          {"min_edge_margin_m", o.min_edge_margin_m},
-          {"mean_speed_mps", o.mean_speed_mps},
-          {"solve_time_mean_s", o.solve_time_mean_s},
-          {"terminal_relaxed_steps", o.terminal_relaxed_steps},
-          {"max_kmax_gap", o.max_kmax_gap},
-          {"candidate_infeasible_steps", o.candidate_infeasible_steps},
-          {"solver_failure_steps", o.solver_failure_steps}};
-}
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(StressOutcome, road, variant, completed, end, road_departures, fallback_steps,
+                                   failsafe_steps, min_edge_margin_m, mean_speed_mps, solve_time_mean_s,
+                                   terminal_relaxed_steps, max_kmax_gap, candidate_infeasible_steps,
+                                   solver_failure_steps)
 
-StressOutcome stress_outcome_from_json(const nlohmann::json& j) {
-  StressOutcome o;
-  o.road = j.at("road");
-  o.variant = j.at("variant");
-  o.completed = j.at("completed");
-  o.end = j.at("end");
-  o.road_departures = j.at("road_departures");
-  o.fallback_steps = j.at("fallback_steps");
-  o.failsafe_steps = j.at("failsafe_steps");
-  o.min_edge_margin_m = j.at("min_edge_margin_m");
-  o.mean_speed_mps = j.at("mean_speed_mps");
-  o.solve_time_mean_s = j.at("solve_time_mean_s");
-  o.terminal_relaxed_steps = j.at("terminal_relaxed_steps");
-  o.max_kmax_gap = j.at("max_kmax_gap");
-  o.candidate_infeasible_steps = j.at("candidate_infeasible_steps");
-  o.solver_failure_steps = j.at("solver_failure_steps");
-  return o;
-}
+nlohmann::json to_json(const StressOutcome& o) { return o; }
+
+StressOutcome stress_outcome_from_json(const nlohmann::json& j) { return j.get<StressOutcome>(); }
 
 std::vector<StressSummary> summarise(const std::vector<StressOutcome>& outcomes) {
   std::vector<StressSummary> rows;

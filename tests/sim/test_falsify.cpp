@@ -58,10 +58,10 @@ TEST(FalsifySpace, ReactiveBendCarriesTheCarFurtherToItsSide) {
   // carries it further left; a car on the right a left-hand bend.
   for (const double d : {0.1, -0.1}) {
     const auto source = decode_source(spec, car, x);
-    const RoadSegment knot = source->next({10.0, d, -0.02 * d / std::abs(d), 8.0, 0.0, 30.0});
+    const RoadSegment knot = source->next({10.0, d, -0.02 * d / std::abs(d), 8.0, 0.03, 30.0});
     ASSERT_EQ(knot.size(), 2u);
     EXPECT_DOUBLE_EQ(knot.back().kappa_end, d > 0 ? -spec.kappa_max : spec.kappa_max);
-    EXPECT_DOUBLE_EQ(knot.front().kappa_start, 0.0);  // from the known road's end curvature
+    EXPECT_DOUBLE_EQ(knot.front().kappa_start, 0.03);  // from the known road's end curvature
   }
   x[6] = 1.0;  // from mu alone: heading left (mu > 0) gets a right-hand bend
   const auto source = decode_source(spec, car, x);

@@ -271,8 +271,7 @@ int run(FalsifyOptions o) {
 
   // The replay: the same margin, bit for bit, or the file is not what was found.
   const FalsifyRun replay = replay_falsify_case(worst_case, context);
-  const bool exact = !w.error.empty() || (replay.outcome.road_margin_m == w.outcome.road_margin_m &&
-                                            replay.outcome.min_edge_margin_m == w.outcome.min_edge_margin_m);
+  const bool exact = w.error.empty() && to_json(replay.outcome) == to_json(w.outcome);
   if (!exact)
     errors.push_back(fmt::format("the replay of the worst case gives margin {:.17g} m, the search {:.17g} m",
                                  replay.outcome.road_margin_m, w.outcome.road_margin_m));
@@ -281,9 +280,7 @@ int run(FalsifyOptions o) {
   const std::string title = fmt::format("falsify {} space: {} {:.0f} s, worst margin {:.3f} m", o.space, o.variant, o.horizon_s,
                                         replay.outcome.road_margin_m);
   write_run_plots(replay.run.records, context.car, (dir / "worst").string(), title);
-  RoadSegment pieces;
-  for (const RoadSegment& s : replay.segments) pieces.insert(pieces.end(), s.begin(), s.end());
-  falsify_road_figure(Road::from_pieces(Pose2{}, pieces), replay.run.records, title).save((dir / "worst" / "road.png").string());
+  falsify_road_figure(*replay.road, replay.run.records, title).save((dir / "worst" / "road.png").string());
   falsify_progress_figure(objective, valid, best_so_far,
                           fmt::format("falsify {} space: {} {:.0f} s, {} evaluations in {} restart(s)", o.space, o.variant,
                                       o.horizon_s, all.size(), restarts))
