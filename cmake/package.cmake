@@ -16,7 +16,7 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 # dpkg -S), and sumo-tools for SUMO's XML schemas (SUMO_HOME=/usr/share/sumo).
 # advroad-train (built when libtorch was found) adds libtorch's package.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
-    "libc6 (>= 2.36), libstdc++6 (>= 12), libgcc-s1, libgomp1, sumo (>= 1.15), sumo-tools, coinor-libipopt1v5, libyaml-cpp0.7, libfmt9, libopencv-core406, libopencv-imgproc406, libopencv-imgcodecs406")
+    "libc6 (>= 2.36), libstdc++6 (>= 12), libgcc-s1, libgomp1, sumo (>= 1.15), sumo-tools, coinor-libipopt1v5, libyaml-cpp0.7, libfmt9, libnlopt-cxx0, libopencv-core406, libopencv-imgproc406, libopencv-imgcodecs406")
 if(TARGET advroad-train)
   string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", libtorch1.13")
 endif()

@@ -37,14 +37,11 @@ std::optional<CutInEvent> CutInGuard::update(const TrafficSnapshot& seen, const 
   const bool new_leader = !leader.empty() && leader != last_leader_;
   last_leader_ = leader;
   const bool violated = !leader.empty() && !can_keep_leader_gap(limit, rear_s, speed, plan_brake_);
-  std::optional<CutInEvent> event;
-  if (violated && new_leader && !(braking_ && leader == braking_for_)) {
-    event = CutInEvent{leader, t, seen.leader->rear_s - front_s, seen.leader->speed, speed};
-    braking_for_ = leader;
-  }
-  braking_ = violated && leader == braking_for_;
-  if (!braking_) braking_for_.clear();
-  return event;
+  // Braking lasts while the leader it started for stays ahead with its gap violated;
+  // a different leader takes over only as a new cut-in.
+  braking_ = violated && (new_leader || braking_);
+  if (!(violated && new_leader)) return std::nullopt;
+  return CutInEvent{leader, t, seen.leader->rear_s - front_s, seen.leader->speed, speed};
 }
 
 // Braking as hard as U(v) allows: a cut-in leaves no plan and no backup profile to

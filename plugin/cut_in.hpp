@@ -2,8 +2,8 @@
 // Cut-ins (SPEC 8.2): a vehicle that enters the path ahead closer than the braking
 // envelope allows (a cut-in, a merge) is outside the guarantee: the worst-case gap
 // constraint is violated at the current state, so the NLP has no solution. The ego
-// then brakes as hard as U(v) allows (the fail-safe policy's braking, mpc/admissible.hpp)
-// until the gap constraint can be kept again, and the event is counted.
+// then brakes as hard as U(v) allows (cut_in_input) until the gap constraint can be
+// kept again, and the event is counted.
 #include <optional>
 #include <string>
 
@@ -46,12 +46,11 @@ class CutInGuard {
  private:
   double plan_brake_;
   std::string last_leader_;
-  std::string braking_for_;
   bool braking_ = false;
 };
 
-// The input of a cut-in step: the fail-safe policy's, braking at what U(v) leaves
-// after its steering (mpc/admissible.hpp).
+// The input of a cut-in step: steering that holds the lane, braking at all that U(v)
+// leaves after it (projected by mpc/admissible.hpp).
 Input<double> cut_in_input(const PathState<double>& measured, const RoadView& road, const VehicleParams& car, double ts);
 
 }  // namespace advroad

@@ -19,15 +19,9 @@ enum Exit : int {
 // A subcommand registers its options on the app and the action to run.
 using Action = std::function<int()>;
 
-void add_kernel_command(CLI::App& app, Action& action);
-void add_plot_command(CLI::App& app, Action& action);
-void add_run_command(CLI::App& app, Action& action);
-void add_stress_command(CLI::App& app, Action& action);
-void add_falsify_command(CLI::App& app, Action& action);
-void add_compare_command(CLI::App& app, Action& action);
-void add_check_command(CLI::App& app, Action& action);
-void add_schema_command(CLI::App& app, Action& action);
-void add_nn_certify_command(CLI::App& app, Action& action);
+// Each subcommand's cmd_<name>.cpp defines add_<name>_command(app, action), declared
+// where it is called (subcommand_main.cpp).
+
 // advroad-train (links libtorch): its options go on the program's own app.
 void configure_train_command(CLI::App& app, Action& action);
 

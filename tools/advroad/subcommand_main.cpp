@@ -11,7 +11,7 @@
 #include "cli_common.hpp"
 
 namespace advroad::cli {
-// Declared here too, so that a new subcommand needs no line in cli_common.hpp.
+// Declared here only, so that a new subcommand needs no line in cli_common.hpp.
 void ADVROAD_ADD_COMMAND(CLI::App& app, Action& action);
 }  // namespace advroad::cli
 
