@@ -55,6 +55,7 @@ void read_traffic(const YAML::Node& node, const std::string& path, Scenario::Tra
       .text("leader_decel", leader_decel)
       .number("comfort_decel", traffic.comfort_decel)
       .number("standstill_gap_m", traffic.standstill_gap_m)
+      .number("yield_gap_s", traffic.yield_gap_s)
       .reject_unknown();
   if (leader_decel.empty() || leader_decel == "emergency") {
     traffic.leader_decel = LeaderDecel::emergency;
@@ -73,6 +74,8 @@ void read_traffic(const YAML::Node& node, const std::string& path, Scenario::Tra
     throw InputError(path + ": traffic.comfort_decel must be a deceleration > 0 [m/s^2]");
   if (!(traffic.standstill_gap_m >= 0) || !std::isfinite(traffic.standstill_gap_m))
     throw InputError(path + ": traffic.standstill_gap_m must be a gap >= 0 [m]");
+  if (!(traffic.yield_gap_s >= 0) || !std::isfinite(traffic.yield_gap_s))
+    throw InputError(path + ": traffic.yield_gap_s must be a time gap >= 0 [s]");
 }
 
 // The ego's route (given, or origin and destination for SUMO's router) and vehicle

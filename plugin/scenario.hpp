@@ -39,6 +39,7 @@
 //                                     #   decel (its SUMO emergencyDecel / decel) | a number [m/s^2]
 //     comfort_decel: 3.0              # [m/s^2] a yellow light is a stop while the ego can stop at this
 //     standstill_gap_m: 3.0           # g_0: the gap kept to a stopped leader [m]
+//     yield_gap_s: 5.0                # [s] a minor link is clear when no foe comes this soon after the ego
 //   outputs:
 //     dir: ../out/city                # run folder (--out overrides)
 //     fcd: true                       # SUMO FCD output fcd.xml for replay
@@ -88,6 +89,7 @@ struct Scenario {
     double leader_decel_mps2 = 0.0;  // LeaderDecel::fixed
     double comfort_decel = 3.0;
     double standstill_gap_m = 3.0;
+    double yield_gap_s = 5.0;
   } traffic;
   struct Outputs {
     std::string dir;

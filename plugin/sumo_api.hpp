@@ -70,6 +70,12 @@ class SumoApi {
   virtual double lane_max_speed(const std::string& lane) = 0;
   virtual double lane_length(const std::string& lane) = 0;
   virtual std::vector<LaneLink> lane_links(const std::string& lane) = 0;
+  // The incoming lanes whose links have right of way over the connection from `lane`
+  // to `to_lane` (Lane::getFoes: the lanes before the link's foe links), and the
+  // internal lanes that cross or merge with the internal lane `lane`
+  // (Lane::getInternalFoes).
+  virtual std::vector<std::string> lane_foes(const std::string& lane, const std::string& to_lane) = 0;
+  virtual std::vector<std::string> lane_internal_foes(const std::string& lane) = 0;
   // The vehicle classes a lane allows and disallows (Lane::getAllowed /
   // getDisallowed; SUMO versions differ in what they list for a lane open to all,
   // so read both: lane_allows in route_lanes.hpp).

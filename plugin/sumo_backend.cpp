@@ -80,6 +80,13 @@ class ADVROAD_BACKEND_CLASS final : public SumoApi {
       return out;
     });
   }
+  std::vector<std::string> lane_foes(const std::string& lane, const std::string& to_lane) override {
+    return guarded(("foes of the link from lane " + lane + " to " + to_lane).c_str(),
+                   [&] { return api::Lane::getFoes(lane, to_lane); });
+  }
+  std::vector<std::string> lane_internal_foes(const std::string& lane) override {
+    return guarded(("internal foes of lane " + lane).c_str(), [&] { return api::Lane::getInternalFoes(lane); });
+  }
 
   std::vector<std::string> lane_allowed(const std::string& lane) override {
     return guarded(("allowed classes of lane " + lane).c_str(), [&] { return api::Lane::getAllowed(lane); });

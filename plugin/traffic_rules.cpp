@@ -12,7 +12,19 @@ constexpr double kMinLeaderDecel = 0.1;
 // its a_max (the plan keeps some of U(v) for the lateral acceleration).
 constexpr double kLightStopDecelFraction = 0.8;
 
+// Where the front bumper (at `front`, needing `stopping` to stop) stops for a line:
+// kStopLineMarginM before it, or at the line when it is already past that point (it
+// crept up, or the light changed late).
+double front_stop_point(double line_s, double front, double stopping) {
+  const double line = line_s - kStopLineMarginM;
+  return front + stopping > line ? line_s : line;
+}
+
 }  // namespace
+
+double line_stopping_distance(const VehicleParams& car, double speed) {
+  return speed * speed / (2.0 * kLightStopDecelFraction * car.a_comb_max);
+}
 
 double leader_worst_decel(const LeaderView& leader, const Scenario::Traffic& traffic) {
   using LeaderDecel = Scenario::Traffic::LeaderDecel;
@@ -23,7 +35,7 @@ double leader_worst_decel(const LeaderView& leader, const Scenario::Traffic& tra
 }
 
 TrafficLimits traffic_limits(const TrafficSnapshot& seen, const Scenario::Traffic& traffic, const VehicleParams& car,
-                             double rear_s, double speed) {
+                             double rear_s, double speed, bool yield) {
   TrafficLimits out;
   const double overhang = front_overhang(car);
   if (seen.leader) {
@@ -34,13 +46,10 @@ TrafficLimits traffic_limits(const TrafficSnapshot& seen, const Scenario::Traffi
     out.limit.leader_b = leader_worst_decel(*seen.leader, traffic);
     out.obstacles_s.push_back(out.limit.leader_stop_s());
   }
+  const double front = rear_s + overhang;
+  const double stopping = line_stopping_distance(car, speed);
   if (seen.signal) {
-    // Where the front bumper stops: kStopLineMarginM before the line, or at the line
-    // when it is already past that point (it crept up, or the light changed late).
-    const double front = rear_s + overhang;
-    const double stopping = speed * speed / (2.0 * kLightStopDecelFraction * car.a_comb_max);
-    double line = seen.signal->stop_line_s - kStopLineMarginM;
-    if (front + stopping > line) line = seen.signal->stop_line_s;
+    const double line = front_stop_point(seen.signal->stop_line_s, front, stopping);
     // Red: a stop while the car can still stop before the line (else it is already in
     // the junction, and must clear it). Yellow: a stop while it can stop at the
     // comfortable rate.
@@ -51,6 +60,12 @@ TrafficLimits traffic_limits(const TrafficSnapshot& seen, const Scenario::Traffi
       out.limit.stop_s = line - overhang;
       out.obstacles_s.push_back(out.limit.stop_s);
     }
+  }
+  if (yield && seen.minor) {
+    out.stop_for_minor_link = true;
+    const double stop = front_stop_point(seen.minor->stop_line_s, front, stopping) - overhang;
+    out.limit.stop_s = std::min(out.limit.stop_s, stop);
+    out.obstacles_s.push_back(stop);
   }
   std::sort(out.obstacles_s.begin(), out.obstacles_s.end());
   return out;

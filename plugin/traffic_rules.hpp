@@ -16,6 +16,7 @@ struct TrafficLimits {
   mpc::PathLimit limit;
   std::vector<double> obstacles_s;
   bool stop_for_signal = false;  // the signal ahead is a stop (red, or a yellow the ego can stop for)
+  bool stop_for_minor_link = false;
 };
 
 // [m] the ego's front bumper stops this far before a stop line.
@@ -25,8 +26,13 @@ inline constexpr double kStopLineMarginM = 1.0;
 double leader_worst_decel(const LeaderView& leader, const Scenario::Traffic& traffic);
 
 // `rear_s`, `speed`: the ego's reference point on the path and its speed.
+// `yield`: the stop line of seen.minor is a stop (yield_rule.hpp decides).
 TrafficLimits traffic_limits(const TrafficSnapshot& seen, const Scenario::Traffic& traffic, const VehicleParams& car,
-                             double rear_s, double speed);
+                             double rear_s, double speed, bool yield = false);
+
+// The distance the car needs to stop from `speed` at the braking a stop line is held
+// for (part of its a_max: the plan keeps some of U(v) for the lateral acceleration).
+double line_stopping_distance(const VehicleParams& car, double speed);
 
 // Rear axle to front bumper.
 inline double front_overhang(const VehicleParams& car) { return car.rear_to_centre + car.half_length(); }

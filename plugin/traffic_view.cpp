@@ -1,7 +1,9 @@
 #include "traffic_view.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <tuple>
 
 namespace advroad {
 namespace {
@@ -15,6 +17,16 @@ constexpr double kFootCaptureM = 10.0;
 // [m] a vehicle whose rear centre lies this far beyond the lane edge is not on the
 // lane (SUMO lists it there; a scripted or sublane position beside it).
 constexpr double kBesideLaneM = 1.0;
+// [m/s^2] a foe's worst-case acceleration towards the junction (SUMO's default
+// passenger accel): a car waiting near its line may start at any moment.
+constexpr double kFoeAccel = 2.6;
+
+// The time to cover `distance` from `speed` at kFoeAccel: d = v t + a t^2 / 2.
+double time_to_cover(double distance, double speed) {
+  if (distance <= 0) return 0.0;
+  const double v = std::max(0.0, speed);
+  return (std::sqrt(v * v + 2.0 * kFoeAccel * distance) - v) / kFoeAccel;
+}
 
 }  // namespace
 
@@ -34,24 +46,58 @@ TrafficSnapshot TrafficView::observe(const Road& road, double front_s, double ra
   TrafficSnapshot snapshot;
   snapshot.leader = find_leader(road, front_s, range);
   snapshot.signal = next_signal(front_s);
-  snapshot.link_state = next_link_state(front_s);
+  const std::optional<NextLink> next = next_link(front_s);
+  if (!next) return snapshot;
+  snapshot.link_state = next->link.state;
+  // Past the line the ego is in the junction, and clears it.
+  if (snapshot.minor_link() && front_s < lane_start_[next->from + 1]) snapshot.minor = minor_link(*next);
   return snapshot;
 }
 
 // The link from the last edge lane at or before the front bumper to the route's next
 // edge lane (through the junction's internal lanes).
-char TrafficView::next_link_state(double front_s) {
+std::optional<TrafficView::NextLink> TrafficView::next_link(double front_s) {
   const std::vector<sumo::LaneSpan>& spans = lanes_.lanes();
   std::size_t from = spans.size();
   for (std::size_t i = 0; i < spans.size() && lane_start_[i] <= front_s; ++i)
     if (!spans[i].edge.empty()) from = i;
-  if (from == spans.size()) return '?';
+  if (from == spans.size()) return std::nullopt;
   std::size_t to = from + 1;
   while (to < spans.size() && spans[to].edge.empty()) ++to;
-  if (to == spans.size()) return '?';
+  if (to == spans.size()) return std::nullopt;
   for (const sumo::LaneLink& link : api_.lane_links(spans[from].lane))
-    if (link.to_lane == spans[to].lane) return link.state;
-  return '?';
+    if (link.to_lane == spans[to].lane) return NextLink{from, to, link};
+  return std::nullopt;
+}
+
+MinorLinkView TrafficView::minor_link(const NextLink& next) {
+  MinorLinkView view;
+  view.state = next.link.state;
+  view.from_lane = lanes_.lanes()[next.from].lane;
+  view.stop_line_s = lane_start_[next.from + 1];
+  view.speed_limit = api_.lane_max_speed(view.from_lane);
+  std::tie(view.foe_arrival_s, view.foe_id) = foe_arrival(next);
+  return view;
+}
+
+// The soonest foe: on the approaches with right of way over the ego's link (SUMO's
+// foe links), or already on an internal lane crossing the ego's.
+std::pair<double, std::string> TrafficView::foe_arrival(const NextLink& next) {
+  std::pair<double, std::string> soonest{std::numeric_limits<double>::infinity(), ""};
+  const std::vector<sumo::LaneSpan>& spans = lanes_.lanes();
+  for (const std::string& lane : api_.lane_foes(spans[next.from].lane, spans[next.to].lane)) {
+    const double length = api_.lane_length(lane);
+    for (const std::string& id : api_.lane_vehicle_ids(lane)) {
+      if (id == ego_) continue;
+      const double t = time_to_cover(length - api_.vehicle_lane_position(id), api_.vehicle_speed(id));
+      if (t < soonest.first) soonest = {t, id};
+    }
+  }
+  if (!next.link.via_lane.empty())
+    for (const std::string& lane : api_.lane_internal_foes(next.link.via_lane))
+      for (const std::string& id : api_.lane_vehicle_ids(lane))
+        if (id != ego_) return {0.0, id};
+  return soonest;
 }
 
 // The route's lanes overlapping [front_s, front_s + range] (and the one behind, whose

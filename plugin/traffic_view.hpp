@@ -4,6 +4,7 @@
 // vehicle ahead on the ego's lane sequence (internal junction lanes included), the
 // next traffic light on the path, and the state of the ego's next junction link.
 // Everything is read through SumoApi, so the fake in tests/plugin can script it.
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,12 +31,29 @@ struct SignalView {
   bool yellow() const { return state == 'y' || state == 'Y'; }
 };
 
+// The ego's next junction link where it has to yield (SUMO's m, s, w), while its
+// front bumper is before the stop line.
+struct MinorLinkView {
+  char state = 'm';
+  std::string from_lane;     // the ego's approach lane
+  double stop_line_s = 0.0;  // the approach lane's end on the path [m]
+  double speed_limit = std::numeric_limits<double>::infinity();  // of the approach lane [m/s]
+  // The soonest a foe reaches the junction [s]: a vehicle on an approach with right
+  // of way over the ego's link, at full acceleration from its speed now (to its stop
+  // line, a conservative stand-in for the conflict point); 0 for a vehicle on an
+  // internal lane that crosses or merges with the ego's; infinity for none.
+  double foe_arrival_s = std::numeric_limits<double>::infinity();
+  std::string foe_id;  // that vehicle
+  bool stop_first() const { return state == 's' || state == 'w'; }  // a stop sign, an all-way stop
+};
+
 struct TrafficSnapshot {
   std::optional<LeaderView> leader;
   std::optional<SignalView> signal;
   char link_state = '?';  // the ego's next junction link (M, m, s, w, ...); '?' when none
   // Minor link (SUMO's m, s, w): the ego has to yield there.
   bool minor_link() const { return link_state == 'm' || link_state == 's' || link_state == 'w'; }
+  std::optional<MinorLinkView> minor;  // set when minor_link() and the line is ahead
 };
 
 class TrafficView {
@@ -54,7 +72,13 @@ class TrafficView {
  private:
   std::optional<LeaderView> find_leader(const Road& road, double front_s, double range);
   std::optional<SignalView> next_signal(double front_s);
-  char next_link_state(double front_s);
+  struct NextLink {
+    std::size_t from = 0, to = 0;  // route lane indices: the approach lane, the next edge lane
+    sumo::LaneLink link;
+  };
+  std::optional<NextLink> next_link(double front_s);
+  MinorLinkView minor_link(const NextLink& next);
+  std::pair<double, std::string> foe_arrival(const NextLink& next);
   std::optional<double> rear_on_path(const Road& road, const std::string& id, double length, double hint) const;
 
   sumo::SumoApi& api_;

@@ -1,4 +1,4 @@
-advroad_add_test(test_plugin SOURCES test_route_lanes.cpp test_scenario.cpp test_cosim.cpp test_traffic.cpp test_ego_vehicle.cpp
+advroad_add_test(test_plugin SOURCES test_route_lanes.cpp test_scenario.cpp test_cosim.cpp test_traffic.cpp test_yield.cpp test_ego_vehicle.cpp
                  test_ssm_summary.cpp LIBS advroad_plugin)
 target_include_directories(test_plugin PRIVATE ${PROJECT_SOURCE_DIR}/plugin)
 
@@ -260,3 +260,41 @@ routing_scenario(from-without-to ${ANYNET} "from: k0")
 routing_bad(from-without-to "from-without-to\\.yaml: ego\\.to is required with ego\\.from")
 routing_scenario(vclass-and-type ${ANYNET} "vclass: bus" "type: ego_bus" "route: [k0]")
 routing_bad(vclass-and-type "vclass-and-type\\.yaml: ego\\.vclass and ego\\.type exclude each other")
+
+# A priority junction built by netconvert here (traffic/priority.*): the ego crosses
+# the major road from the minor one (its link yields, state m) through a car every
+# 10 s on the major road, with dd-envelope at 2 s. It waits for a gap of
+# traffic.yield_gap_s after it could be at the line (it waits there: the free drive
+# takes about 32 s), crosses, and completes without a collision.
+if(ADVROAD_NETCONVERT)
+  set(PRIORITY_NET ${RUNS}/priority.net.xml)
+  set(PRIORITY ${CMAKE_CURRENT_SOURCE_DIR}/traffic/priority)
+  add_test(NAME traffic.netconvert_priority
+           COMMAND ${CMAKE_COMMAND} -E env SUMO_HOME=${ADVROAD_SUMO_HOME} ${ADVROAD_NETCONVERT} --node-files ${PRIORITY}.nod.xml
+                   --edge-files ${PRIORITY}.edg.xml --no-turnarounds true --output-file ${PRIORITY_NET})
+  set_tests_properties(traffic.netconvert_priority PROPERTIES LABELS "sumo;traffic" FIXTURES_SETUP priority_net)
+  file(WRITE ${RUNS}/priority-yield.yaml
+"name: priority-yield
+sumo:
+  net: ${PRIORITY_NET}
+  routes: [${PRIORITY}.rou.xml]
+ego:
+  route: [minor_in, minor_out]
+controller:
+  terminal: dd-envelope
+  horizon_s: 2.0
+end:
+  time_limit_s: 150
+outputs:
+  fcd: false
+")
+  add_test(NAME run.traffic.priority_yield COMMAND $<TARGET_FILE:advroad> run ${RUNS}/priority-yield.yaml --out ${RUNS}/priority-yield)
+  add_test(NAME run.traffic.priority_yield.metrics
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${RUNS}/priority-yield/metrics.json
+                   completed == true collisions == 0 other_collisions == 0 road_departures == 0 teleports == 0
+                   background_vehicles > 0 sim_time_s > 40)
+  set_tests_properties(run.traffic.priority_yield PROPERTIES LABELS "sumo;integration;traffic" TIMEOUT 600
+                       FIXTURES_REQUIRED priority_net)
+  set_tests_properties(run.traffic.priority_yield.metrics PROPERTIES LABELS "sumo;integration;traffic"
+                       DEPENDS run.traffic.priority_yield)
+endif()

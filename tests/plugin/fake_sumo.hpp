@@ -22,6 +22,8 @@ class FakeSumo final : public sumo::SumoApi {
     double width = 3.0, speed = 13.89;
     std::vector<sumo::LaneLink> links;
     std::vector<std::string> allowed, disallowed;  // both empty: open to every class
+    std::map<std::string, std::vector<std::string>> foes;  // to lane -> incoming lanes with right of way
+    std::vector<std::string> internal_foes;
   };
   struct Type {
     double length = 5.0, width = 1.8;
@@ -60,7 +62,7 @@ class FakeSumo final : public sumo::SumoApi {
   }
 
   void add_lane(const std::string& edge, int index, std::vector<sumo::Point> shape, double speed = 13.89) {
-    lanes[edge + "_" + std::to_string(index)] = {std::move(shape), 3.0, speed, {}, {}, {}};
+    lanes[edge + "_" + std::to_string(index)] = {std::move(shape), 3.0, speed, {}, {}, {}, {}, {}};
     if (edge[0] != ':') edges[edge] = std::max(edges[edge], index + 1);
   }
   void link(const std::string& from, const std::string& to, const std::string& via = "", char state = 'M') {
@@ -98,6 +100,15 @@ class FakeSumo final : public sumo::SumoApi {
   double lane_max_speed(const std::string& lane) override { return get(lane).speed; }
   double lane_length(const std::string& lane) override { return sumo::polyline_length(get(lane).shape); }
   std::vector<sumo::LaneLink> lane_links(const std::string& lane) override { return get(lane).links; }
+  // As SUMO: an error for a connection the lane does not have.
+  std::vector<std::string> lane_foes(const std::string& lane, const std::string& to_lane) override {
+    const Lane& from = get(lane);
+    if (std::none_of(from.links.begin(), from.links.end(), [&](const sumo::LaneLink& l) { return l.to_lane == to_lane; }))
+      throw sumo::SumoError("No connection from lane '" + lane + "' to lane '" + to_lane + "'");
+    auto it = from.foes.find(to_lane);
+    return it == from.foes.end() ? std::vector<std::string>{} : it->second;
+  }
+  std::vector<std::string> lane_internal_foes(const std::string& lane) override { return get(lane).internal_foes; }
   std::vector<std::string> lane_allowed(const std::string& lane) override { return get(lane).allowed; }
   std::vector<std::string> lane_disallowed(const std::string& lane) override { return get(lane).disallowed; }
   // Fewest edges over the lanes' links, breadth first (SUMO's router weighs travel

@@ -90,9 +90,11 @@ TEST_F(ScenarioFiles, TrafficSection) {
   EXPECT_EQ(sc.traffic.leader_decel, LeaderDecel::emergency);
   EXPECT_DOUBLE_EQ(sc.traffic.comfort_decel, 3.0);
   EXPECT_DOUBLE_EQ(sc.traffic.standstill_gap_m, 3.0);
-  sc = load_scenario(write(std::string(kValid) + "traffic:\n  leader_decel: decel\n  standstill_gap_m: 2\n"));
+  EXPECT_DOUBLE_EQ(sc.traffic.yield_gap_s, 5.0);
+  sc = load_scenario(write(std::string(kValid) + "traffic:\n  leader_decel: decel\n  standstill_gap_m: 2\n  yield_gap_s: 4.5\n"));
   EXPECT_EQ(sc.traffic.leader_decel, LeaderDecel::decel);
   EXPECT_DOUBLE_EQ(sc.traffic.standstill_gap_m, 2.0);
+  EXPECT_DOUBLE_EQ(sc.traffic.yield_gap_s, 4.5);
   sc = load_scenario(write(std::string(kValid) + "traffic:\n  leader_decel: 6.5\n"));
   EXPECT_EQ(sc.traffic.leader_decel, LeaderDecel::fixed);
   EXPECT_DOUBLE_EQ(sc.traffic.leader_decel_mps2, 6.5);
@@ -104,6 +106,12 @@ TEST_F(ScenarioFiles, TrafficSection) {
   EXPECT_NE(error_of(std::string(kValid) + "traffic:\n  comfort_decel: 0\n").find("traffic.comfort_decel"), std::string::npos);
   EXPECT_NE(error_of(std::string(kValid) + "traffic:\n  standstill_gap_m: -1\n").find("traffic.standstill_gap_m"),
             std::string::npos);
+  EXPECT_NE(error_of(std::string(kValid) + "traffic:\n  yield_gap_s: -1\n").find("traffic.yield_gap_s must be a time gap >= 0"),
+            std::string::npos);
+  for (const char* bad : {".nan", ".inf"})  // the number reader refuses them
+    EXPECT_NE(error_of(std::string(kValid) + "traffic:\n  yield_gap_s: " + bad + "\n").find("traffic: key 'yield_gap_s' must be finite"),
+              std::string::npos) << bad;
+  EXPECT_NE(error_of(std::string(kValid) + "traffic:\n  yield_gap: 3\n").find("did you mean 'yield_gap_s'"), std::string::npos);
   EXPECT_NE(error_of(std::string(kValid) + "traffic:\n  leader_decell: 3\n").find("did you mean 'leader_decel'"),
             std::string::npos);
 }

@@ -37,6 +37,8 @@ bad_input(unknown_key               2 "unknown_key\\.yaml:7: unknown key 'contro
           COMMAND ${ADVROAD} run ${BAD}/unknown_key.yaml --out out)
 bad_input(wrong_type                2 "wrong_type\\.yaml: controller: key 'horizon_s' must be a number, got 'two'"
           COMMAND ${ADVROAD} run ${BAD}/wrong_type.yaml --out out)
+bad_input(negative_yield_gap        2 "negative_yield_gap\\.yaml: traffic\\.yield_gap_s must be a time gap >= 0 \\[s\\]"
+          COMMAND ${ADVROAD} run ${BAD}/negative_yield_gap.yaml --out out)
 bad_input(empty_file                2 "empty\\.yaml: file is empty"
           COMMAND ${ADVROAD} run ${BAD}/empty.yaml --out out)
 bad_input(missing_scenario          2 "no-such\\.yaml: file not found"
