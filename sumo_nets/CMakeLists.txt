@@ -1,11 +1,11 @@
-# Builds the SUMO networks of the two test roads from their committed plain-XML
+# Builds the SUMO networks of the two test roads (and the city with a light) from their committed plain-XML
 # sources (written by make_roads.py) into the build tree, <build>/sumo_nets, next to
 # copies of the route files and the .sumocfg (so `sumo-gui -c <build>/sumo_nets/<net>.sumocfg`
 # works). The source tree's scenarios name the nets relative to themselves
 # (../sumo_nets/city.net.xml); a net missing there is looked up at the same place in
 # the build tree (src/model/data_dir.hpp). The sources and the built nets are
 # installed into share/advroad/sumo_nets, where the installed scenarios find them.
-set(ADVROAD_SUMO_NETS country city CACHE INTERNAL "Names of the SUMO networks")
+set(ADVROAD_SUMO_NETS country city city-signal CACHE INTERNAL "Names of the SUMO networks")
 
 set(sources make_roads.py README.md)
 foreach(net IN LISTS ADVROAD_SUMO_NETS)

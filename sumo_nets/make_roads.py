@@ -3,7 +3,8 @@
 
     python3 make_roads.py [OUTPUT_DIR]     (default: the folder of this script)
 
-For each road (country, city) it writes <road>.nod.xml, <road>.edg.xml,
+For each road (country, city, and city-signal: the city with a traffic light at its
+side-road junction) it writes <road>.nod.xml, <road>.edg.xml,
 <road>.rou.xml and <road>.sumocfg. netconvert turns the first two into
 <road>.net.xml (see CMakeLists.txt / build_nets.sh for the exact command).
 
@@ -50,6 +51,7 @@ class Road:
     name: str
     pieces: list
     side_roads: list = field(default_factory=list)   # (node index, edge id base, heading_deg, length, speed)
+    signals: list = field(default_factory=list)      # node indices with a traffic light
 
 
 def straight(edge_id, length, speed_kmh, note=""):
@@ -127,6 +129,12 @@ def fmt(points):
     return " ".join(f"{x:.6f},{y:.6f}" for x, y in points)
 
 
+# The city road with a traffic light at the side-road junction J (SPEC 8.2): its own
+# network, so the city's gated baselines stay as they are. netconvert writes the
+# light's default program; a scenario may load its own (scenarios/city-traffic.yaml).
+CITY_SIGNAL = Road("city-signal", CITY.pieces, CITY.side_roads, signals=[3])
+
+
 def node_id(road, index):
     """Nodes along the main road, named after its edges' letter: cn0.. / kn0.."""
     return f"{road.pieces[0].edge_id[0]}n{index}"
@@ -146,7 +154,7 @@ def write_nodes(road, nodes, path):
                   ' xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/nodes_file.xsd">\n')
         last = len(nodes) - 1
         for i, (x, y) in enumerate(nodes):
-            kind = "dead_end" if i in (0, last) else "priority"
+            kind = "dead_end" if i in (0, last) else "traffic_light" if i in road.signals else "priority"
             out.write(f'    <node id="{node_id(road, i)}" x="{x:.6f}" y="{y:.6f}" type="{kind}"/>\n')
         for side in road.side_roads:
             _, far = side_road_geometry(road, nodes, side)
@@ -225,11 +233,11 @@ def city_traffic(road):
     up_to_j, from_j = main[:main.index("k3")], main[main.index("k3"):]
     back_to_j, back_from_j = opposite[:opposite.index("-k2")], opposite[opposite.index("-k2"):]
     items = [
-        (0.0, f'    <vehicle id="ahead0" type="car" route="city_route" depart="0.00" departPos="90" departSpeed="0"/>\n'),
-        (0.0, f'    <vehicle id="ahead1" type="car" route="city_route" depart="0.00" departPos="140" departSpeed="0"/>\n'),
+        (0.0, f'    <vehicle id="ahead0" type="car" route="{road.name}_route" depart="0.00" departPos="90" departSpeed="0"/>\n'),
+        (0.0, f'    <vehicle id="ahead1" type="car" route="{road.name}_route" depart="0.00" departPos="140" departSpeed="0"/>\n'),
         (0.0, f'    <vehicle id="oncoming_k5" type="car" depart="0.00" departPos="30" departSpeed="max">'
               f'<route edges="{" ".join(opposite[opposite.index("-k5"):])}"/></vehicle>\n'),
-        (0.0, f'    <flow id="oncoming" type="car" route="city_back" begin="0.00" end="3600.00" period="20.00"'
+        (0.0, f'    <flow id="oncoming" type="car" route="{road.name}_back" begin="0.00" end="3600.00" period="20.00"'
               f' departSpeed="max"/>\n'),
         (3.0, f'    <flow id="side_right_turn" type="car" begin="3.00" end="3600.00" period="40.00" departSpeed="max">'
               f'<route edges="s_in {" ".join(from_j)}"/></flow>\n'),
@@ -237,7 +245,7 @@ def city_traffic(road):
                f'<route edges="s_in {" ".join(back_from_j)}"/></flow>\n'),
         (12.0, f'    <flow id="oncoming_into_side" type="car" begin="12.00" end="3600.00" period="60.00"'
                f' departSpeed="max"><route edges="{" ".join(back_to_j)} s_out"/></flow>\n'),
-        (15.0, f'    <flow id="followers" type="car" route="city_route" begin="15.00" end="3600.00" period="30.00"'
+        (15.0, f'    <flow id="followers" type="car" route="{road.name}_route" begin="15.00" end="3600.00" period="30.00"'
                f' departSpeed="max"/>\n'),
         (40.0, f'    <flow id="followers_into_side" type="car" begin="40.00" end="3600.00" period="70.00"'
                f' departSpeed="max"><route edges="{" ".join(up_to_j)} s_out"/></flow>\n'),
@@ -290,7 +298,7 @@ def check_bend_limits(road):
 def main():
     out_dir = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
     os.makedirs(out_dir, exist_ok=True)
-    for road, traffic in ((COUNTRY, country_traffic), (CITY, city_traffic)):
+    for road, traffic in ((COUNTRY, country_traffic), (CITY, city_traffic), (CITY_SIGNAL, city_traffic)):
         check_bend_limits(road)
         nodes, shapes, _ = lay_out(road)
         base = os.path.join(out_dir, road.name)
