@@ -48,6 +48,19 @@ set_tests_properties(run.traffic.city_cut-in PROPERTIES LABELS "sumo;integration
 set_tests_properties(run.traffic.city_cut-in.metrics PROPERTIES LABELS "sumo;integration;traffic"
                      DEPENDS run.traffic.city_cut-in)
 
+# The bundled traffic scenario (scenarios/city-traffic.yaml, dd-envelope at 2 s): the
+# city with a light at its side-road junction, red for the ego until 45 s, a car that
+# stops in the lane, a leader that brakes at its emergency deceleration (9 m/s^2).
+add_test(NAME run.traffic.city_traffic_scenario
+         COMMAND $<TARGET_FILE:advroad> run ${PROJECT_SOURCE_DIR}/scenarios/city-traffic.yaml --out ${RUNS}/city-traffic)
+add_test(NAME run.traffic.city_traffic_scenario.metrics
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${RUNS}/city-traffic/metrics.json
+                 completed == true collisions == 0 red_light_entries == 0 road_departures == 0 teleports == 0
+                 min_gap_m >= 2.9 background_vehicles > 0)
+set_tests_properties(run.traffic.city_traffic_scenario PROPERTIES LABELS "sumo;integration;traffic;scenario" TIMEOUT 900)
+set_tests_properties(run.traffic.city_traffic_scenario.metrics PROPERTIES LABELS "sumo;integration;traffic;scenario"
+                     DEPENDS run.traffic.city_traffic_scenario)
+
 # The leader as the plugin sees it against SUMO's own Vehicle::getLeader, on the city
 # road with a SUMO-driven ego behind the bundled traffic (libsumo, its own process).
 advroad_add_test(test_traffic_sumo SOURCES test_traffic_sumo.cpp LIBS advroad_plugin LABELS "sumo;traffic")
