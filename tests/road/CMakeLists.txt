@@ -3,3 +3,4 @@ advroad_add_test(road_polyline_test SOURCES polyline_test.cpp LIBS advroad_road 
 advroad_add_test(road_pieces_test SOURCES pieces_test.cpp LIBS advroad_road LABELS road)
 advroad_add_test(road_projection_test SOURCES projection_test.cpp LIBS advroad_road LABELS road)
 advroad_add_test(road_growth_test SOURCES growth_test.cpp LIBS advroad_road LABELS road)
+advroad_add_test(road_band_test SOURCES band_test.cpp LIBS advroad_road LABELS road)
