@@ -23,6 +23,7 @@ sumo::RouteLanes checked_lanes(sumo::SumoApi& api, const Scenario& sc, const Ego
         throw InputError(fmt::format("lane '{}' is {:.2f} m wide, narrower than the car ({:.2f} m, {})", span.lane, width,
                                      car.width, sc.ego.vehicle_file));
     }
+    lanes.use_band({.e_max = sc.road.e_max_m, .car_width = car.width});
     return lanes;
   } catch (const InputError& e) {
     const std::string key = sc.ego.route.empty() ? "ego.from/ego.to" : "ego.route";

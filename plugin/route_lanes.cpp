@@ -179,14 +179,37 @@ std::string RouteLanes::lane_change_message(const std::vector<std::string>& rout
                      changes.size() == 1 ? "" : "s", fmt::join(where, ", "), advice);
 }
 
+std::vector<PathPoint> RouteLanes::centre_points(const LaneSpan& span) {
+  const double speed = sumo_.lane_max_speed(span.lane);
+  const double half = sumo_.lane_width(span.lane) / 2.0;
+  std::vector<PathPoint> points;
+  for (const Point& p : sumo_.lane_shape(span.lane)) points.push_back({p.x, p.y, speed, {half, half}});
+  return points;
+}
+
+void RouteLanes::use_band(const BandOptions& options) {
+  std::vector<PathPoint> centre;
+  std::vector<std::size_t> lane_of;  // per centre point
+  for (std::size_t k = 0; k < lanes_.size(); ++k) {
+    const std::vector<PathPoint> points = centre_points(lanes_[k]);
+    centre.insert(centre.end(), points.begin(), points.end());
+    lane_of.insert(lane_of.end(), points.size(), k);
+  }
+  const BandPath band = smooth_in_band(centre, options);
+  band_points_.clear();
+  if (!band.smoothed) return;
+  band_points_.resize(lanes_.size());
+  for (std::size_t i = 0; i < band.points.size(); ++i) band_points_[lane_of[band.sources[i]]].push_back(band.points[i]);
+}
+
 std::vector<PathPoint> RouteLanes::read_until(double distance) {
   std::vector<PathPoint> points;
   while (next_ < lanes_.size() && length_read_ < distance) {
-    const LaneSpan& span = lanes_[next_++];
-    const double speed = sumo_.lane_max_speed(span.lane);
-    const double half = sumo_.lane_width(span.lane) / 2.0;
-    max_speed_ = std::max(max_speed_, speed);
-    for (const Point& p : sumo_.lane_shape(span.lane)) points.push_back({p.x, p.y, speed, {half, half}});
+    const LaneSpan& span = lanes_[next_];
+    const std::vector<PathPoint> lane = band_points_.empty() ? centre_points(span) : band_points_[next_];
+    ++next_;
+    max_speed_ = std::max(max_speed_, sumo_.lane_max_speed(span.lane));
+    points.insert(points.end(), lane.begin(), lane.end());
     length_read_ += span.length;
   }
   return points;

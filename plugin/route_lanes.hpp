@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "model/error.hpp"
+#include "road/band_smoother.hpp"
 #include "road/path_point.hpp"
 #include "sumo_api.hpp"
 
@@ -43,6 +44,11 @@ class RouteLanes {
   // Points of the lanes after those already read, until `distance` metres of
   // lane geometry have been read in total (or the route ends).
   std::vector<PathPoint> read_until(double distance);
+  // From now on the points read are the reference of SPEC 8.4: where the route's
+  // centre line has kinks, the least-curvature path within the band round it
+  // (road/band_smoother.hpp), widths measured from it; a route without kinks is
+  // read as it is. Call before the first read.
+  void use_band(const BandOptions& options);
   bool finished() const { return next_ >= lanes_.size(); }
   double length_read() const { return length_read_; }
   // Polyline length from the route start to the start of `edge` (the first lane
@@ -68,8 +74,10 @@ class RouteLanes {
   std::string lane_leading_to(const std::string& edge, const std::string& lane, const std::string& next_edge);
   InputError refused(const std::string& lane, const std::string& from_edge, const std::string& edge, const std::string& refusing);
   bool allows(const std::string& lane) { return vclass_.empty() || lane_allows(sumo_, lane, vclass_); }
+  std::vector<PathPoint> centre_points(const LaneSpan& span);
   SumoApi& sumo_;
   std::string vclass_;
+  std::vector<std::vector<PathPoint>> band_points_;  // per lane; empty: the centre line is read
   std::vector<LaneSpan> lanes_;
   std::size_t next_ = 0;
   double length_read_ = 0.0;

@@ -114,7 +114,7 @@ Scenario load_scenario(const std::string& path) {
   sc.file = path;
   const fs::path base = fs::absolute(path).parent_path();
   FieldReader top(root, path);
-  top.text("name", sc.name).section("sumo").section("ego").section("controller").section("end").section("traffic").section("outputs").integer("seed", sc.seed);
+  top.text("name", sc.name).section("sumo").section("ego").section("controller").section("end").section("traffic").section("road").section("outputs").integer("seed", sc.seed);
   top.reject_unknown();
   if (sc.name.empty()) throw InputError(path + ": key 'name' is required");
 
@@ -184,6 +184,10 @@ Scenario load_scenario(const std::string& path) {
   if (!(sc.end.time_limit_s > 0)) throw InputError(path + ": end.time_limit_s must be > 0");
 
   read_traffic(child(root, "traffic"), path, sc.traffic);
+
+  FieldReader(child(root, "road"), path + ": road").number("e_max_m", sc.road.e_max_m).reject_unknown();
+  if (!(std::isfinite(sc.road.e_max_m) && sc.road.e_max_m >= 0))
+    throw InputError(path + ": road.e_max_m must be a number of metres >= 0");
 
   FieldReader(child(root, "outputs"), path + ": outputs").text("dir", sc.outputs.dir).boolean("fcd", sc.outputs.fcd).reject_unknown();
   sc.outputs.dir = resolve(base, sc.outputs.dir);

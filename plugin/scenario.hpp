@@ -39,6 +39,9 @@
 //                                     #   decel (its SUMO emergencyDecel / decel) | a number [m/s^2]
 //     comfort_decel: 3.0              # [m/s^2] a yellow light is a stop while the ego can stop at this
 //     standstill_gap_m: 3.0           # g_0: the gap kept to a stopped leader [m]
+//   road:                             # reference path (SPEC 8.4)
+//     e_max_m: 0.5                    # [m] cap of the band round a kinked centre line the
+//                                     #   reference may use (per lane at most (width - car width) / 4); 0: off
 //   outputs:
 //     dir: ../out/city                # run folder (--out overrides)
 //     fcd: true                       # SUMO FCD output fcd.xml for replay
@@ -89,6 +92,9 @@ struct Scenario {
     double comfort_decel = 3.0;
     double standstill_gap_m = 3.0;
   } traffic;
+  struct Road {
+    double e_max_m = 0.5;
+  } road;
   struct Outputs {
     std::string dir;
     bool fcd = true;
