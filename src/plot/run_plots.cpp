@@ -217,6 +217,41 @@ Figure leader_figure(const std::vector<StepRecord>& rs, const std::string& title
   return fig;
 }
 
+// The road in x-y as the car saw it, each step's reference point r and its left
+// normal n recovered from the log: the rear axle is yaw's direction l_r behind the
+// logged centre, at (d, mu) from r. Lane centre r - ref_offset n, edges
+// r + lane_left n and r - lane_right n (SPEC 8.4).
+Figure road_xy_figure(const std::vector<StepRecord>& rs, const VehicleParams& car, const std::string& title) {
+  Figure fig(kWidth, 2 * kPanelHeight);
+  fig.title(heading(title, "lane centre, reference path and lane edges"));
+  Axes& ax = fig.axes();
+  ax.legend(LegendLoc::above);
+  ax.xlabel("x [m]").ylabel("y [m]");
+  std::vector<double> ref_x, ref_y, centre_x, centre_y, left_x, left_y, right_x, right_y;
+  for (const StepRecord& r : rs) {
+    const double rear_x = r.x - car.rear_to_centre * std::cos(r.yaw), rear_y = r.y - car.rear_to_centre * std::sin(r.yaw);
+    const double heading = r.yaw - r.mu, nx = -std::sin(heading), ny = std::cos(heading);
+    const double px = rear_x - r.d * nx, py = rear_y - r.d * ny;
+    ref_x.push_back(px), ref_y.push_back(py);
+    centre_x.push_back(px - r.ref_offset * nx), centre_y.push_back(py - r.ref_offset * ny);
+    left_x.push_back(px + r.lane_left * nx), left_y.push_back(py + r.lane_left * ny);
+    right_x.push_back(px - r.lane_right * nx), right_y.push_back(py - r.lane_right * ny);
+  }
+  ax.plot(left_x, left_y, {.color = colors::black, .label = "lane edges"});
+  ax.plot(right_x, right_y, {.color = colors::black});
+  ax.plot(centre_x, centre_y, {.color = colors::green, .line = LineStyle::dashed, .label = "lane centre"});
+  ax.plot(ref_x, ref_y, {.color = colors::blue, .label = "reference path"});
+  double largest = 0.0;
+  for (const StepRecord& r : rs) largest = std::max(largest, std::abs(r.ref_offset));
+  ax.note(fmt::format("largest offset of the reference from the lane centre {:.3f} m", largest));
+  return fig;
+}
+
+// Whether the reference left the lane centre anywhere (a kinked centre line).
+bool had_ref_offset(const std::vector<StepRecord>& rs) {
+  return std::any_of(rs.begin(), rs.end(), [](const StepRecord& r) { return std::abs(r.ref_offset) > 1e-4; });
+}
+
 bool had_leader(const std::vector<StepRecord>& rs) {
   return std::any_of(rs.begin(), rs.end(), [](const StepRecord& r) { return std::isfinite(r.leader_gap); });
 }
@@ -252,6 +287,7 @@ std::vector<std::pair<std::string, Figure>> run_figures(const std::vector<StepRe
   out.emplace_back("inputs.png", inputs_figure(records, car, title));
   out.emplace_back("solve_time.png", solve_time_figure(records, title));
   if (had_leader(records)) out.emplace_back("leader.png", leader_figure(records, title));
+  if (had_ref_offset(records)) out.emplace_back("road_xy.png", road_xy_figure(records, car, title));
   return out;
 }
 

@@ -40,6 +40,7 @@ StepRecord ClosedLoop::step(const Road& road, const InputOverride& override_inpu
   const LaneWidths lane = road.widths(x.s);
   r.lane_left = lane.left;
   r.lane_right = lane.right;
+  r.ref_offset = 0.5 * (lane.right - lane.left);
   r.edge_margin = edge_margin(x.d, frenet.mu, car_, lane);
   r.solve_time_s = result.solve_time_s;
   r.iterations = result.iterations;

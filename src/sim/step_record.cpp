@@ -70,6 +70,7 @@ const std::vector<Column>& columns() {
       added(text("signal", &StepRecord::signal)),
       added(number("signal_dist", "{:.3f}", &StepRecord::signal_dist)),
       added(integer("cut_in", &StepRecord::cut_in)),
+      added(number("ref_offset", "{:.4f}", &StepRecord::ref_offset)),
   };
   return all;
 }

@@ -55,6 +55,10 @@ struct StepRecord {
   std::string signal;
   double signal_dist = std::numeric_limits<double>::quiet_NaN();
   int cut_in = 0;
+  // [m] the reference path's offset from the middle of the lane, left positive:
+  // (lane_right - lane_left) / 2. Non-zero where the reference leaves a kinked
+  // centre line (SPEC 8.4); kappa is that reference's curvature.
+  double ref_offset = 0.0;
 };
 
 // Writes the per-step log; throws InputError when the file cannot be written.
@@ -63,7 +67,7 @@ void write_log_csv(const std::string& path, const std::vector<StepRecord>& recor
 // Reads a log written by write_log_csv (for plots and comparisons); InputError
 // naming the file and line when it is not one. A log written before the guarantee's
 // columns (terminal_relaxed .. solver_failure) or the traffic's (leader_id ..
-// cut_in) reads with their defaults.
+// cut_in, ref_offset) reads with their defaults.
 std::vector<StepRecord> read_log_csv(const std::string& path);
 
 }  // namespace advroad

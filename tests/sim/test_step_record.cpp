@@ -40,6 +40,7 @@ StepRecord sample(double t) {
   r.signal = "y";
   r.signal_dist = 31.5;
   r.cut_in = 1;
+  r.ref_offset = -0.25;
   return r;
 }
 
@@ -72,12 +73,13 @@ TEST_F(LogCsv, RoundTripKeepsEveryColumn) {
   EXPECT_EQ(text.substr(0, text.find('\n')),
             "t,s,d,mu,v,delta,a,a_lat,a_long,kappa,kmax_used,kmax_ahead,speed_limit,lane_left,lane_right,edge_margin,"
             "solve_time_s,iterations,status,fallback,x,y,yaw,lane_id,terminal_relaxed,kmax_gap,candidate,candidate_violation,"
-            "solver_failure,network_fallback,leader_id,leader_gap,leader_speed,signal,signal_dist,cut_in");
+            "solver_failure,network_fallback,leader_id,leader_gap,leader_speed,signal,signal_dist,cut_in,ref_offset");
   const std::vector<StepRecord> back = read_log_csv(log.string());
   ASSERT_EQ(back.size(), 2u);
   EXPECT_DOUBLE_EQ(back[1].t, 0.05);
   EXPECT_DOUBLE_EQ(back[1].d, -0.125);
   EXPECT_DOUBLE_EQ(back[1].kappa, 0.0123456);
+  EXPECT_DOUBLE_EQ(back[1].ref_offset, -0.25);
   EXPECT_EQ(back[1].iterations, 7);
   EXPECT_EQ(back[1].status, "Solve_Succeeded");
   EXPECT_EQ(back[1].fallback, Fallback::plan_backup);
