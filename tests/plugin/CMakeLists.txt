@@ -101,7 +101,8 @@ outputs:
   set_tests_properties(run.traffic.cross_red PROPERTIES LABELS "sumo;integration;traffic" TIMEOUT 600)
   set_tests_properties(run.traffic.cross_red.metrics PROPERTIES LABELS "sumo;integration;traffic" DEPENDS run.traffic.cross_red)
   # Re-timed to turn yellow when the ego is too close to stop: it goes through on
-  # yellow, and enters no red.
+  # yellow, and enters no red. The timing is the lane centre's (the band reference
+  # of SPEC 8.4 changes the arrival time at the light).
   file(WRITE ${RUNS}/foreign-cross-yellow.yaml
 "name: sumo-game-cross-yellow
 sumo:
@@ -109,6 +110,8 @@ sumo:
   additional: [${CMAKE_CURRENT_SOURCE_DIR}/traffic/cross-yellow.tls.add.xml]
 ego:
   route: [1fi, 1si, 3o, 3fo]
+road:
+  e_max_m: 0.0
 controller:
   terminal: dd-envelope
   horizon_s: 2.0
