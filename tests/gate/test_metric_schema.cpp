@@ -61,7 +61,9 @@ TEST(MetricSchema, ARunsMetricsMatchTheSchema) {
     }
   }
   for (const MetricSpec& m : metric_schema())
-    if (!m.retired && m.source != MetricSource::closed_loop && !written_when_measured(m.key)) EXPECT_TRUE(run.contains(m.key)) << m.key;
+    if (!m.retired && m.source != MetricSource::closed_loop && !written_when_measured(m.key)) {
+      EXPECT_TRUE(run.contains(m.key)) << m.key;
+    }
 }
 
 // The bundled baselines gate the keys the schema's default rules gate, with the

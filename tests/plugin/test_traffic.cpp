@@ -157,7 +157,6 @@ TEST_F(TrafficCoSim, StopsBehindAStoppedCar) {
 // Red until t = 25 s (the ego waits at the line), then green: it goes and completes.
 TEST_F(TrafficCoSim, WaitsAtARedLightAndGoesOnGreen) {
   FakeSumo sumo = junction_network();
-  const VehicleParams car = load_vehicle(default_vehicle_file());
   double waited_s = 0.0, closest_m = 1e9;
   const CoSimObserver script = [&](const StepRecord& record, const CoSimResult&) {
     const double to_line = 60.0 - sumo.vehicles.at("ego").front.x;

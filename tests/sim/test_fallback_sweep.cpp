@@ -92,7 +92,9 @@ TEST_P(FallbackSweep, TheBackupKeepsTheCarOnTheRoadAndSlowsItDown) {
         EXPECT_NE(rec.fallback, Fallback::none) << what << ", step " << i;
         fallbacks_in_window += rec.fallback != Fallback::none;
         min_margin_window = std::min(min_margin_window, rec.edge_margin);
-        if (rec.v > 0.1) EXPECT_LT(rec.a, 0.0) << what << ", step " << i << ": the backup brakes";
+        if (rec.v > 0.1) {
+          EXPECT_LT(rec.a, 0.0) << what << ", step " << i << ": the backup brakes";
+        }
       }
       const double v_start = r.records[start.step].v, v_after = r.records[last + 1].v;
       std::printf("  %-2d failed solves %-20s: v %.2f -> %.2f m/s, min edge margin %.3f m (in the window %.3f), "
