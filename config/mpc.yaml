@@ -84,7 +84,8 @@ mpc:
   # braking envelope's backup manoeuvre tracked from the measured state
   # (src/mpc/backup_tracker.hpp): steady-state steering for the curvature at s plus
   # proportional-derivative terms that hold d at the backup's offset (the d measured
-  # at the episode's first fallback step) with mu -> 0, braking with
+  # at the episode's first fallback step, clamped into the Z_DD band of the narrowest
+  # lane within Algorithm 1's stopping window ahead) with mu -> 0, braking with
   # f sqrt(a_plan^2 - a_lat^2). Gains scheduled
   # with the speed so that d - d_b follows a second-order response:
   backup:
@@ -173,6 +174,14 @@ mpc:
     # Feasibility is kept tight (constr_viol_tol) and checked by the controller.
     tol: 1e-5
     constr_viol_tol: 1e-8
+    # An "acceptable" point (acceptable_tol held for acceptable_iter iterations, when
+    # the tight tolerances are not reached) must also be feasible within
+    # mpc.feasibility_tol, else the controller refuses it and the step is a fallback:
+    # Ipopt's default 1e-2 let such points through (both constraint tolerances are
+    # checked against feasibility_tol at load). Country road, dd-envelope at 2 s: 1
+    # fallback (an acceptable point at the route-end stop) -> 0; the other runs of
+    # both roads at 2 s and country dd-envelope at 9 s unchanged.
+    acceptable_constr_viol_tol: 1e-6
     acceptable_tol: 1e-4
     acceptable_iter: 5
     max_iter: 100

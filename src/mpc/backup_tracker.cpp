@@ -4,16 +4,25 @@
 #include <cmath>
 #include <limits>
 
+#include "mpc/adaptive_kmax.hpp"
 #include "mpc/admissible.hpp"
+#include "safeset/discriminating_domain.hpp"
 
 namespace advroad::mpc {
 
-double BackupTracker::held_offset(double d_b, double s, const RoadView& road) const {
-  const LaneWidths lane = road.widths(s);
-  const double lower = -(lane.right - car_.half_width());
-  const double upper = lane.left - car_.half_width();
-  if (lower > upper) return 0.5 * (lane.left - lane.right);
-  return std::isfinite(d_b) ? std::clamp(d_b, lower, upper) : std::clamp(0.0, lower, upper);
+double BackupTracker::held_offset(double d_b, const LaneWidths& lane) const {
+  const OffsetBand band = dd_offset_band(car_, lane);
+  if (band.empty()) return 0.5 * (lane.left - lane.right);
+  return std::clamp(std::isfinite(d_b) ? d_b : 0.0, band.lower, band.upper);
+}
+
+LaneWidths BackupTracker::narrowest_ahead(const PathState<double>& x, const RoadView& road, double factor,
+                                          double step) const {
+  // A non-finite state has no window (the lane at the car); the window ends with the road.
+  if (!std::isfinite(x.s) || !std::isfinite(x.v)) return road.widths(x.s);
+  LookaheadWindow window = kmax_lookahead(x.s, std::max(0.0, x.v), brake_a_max_, factor);
+  window.end = std::max(window.begin, std::min(window.end, road.length()));
+  return narrowest_lane(road, window, step);
 }
 
 double BackupTracker::steady_lateral(const PathState<double>& x, double kappa) const {
@@ -44,7 +53,7 @@ Input<double> BackupTracker::input(const PathState<double>& x, double d_b, const
   const double v_f = std::max(std::max(0.0, x.v), gains_.min_speed);
   const double k_d = L * w * w / (v_f * v_f);
   const double k_mu = 2.0 * gains_.damping * w * L / v_f;
-  const double e = x.d - held_offset(d_b, x.s, road);
+  const double e = x.d - held_offset(d_b, road.widths(x.s));
   const double room = 1.0 - x.d * kappa;
   // Beyond the road's centre of curvature (room <= 0) the path coordinates break down:
   // no steady-state term, the feedback alone.

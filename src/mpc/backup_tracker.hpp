@@ -67,10 +67,10 @@
 // backup), and the dynamic plant is not the model (tyre slip, the front tyres' drag,
 // the steering held over a period): the feedback on d and mu absorbs that mismatch
 // instead of accumulating it like stored inputs driven open loop, but no bound on it
-// is proven. The fault-injection sweep (tests/sim) measures it. Nor does it hold where
-// the lane narrows ahead: d_b is clamped into the lane at the car (held_offset), the
-// envelope's d_max is the narrowest lane's, so there |d_b| may exceed d_max and the
-// backup's lateral acceleration the envelope's.
+// is proven. The fault-injection sweep (tests/sim) measures it. Where the lane narrows
+// ahead, d_b is the band of the narrowest lane within the backup's stopping window
+// (held_offset, the band the envelope's d_max is taken from), so the backup stays in
+// every lane it passes before it stops.
 #include "model/curvilinear.hpp"
 #include "model/vehicle.hpp"
 #include "mpc/mpc_config.hpp"
@@ -86,13 +86,19 @@ class BackupTracker {
                 double ts)
       : car_(car), gains_(gains), brake_a_max_(brake_a_max), brake_fraction_(brake_fraction), ts_(ts) {}
 
-  // The input at state x that holds the lateral offset d_b (clamped into the lane's
-  // band at x.s, see held_offset).
+  // The input at state x that holds the lateral offset d_b (clamped into the band of
+  // the lane at x.s, a no-op for a d_b from held_offset while the car is in its window).
   Input<double> input(const PathState<double>& x, double d_b, const RoadView& road) const;
 
-  // d_b clamped into the Z_DD band of the lane at s, [-(w_r - W_c/2), w_l - W_c/2]
-  // (the lane's middle when the car does not fit); 0 when d_b is not finite.
-  double held_offset(double d_b, double s, const RoadView& road) const;
+  // d_b clamped into Z_DD's band of `lane` (dd_offset_band; the lane's middle when the
+  // car does not fit); 0 when d_b is not finite. For the backup's offset, `lane` is the
+  // narrowest lane of its stopping window (narrowest_ahead).
+  double held_offset(double d_b, const LaneWidths& lane) const;
+
+  // The narrowest lane within Algorithm 1's stopping window from x (kmax_lookahead at
+  // the planning a_max and `factor`, the lanes sampled every `step` m): the window the
+  // envelope's band is taken from, and beyond the backup's stop.
+  LaneWidths narrowest_ahead(const PathState<double>& x, const RoadView& road, double factor, double step) const;
 
   // The braking profile's deceleration (>= 0) at x: f sqrt(a_plan^2 - a_lat^2)
   // (above the margin, see the header comment).

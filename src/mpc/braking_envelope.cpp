@@ -1,7 +1,9 @@
 #include "mpc/braking_envelope.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace advroad::mpc {
 namespace {
@@ -83,14 +85,21 @@ BrakingEnvelope BrakingEnvelope::compute(const EnvelopeInput& in) {
   // a bend's exit at its lateral limit while braking for a tighter bend, measured on
   // the country road with the model as the plant, 5 infeasible candidates.)
   const double follow_margin_sq = 2.0 * (kSlopeReach - 1) * h * in.brake_fraction * in.a_max;
+  // max |kappa| over each grid interval [s_j, s_{j+1}], j = -kSlopeReach .. n - 2 (at
+  // j + kSlopeReach), queried once: interval i's cap takes its own, its braking the
+  // largest over [s_{i-kSlopeReach}, s_{i+1}].
+  std::vector<double> interval_k(n - 1 + kSlopeReach);
+  for (int j = -kSlopeReach; j <= n - 2; ++j)
+    interval_k[j + kSlopeReach] = road.max_abs_curvature(env.grid_s(j), env.grid_s(j + 1));
   for (int i = n - 2; i >= 0; --i) {
     const double s0 = env.grid_s(i), s1 = env.grid_s(i + 1);
-    const double k = road.max_abs_curvature(s0, s1);
+    const double k = interval_k[i + kSlopeReach];
     // The limit is piecewise constant: the lower of the two ends (a step inside an
     // interval of <= 1 m is met at the next grid point).
     const double limit = std::min(road.speed_limit(s0), road.speed_limit(s1));
     const double cap = interval_cap(k, limit, in);
-    const double c = lateral_factor(road.max_abs_curvature(s0 - kSlopeReach * h, s1), in.d_max);
+    const auto reach = interval_k.begin() + i;  // intervals i - kSlopeReach .. i
+    const double c = lateral_factor(*std::max_element(reach, reach + kSlopeReach + 1), in.d_max);
     const double x1 = env.values_[i + 1] * env.values_[i + 1];
     const double v =
         std::min(cap, std::sqrt(backward_speed_sq(x1, follow_margin_sq, s1 - s0, in.a_max, c, in.brake_fraction)));

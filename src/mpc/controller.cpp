@@ -82,10 +82,9 @@ struct MpcController::Impl {
   mpc::PathLimit path_limit;
 
   Impl(const MpcConfig& c, const VehicleParams& v, std::shared_ptr<const SmoothTerminalFunction> network)
-      : config(c), car(v), plan_car(v) {
+      : config(c), car(v), plan_car(planning_car(v, c)) {
     validate(config, "mpc configuration");
     validate(car, "vehicle");
-    plan_car.a_comb_max = car.a_comb_max * config.planning_accel_fraction;
     const std::string terminal = terminal_name(config.terminal);
     if (mpc::terminal_set_needs_network(terminal) && !network) {
       if (config.nndk.network_file.empty())
@@ -139,7 +138,7 @@ struct MpcController::Impl {
       return result;
     }
     fallback->apply(plan, measured, road, result);
-    ++(result.fallback == Fallback::plan_backup ? counters.plan_backup : counters.failsafe);
+    if (result.fallback == Fallback::failsafe) ++counters.failsafe;
     return result;
   }
 

@@ -61,12 +61,14 @@ struct MpcStepResult {
 struct MpcCounters {
   int steps = 0;
   int solved = 0;
-  int plan_backup = 0;  // fallback steps within N steps of the last accepted plan
-  int failsafe = 0;     // fallback steps beyond them or without a plan
+  int failsafe = 0;  // fallback steps beyond N steps of the last accepted plan or without a plan
   long iterations = 0;
   int screening_repeats = 0;  // solves repeated because a screened-out road row was hit
   int terminal_retries = 0;   // nndk solves that failed and were repeated with Z_DD
   int full_accel_retries = 0; // failed solves repeated with the full a_max (recovered or not)
+  // Fallback steps within N steps of the last accepted plan: every step that is not
+  // solved is a fallback, counted as failsafe or as this.
+  int plan_backup() const { return steps - solved - failsafe; }
 };
 
 // Test hook: the step() calls with index in [first_step, last_step] (0-based, counted

@@ -11,7 +11,7 @@ FallbackPolicy::FallbackPolicy(const OcpLayout& layout, const MpcConfig& config,
       car_(car),
       // The braking profile of the envelope: U(v) at the planning a_max, at the
       // feasibility brake fraction (terminal_envelope.cpp computes V(s) for the same).
-      tracker_(car, config.backup, car.a_comb_max * config.planning_accel_fraction,
+      tracker_(car, config.backup, planning_car(car, config).a_comb_max,
                config.feasibility_brake_fraction, config.ts) {}
 
 void FallbackPolicy::apply(Plan& plan, const PathState<double>& measured, const RoadView& road,
@@ -19,7 +19,11 @@ void FallbackPolicy::apply(Plan& plan, const PathState<double>& measured, const 
   result.status = "fallback";
   if (plan.valid && ++plan.age > N()) plan.valid = false;
   result.fallback = plan.valid ? Fallback::plan_backup : Fallback::failsafe;
-  if (plan.backup_x.empty()) plan.backup_d = tracker_.held_offset(measured.d, measured.s, road);
+  if (plan.backup_x.empty()) {
+    const LaneWidths narrowest = tracker_.narrowest_ahead(measured, road, config_.adaptive_kmax.stop_distance_factor,
+                                                          config_.speed_limit_sample_step);
+    plan.backup_d = tracker_.held_offset(measured.d, narrowest);
+  }
   const double d_b = plan.backup_d;
   result.plan_states.assign(1, measured);
   result.plan_inputs.clear();

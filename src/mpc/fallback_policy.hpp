@@ -10,7 +10,8 @@
 // 190 shifted-plan steps in a row, d drifting from 0.22 to 0.58 m, a road departure.
 //
 // The offset the backup holds, d_b, is the measured d at the first fallback step of
-// an episode, clamped into the lane's Z_DD band: any d in the band is a backup the
+// an episode, clamped into the Z_DD band of the narrowest lane within the stopping
+// window ahead (BackupTracker::narrowest_ahead): any d in the band is a backup the
 // envelope allows (it is computed for the band's largest |d|), and holding the car's
 // own offset moves it least. (Steering to the last plan's d_{N+1} instead moved the
 // car by 0.1 m across the lane during one episode on the country road, dd-envelope

@@ -22,6 +22,28 @@ std::string join(const std::vector<std::string>& names) {
   return out;
 }
 
+// Ipopt's value of a numeric option: the configured one, else Ipopt's default.
+double ipopt_number(const std::vector<std::pair<std::string, std::string>>& options, const std::string& name) {
+  for (auto it = options.rbegin(); it != options.rend(); ++it)
+    if (it->first == name) return std::stod(it->second);
+  return IpoptApplicationFactory()->RegOptions()->GetOption(name)->DefaultNumber();
+}
+
+// A point Ipopt calls optimal or acceptable is used only if it also passes the
+// controller's feasibility check (mpc.feasibility_tol); a constraint tolerance above it
+// lets Ipopt stop at points that check refuses, each one a fallback step.
+void check_ipopt_feasibility(const MpcConfig& c, const std::string& origin) {
+  for (const char* name : {"constr_viol_tol", "acceptable_constr_viol_tol"}) {
+    const double tol = ipopt_number(c.ipopt_options, name);
+    if (!(tol <= c.feasibility_tol)) {
+      std::ostringstream msg;
+      msg << origin << ": mpc.ipopt." << name << " = " << tol << " must be <= mpc.feasibility_tol ("
+          << c.feasibility_tol << "): the controller refuses such points";
+      throw InputError(msg.str());
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> terminal_names() { return mpc::registered_terminal_sets(); }
@@ -41,6 +63,12 @@ LinearSolver parse_linear_solver(const std::string& name) {
 
 std::string linear_solver_name(LinearSolver solver) { return solver == LinearSolver::ldlt ? "ldlt" : "mumps"; }
 
+VehicleParams planning_car(const VehicleParams& car, const MpcConfig& config) {
+  VehicleParams plan_car = car;
+  plan_car.a_comb_max = car.a_comb_max * config.planning_accel_fraction;
+  return plan_car;
+}
+
 int MpcConfig::horizon_steps() const { return static_cast<int>(std::lround(horizon_s / ts)); }
 
 // Receding-horizon defaults; config/mpc.yaml documents each with measurements.
@@ -53,6 +81,7 @@ std::vector<std::pair<std::string, std::string>> MpcConfig::default_ipopt_option
           {"mumps_mem_percent", "100"},
           {"tol", "1e-5"},
           {"constr_viol_tol", "1e-8"},
+          {"acceptable_constr_viol_tol", "1e-6"},
           {"acceptable_tol", "1e-4"},
           {"acceptable_iter", "5"},
           {"max_iter", "100"},
@@ -125,6 +154,7 @@ void validate(const MpcConfig& c, const std::string& origin) {
       throw InputError(origin + ": mpc.ipopt.linear_solver = '" + value +
                        "': choose the solver with mpc.linear_solver (valid: ldlt, mumps)");
   check_ipopt_options(c.ipopt_options, origin);
+  check_ipopt_feasibility(c, origin);
 }
 
 void check_ipopt_options(const std::vector<std::pair<std::string, std::string>>& options, const std::string& origin) {

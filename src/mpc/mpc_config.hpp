@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "model/vehicle.hpp"
+
 namespace advroad {
 
 // Terminal constraint on x_{N+1} (SPEC section 3 table): the name of a registered
@@ -160,6 +162,10 @@ struct MpcConfig {
   int horizon_steps() const;
   static std::vector<std::pair<std::string, std::string>> default_ipopt_options();
 };
+
+// The car the NLP, the envelope and the backup's braking plan with: a_comb_max at
+// planning_accel_fraction (the planning a_max).
+VehicleParams planning_car(const VehicleParams& car, const MpcConfig& config);
 
 // Throws InputError naming the field when a value is out of range.
 void validate(const MpcConfig& config, const std::string& origin);

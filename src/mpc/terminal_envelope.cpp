@@ -78,9 +78,8 @@ class EnvelopeTerminal final : public TerminalSet {
         ctx.has_plan ? kmax_lookahead(ctx.plan_s, ctx.plan_v, a_plan, factor)
                      : kmax_lookahead_cold(ctx.measured.s, ctx.measured.v, config.horizon_s, a_plan,
                                            setup_.car.v_cap, factor);
-    narrowest_ = narrowest_lane(road, window, config.speed_limit_sample_step);
-    const double half_width = setup_.car.half_width();
-    const double d_max = std::max(0.0, std::max(narrowest_.left, narrowest_.right) - half_width);
+    band_ = dd_offset_band(setup_.car, narrowest_lane(road, window, config.speed_limit_sample_step));
+    const double d_max = std::max({0.0, -band_.lower, band_.upper});
 
     const double v_top = setup_.car.v_cap;
     const double extent = ctx.measured.s + v_top * config.horizon_s + v_top * v_top / (2.0 * a_plan) + kExtentMarginM;
@@ -106,11 +105,10 @@ class EnvelopeTerminal final : public TerminalSet {
   }
 
   void apply(const TerminalChoice&, SolveData& data) const override {
-    const double half_width = setup_.car.half_width();
     data.envelope = &envelope_;
     data.terminal_lower[kMu] = data.terminal_upper[kMu] = 0.0;
-    data.terminal_lower[kD] = std::min(0.0, -(narrowest_.right - half_width));
-    data.terminal_upper[kD] = std::max(0.0, narrowest_.left - half_width);
+    data.terminal_lower[kD] = std::min(0.0, band_.lower);
+    data.terminal_upper[kD] = std::max(0.0, band_.upper);
     data.terminal_upper[kS] = std::min(data.terminal_upper[kS], envelope_.stop_by());
   }
 
@@ -122,7 +120,7 @@ class EnvelopeTerminal final : public TerminalSet {
  private:
   TerminalSetup setup_;
   BrakingEnvelope envelope_;
-  LaneWidths narrowest_{0.0, 0.0};
+  OffsetBand band_;  // Z_DD's band of the narrowest lane in the window ahead of the plan's end
 };
 
 }  // namespace

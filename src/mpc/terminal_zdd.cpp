@@ -65,12 +65,11 @@ void ZddTerminal::relax_terminal_speed(TerminalChoice& c, const TerminalContext&
 }
 
 void ZddTerminal::apply_zdd(const TerminalChoice& choice, SolveData& data) const {
-  const LaneWidths& lane = data.lanes.back();
-  const double half_width = setup_.car.half_width();
+  const OffsetBand band = dd_offset_band(setup_.car, data.lanes.back());
   data.zdd_kmax = choice.kmax;
   data.terminal_lower[kMu] = data.terminal_upper[kMu] = 0.0;
-  data.terminal_lower[kD] = -(lane.right - half_width);
-  data.terminal_upper[kD] = lane.left - half_width;
+  data.terminal_lower[kD] = band.lower;
+  data.terminal_upper[kD] = band.upper;
   data.terminal_upper[kV] = std::max(0.0, choice.v_bar);
 }
 

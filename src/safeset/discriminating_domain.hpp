@@ -9,6 +9,18 @@
 
 namespace advroad {
 
+// Z_DD's band of offsets: at mu = 0 the car lies within the lane for d in
+// [-(w_r - W_c / 2), w_l - W_c / 2]. Empty (lower > upper) when the car does not fit.
+// The one formula for the terminal sets' d bounds and the backup manoeuvre's offset.
+struct OffsetBand {
+  double lower = 0.0;
+  double upper = 0.0;
+  bool empty() const { return lower > upper; }
+};
+inline OffsetBand dd_offset_band(const VehicleParams& car, const LaneWidths& lane) {
+  return {-(lane.right - car.half_width()), lane.left - car.half_width()};
+}
+
 // The largest |d| the road constraint allows at mu = 0.
 double dd_max_offset(const VehicleParams& car, const LaneWidths& lane);
 
@@ -41,8 +53,8 @@ struct DiscriminatingDomain {
   double kmax = 0.0;
   double v_bar = 35.0;
 
-  double d_min() const { return -(lane.right - car.half_width()); }
-  double d_max() const { return lane.left - car.half_width(); }
+  double d_min() const { return dd_offset_band(car, lane).lower; }
+  double d_max() const { return dd_offset_band(car, lane).upper; }
   double speed_bound(double d) const { return dd_speed_bound(d, kmax, v_bar, car); }
   // tol widens every bound, for states that come out of a numerical solver.
   bool contains(const ReducedState<double>& z, double tol = 0.0) const;

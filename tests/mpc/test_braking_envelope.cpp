@@ -153,7 +153,7 @@ double backup_brake(const RoadView& road, double s, double v, const EnvelopeInpu
 // condition under which the envelope's argument covers the fallback.
 TEST(BrakingEnvelope, TheFallbackBrakesAtLeastAtTheEnvelopesRate) {
   const VehicleParams car;
-  const double a_plan = 0.9 * car.a_comb_max;
+  const double a_plan = planning_car(car, MpcConfig{}).a_comb_max;
   for (double f : {0.5, 0.8, 1.0}) {
     const mpc::BackupTracker tracker(car, BackupConfig{}, a_plan, f, 0.05);
     for (double v = 0.0; v <= 30.0; v += 0.25) {
@@ -224,7 +224,7 @@ TEST(BrakingEnvelope, MoreKnownRoadNeverLowersIt) {
 // exceeds the horizon's reach plus the stopping distance at the top speed, and the
 // known road Algorithm 1's window.
 TEST(RoadLookahead, ExceedsTheReachPlusTheStoppingDistance) {
-  const double a_plan = MpcConfig{}.planning_accel_fraction * VehicleParams{}.a_comb_max;
+  const double a_plan = planning_car(VehicleParams{}, MpcConfig{}).a_comb_max;
   const double factor = MpcConfig{}.adaptive_kmax.stop_distance_factor;
   const double refit = RoadOptions{}.refit_length;
   for (double horizon : {2.0, 9.0, 14.0}) {
@@ -242,8 +242,7 @@ TEST(EnvelopeTerminal, RowDerivativesMatchCentralDifferencesThroughTheAssembler)
   constexpr int N = 3;
   MpcConfig config;
   const VehicleParams car;
-  VehicleParams plan_car = car;
-  plan_car.a_comb_max *= config.planning_accel_fraction;
+  const VehicleParams plan_car = planning_car(car, config);
   const auto set = mpc::make_terminal_set("dd-envelope", {&config, car, plan_car, nullptr});
   Ipopt::SmartPtr<mpc::PathFollowingNlp> nlp =
       new mpc::PathFollowingNlp(N, 0.05, car, config.weights, set->constraint_pieces(), nullptr);

@@ -1,9 +1,11 @@
 // Closed-loop behaviour of the MPC with the kinematic model as plant.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "model/error.hpp"
 #include "model/curvilinear.hpp"
@@ -11,6 +13,7 @@
 #include "mpc/admissible.hpp"
 #include "mpc/backup_tracker.hpp"
 #include "mpc/controller.hpp"
+#include "mpc/fallback_policy.hpp"
 #include "mpc/terminal_function.hpp"
 #include "mpc_test_support.hpp"
 #include "safeset/discriminating_domain.hpp"
@@ -146,7 +149,7 @@ TEST(MpcClosedLoop, FaultInjectionCountsPlanBackupThenFailsafeSteps) {
   });
   EXPECT_EQ(backup, N);
   EXPECT_EQ(failsafe, 11);
-  EXPECT_EQ(controller.counters().plan_backup, N);
+  EXPECT_EQ(controller.counters().plan_backup(), N);
   EXPECT_EQ(controller.counters().failsafe, 11);
   EXPECT_GT(solved_after, 50);
 }
@@ -204,7 +207,7 @@ TEST(MpcController, NndkWithoutNetworkFileThrows) {
 TEST(MpcController, BackupTrackerBrakesWithinTheBudget) {
   const VehicleParams car;
   const MpcConfig config;
-  const double a_plan = car.a_comb_max * config.planning_accel_fraction;
+  const double a_plan = planning_car(car, config).a_comb_max;
   const mpc::BackupTracker tracker(car, config.backup, a_plan, config.feasibility_brake_fraction, config.ts);
   const SegmentRoad road({{500.0, 1.0 / 40.0}}, 10.0, 20.0);
   for (double v : {0.0, 0.01, 3.0, 8.0, 12.0, 30.0}) {
@@ -237,8 +240,8 @@ TEST(MpcController, BackupTrackerBrakesWithinTheBudget) {
 TEST(MpcController, BackupTrackerReturnsToItsOffset) {
   const VehicleParams car;
   const MpcConfig config;
-  const mpc::BackupTracker tracker(car, config.backup, 0.9 * car.a_comb_max, config.feasibility_brake_fraction,
-                                   config.ts);
+  const mpc::BackupTracker tracker(car, config.backup, planning_car(car, config).a_comb_max,
+                                   config.feasibility_brake_fraction, config.ts);
   const SegmentRoad road({{500.0, -1.0 / 60.0}}, 10.0, 20.0);
   PathState<double> x{10, 0.35, 0.02, 9.0};
   double max_d = x.d, min_d = x.d;
@@ -260,6 +263,55 @@ TEST(MpcController, BackupTrackerReturnsToItsOffset) {
 // A limit of 14 m/s: the bend enters the look-ahead window when the Z_DD speed of the
 // bend is no longer reachable within 2 s; the terminal bound is relaxed (braking at b)
 // instead of leaving the NLP infeasible. No fallback, admissible inputs, on the road.
+// A straight whose lane narrows on the left from 1.75 m to 1.2 m at s = 60 m.
+class NarrowingRoad : public SegmentRoad {
+ public:
+  NarrowingRoad() : SegmentRoad({{500.0, 0.0}}, 10.0, 20.0) {}
+  LaneWidths widths(double s) const override { return {s < 60.0 ? 1.75 : 1.2, 1.75}; }
+};
+
+// The backup's offset is clamped into the Z_DD band of the narrowest lane within its
+// stopping window (the band the envelope's d_max comes from), not of the lane at the
+// car: it stays in the narrow part it drives into before it stops.
+TEST(MpcController, BackupOffsetIsInTheBandOfTheNarrowestLaneAhead) {
+  const VehicleParams car;
+  const MpcConfig config;
+  const mpc::BackupTracker tracker(car, config.backup, planning_car(car, config).a_comb_max,
+                                   config.feasibility_brake_fraction, config.ts);
+  const NarrowingRoad road;
+  const double factor = config.adaptive_kmax.stop_distance_factor;
+  const double step = config.speed_limit_sample_step;
+  const OffsetBand narrow = dd_offset_band(car, {1.2, 1.75});
+  const OffsetBand wide = dd_offset_band(car, {1.75, 1.75});
+  ASSERT_LT(narrow.upper, 0.6);
+  // Fast, 40 m before the narrowing: it lies in the stopping window.
+  const PathState<double> fast{20.0, 0.6, 0.0, 12.0};
+  EXPECT_EQ(tracker.held_offset(fast.d, tracker.narrowest_ahead(fast, road, factor, step)), narrow.upper);
+  // Slow there: the car stops before it, the lane at the car bounds d_b.
+  const PathState<double> slow{20.0, 0.6, 0.0, 2.0};
+  EXPECT_EQ(tracker.held_offset(slow.d, tracker.narrowest_ahead(slow, road, factor, step)), 0.6);
+  EXPECT_EQ(tracker.held_offset(5.0, tracker.narrowest_ahead(slow, road, factor, step)), wide.upper);
+  EXPECT_EQ(tracker.held_offset(std::nan(""), tracker.narrowest_ahead(slow, road, factor, step)), 0.0);
+  // No window for a non-finite state: the lane at the car.
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(tracker.narrowest_ahead({20.0, 0.0, 0.0, inf}, road, factor, step).left, 1.75);
+  EXPECT_EQ(tracker.narrowest_ahead({70.0, 0.0, 0.0, 1e300}, road, factor, step).left, 1.2);
+  // Through the fallback: the offset it holds and rolls out.
+  mpc::OcpLayout layout;
+  layout.N = 200;  // 10 s: the roll-out reaches the narrow part
+  const mpc::FallbackPolicy fallback(layout, config, car);
+  mpc::Plan plan;
+  MpcStepResult r;
+  fallback.apply(plan, fast, road, r);
+  EXPECT_EQ(plan.backup_d, narrow.upper);
+  ASSERT_GT(r.plan_states.back().s, 70.0);
+  for (const PathState<double>& x : r.plan_states) {
+    if (x.s >= 60.0) {
+      EXPECT_LE(x.d, narrow.upper + 0.02) << "s " << x.s;
+    }
+  }
+}
+
 TEST(MpcClosedLoop, FastApproachRelaxesTheTerminalSetAndBrakes) {
   const VehicleParams car;
   const SegmentRoad road = mpc_test::straight_then_bend(150.0, 30.0, M_PI / 2, 150.0, 14.0);
@@ -328,11 +380,11 @@ TEST(MpcClosedLoop, NndkUsesTheNetworkAndFallsBackToZddAboveItsRange) {
   std::printf("Z_DD retries of network solves %d, full a_max retries %d\n", controller.counters().terminal_retries,
               controller.counters().full_accel_retries);
   std::printf("nndk-adaptive: %d solves, %d with the network, %d with Z_DD (kmax > 0.1), fallbacks %d\n", solved,
-              network_steps, zdd_steps, controller.counters().plan_backup + controller.counters().failsafe);
+              network_steps, zdd_steps, controller.counters().plan_backup() + controller.counters().failsafe);
   EXPECT_GT(network_steps, 100);
   EXPECT_GT(zdd_steps, 10);
   EXPECT_EQ(controller.counters().failsafe, 0);
-  EXPECT_EQ(controller.counters().plan_backup, 0);
+  EXPECT_EQ(controller.counters().plan_backup(), 0);
 }
 
 // Road-row screening is exact: on a narrow lane where the car cuts the bend up to the

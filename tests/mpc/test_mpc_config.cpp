@@ -81,6 +81,23 @@ TEST(MpcConfig, UnknownKeysAreRejectedWithAHint) {
 }
 
 // The backup tracker's gains: each bad value names its key.
+// Ipopt may only stop at points the controller's feasibility check accepts.
+TEST(MpcConfig, IpoptConstraintTolerancesAreWithinTheFeasibilityCheck) {
+  const std::string acceptable =
+      error_of(write_temp("mpc_acc.yaml", "mpc:\n  ipopt:\n    acceptable_constr_viol_tol: 1e-2\n"));
+  EXPECT_NE(acceptable.find("mpc.ipopt.acceptable_constr_viol_tol = 0.01 must be <= mpc.feasibility_tol"),
+            std::string::npos)
+      << acceptable;
+  const std::string tight = error_of(write_temp("mpc_cv.yaml", "mpc:\n  feasibility_tol: 1e-9\n"));
+  EXPECT_NE(tight.find("mpc.ipopt.constr_viol_tol = 1e-08 must be <= mpc.feasibility_tol"), std::string::npos)
+      << tight;
+  EXPECT_EQ(error_of(write_temp("mpc_acc_ok.yaml", "mpc:\n  ipopt:\n    acceptable_constr_viol_tol: 1e-5\n")), "");
+  // Left out, Ipopt's own default (1e-2) applies, and is refused.
+  MpcConfig without;
+  std::erase_if(without.ipopt_options, [](const auto& o) { return o.first == "acceptable_constr_viol_tol"; });
+  EXPECT_THROW(validate(without, "test"), InputError);
+}
+
 TEST(MpcConfig, BadBackupGainsNameTheKey) {
   const std::pair<const char*, const char*> cases[] = {
       {"natural_frequency: 0", "natural_frequency"},

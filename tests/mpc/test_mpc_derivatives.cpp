@@ -49,8 +49,7 @@ class NlpDerivatives : public ::testing::TestWithParam<Case> {
     if (c.variant == TerminalVariant::nndk_adaptive) network = toy_network();
     MpcWeights w;
     config_.terminal = c.variant;
-    VehicleParams plan_car = car_;
-    plan_car.a_comb_max *= config_.planning_accel_fraction;
+    const VehicleParams plan_car = planning_car(car_, config_);
     // Kept by the fixture: the NLP's data may point into it (dd-envelope's V(s)).
     terminal_ = mpc::make_terminal_set(terminal_name(c.variant), {&config_, car_, plan_car, network});
     mpc::TerminalSet* terminal = terminal_.get();

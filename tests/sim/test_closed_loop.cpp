@@ -230,7 +230,7 @@ TEST(ClosedLoop, InjectedSolverFailuresAreCaughtByTheFallbackChainAndCounted) {
   EXPECT_EQ(json.at(metric_key::plan_backup_steps), N);
   EXPECT_EQ(json.at(metric_key::road_departures), 0);
   EXPECT_FALSE(json.contains("infeasible_solves"));  // retired: it always equalled fallback_steps
-  EXPECT_EQ(mpc.counters().plan_backup, N);
+  EXPECT_EQ(mpc.counters().plan_backup(), N);
   EXPECT_EQ(mpc.counters().failsafe, injected - N);
 }
 
