@@ -6,6 +6,7 @@ add_library(advroad_sim
   metric_schema.cpp
   step_record.cpp
   random_road.cpp
+  scripted_leader.cpp
   stress.cpp
   falsify_case.cpp
   falsify_space.cpp

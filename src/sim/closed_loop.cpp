@@ -1,6 +1,9 @@
 #include "sim/closed_loop.hpp"
 
+#include <algorithm>
 #include <cmath>
+
+#include "sim/scripted_leader.hpp"
 
 namespace advroad {
 
@@ -81,6 +84,18 @@ RunResult run_closed_loop(const Road& road, MpcController& mpc, Plant& plant, co
   out.end = RunOutcome::time_limit;
   while (loop.time() < options.time_limit_s - 1e-9) {
     const FrenetPose now = loop.measure(road);
+    if (options.leader) {
+      const double gap = options.leader->rear_s() - (now.s + front_overhang_of(car));
+      out.min_gap_m = std::min(out.min_gap_m.value_or(gap), gap);
+      if (gap <= 0) {
+        out.collisions = 1;
+        out.end = RunOutcome::collision;
+        break;
+      }
+      const LeaderLimits limits = options.leader->limits(car);
+      mpc.set_path_limit(limits.limit);
+      mpc.set_obstacles(limits.obstacles_s);
+    }
     const bool growing = options.grow_road && options.grow_road(now);
     const double end_s = options.end_s >= 0 ? options.end_s : road.length() - options.end_margin_m;
     if (!growing && now.s >= end_s) {
@@ -93,11 +108,19 @@ RunResult run_closed_loop(const Road& road, MpcController& mpc, Plant& plant, co
       out.end = RunOutcome::left_road;
       break;
     }
+    const double t = loop.time();
     try {
       out.records.push_back(loop.step(road));
     } catch (const PlantDiverged&) {
       out.end = RunOutcome::plant_failed;
       break;
+    }
+    if (options.leader) {
+      StepRecord& r = out.records.back();
+      r.leader_id = "leader";
+      r.leader_gap = options.leader->rear_s() - (r.s + front_overhang_of(car));
+      r.leader_speed = options.leader->speed();
+      options.leader->advance(t, ts);
     }
     if (observer) observer(out.records.back());
     if (options.stop_at_departure && out.records.back().edge_margin < 0) {

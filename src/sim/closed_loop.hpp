@@ -16,6 +16,8 @@
 
 namespace advroad {
 
+class ScriptedLeader;
+
 struct ClosedLoopOptions {
   double time_limit_s = 600.0;
   double end_s = -1.0;             // stop at this s; < 0: the road's length less end_margin_m
@@ -31,6 +33,10 @@ struct ClosedLoopOptions {
   // it may extend the road and returns whether it may still grow. While it may, the
   // run does not end at the road's end; the end s follows the road's length.
   std::function<bool(const FrenetPose&)> grow_road;
+  // A car ahead (sim/scripted_leader.hpp), fed to the controller before each step as
+  // the plugin feeds a SUMO leader, moved one period after it. The run ends at
+  // contact: its rear bumper at or behind the ego's front bumper.
+  ScriptedLeader* leader = nullptr;
 };
 
 // An input applied instead of the controller's for one period (the SUMO plugin's
@@ -67,8 +73,12 @@ class ClosedLoop {
 struct RunResult {
   std::vector<StepRecord> records;
   RunMetrics metrics;
-  // completed, time_limit, left_road, plant_failed or (stop_at_departure) road_departure
+  // completed, time_limit, left_road, plant_failed, collision (leader) or (stop_at_departure) road_departure
   RunOutcome end = RunOutcome::time_limit;
+  // With a leader: the smallest gap from the ego's front bumper to its rear bumper
+  // (measured before each step, as the plugin does), and contacts (0 or 1: the run ends).
+  std::optional<double> min_gap_m;
+  int collisions = 0;
 };
 
 // Called after every step (progress lines).
