@@ -7,6 +7,7 @@ add_library(advroad_sim
   step_record.cpp
   random_road.cpp
   scripted_leader.cpp
+  random_leader.cpp
   stress.cpp
   falsify_case.cpp
   falsify_space.cpp

@@ -4,28 +4,9 @@
 #include <cmath>
 
 #include "safeset/discriminating_domain.hpp"
+#include "sim/split_mix.hpp"
 
 namespace advroad {
-namespace {
-
-// SplitMix64: a tiny generator whose sequence is fixed by its seed on every
-// platform (std distributions are not).
-class SplitMix {
- public:
-  explicit SplitMix(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
-  }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * (next() >> 11) * 0x1.0p-53; }
-
- private:
-  std::uint64_t state_;
-};
-
-}  // namespace
 
 double random_road_curvature_slope(const RandomRoadSpec& spec, const VehicleParams& car) {
   const LaneWidths lane{spec.half_width, spec.half_width};
@@ -46,7 +27,8 @@ std::vector<RoadPiece> random_road_pieces(const RandomRoadSpec& spec, const Vehi
     // The adversary favours the extremes: half the targets at +-kmax.
     double target = rng.uniform(-spec.kappa_max, spec.kappa_max);
     if (rng.uniform(0, 1) < 0.5) target = target < 0 ? -spec.kappa_max : spec.kappa_max;
-    const double transition = std::max(1.0, std::abs(target - kappa) / slope);
+    // Without the rate bound, a step in curvature (over 1 m, as the falsifier's).
+    const double transition = spec.rate_bound ? std::max(1.0, std::abs(target - kappa) / slope) : 1.0;
     pieces.push_back(RoadPiece::clothoid(transition, kappa, target, spec.speed_limit, widths));
     const double hold = rng.uniform(spec.hold_min_m, spec.hold_max_m);
     pieces.push_back(target == 0.0 ? RoadPiece::straight(hold, spec.speed_limit, widths)

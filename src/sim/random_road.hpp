@@ -26,6 +26,7 @@ struct RandomRoadSpec {
   double ts = 0.05;               // control step [s]
   double hold_min_m = 5.0, hold_max_m = 60.0;  // lengths of constant-curvature stretches
   double straight_start_m = 30.0; // a straight run-up before the adversary plays
+  bool rate_bound = true;         // curvature changes at the curvature-rate bound (else over 1 m)
 };
 
 // Largest dkappa/ds the proposition allows at speeds up to the road's top speed

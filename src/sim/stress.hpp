@@ -13,6 +13,7 @@
 #include "mpc/mpc_config.hpp"
 #include "mpc/terminal_function.hpp"
 #include "sim/plant.hpp"
+#include "sim/random_leader.hpp"
 #include "sim/random_road.hpp"
 
 namespace advroad {
@@ -38,6 +39,14 @@ struct StressOutcome {
   double max_kmax_gap = 0.0;
   int candidate_infeasible_steps = 0;
   int solver_failure_steps = 0;
+  // The first solve was accepted with its terminal set (false: the start lies outside
+  // the controller's feasible set, where the guarantee promises nothing).
+  bool start_feasible = true;
+  // With a leader (StressSetup::leader): the smallest gap from the front bumper to its
+  // rear bumper, and contacts (0 or 1: the run ends there).
+  bool leader = false;
+  double min_gap_m = 0.0;
+  int collisions = 0;
 };
 
 struct StressSetup {
@@ -47,6 +56,10 @@ struct StressSetup {
   VehicleParams car;
   PlantParams plant;
   double time_limit_s = 120.0;
+  double start_v = 0.0;         // start speed [m/s]
+  // An adversarial car ahead on every road (sim/random_leader.hpp).
+  bool leader = false;
+  RandomLeaderSpec leader_spec;
   // The nndk-adaptive network, loaded once (unused by the other variants).
   std::shared_ptr<const SmoothTerminalFunction> network;
 };
@@ -64,9 +77,14 @@ struct StressSummary {
   double min_edge_margin_m = 0.0, mean_speed_mps = 0.0, solve_time_mean_s = 0.0;
   int terminal_relaxed_steps = 0, candidate_infeasible_steps = 0, solver_failure_steps = 0;
   double max_kmax_gap = 0.0;
+  int start_infeasible = 0;
+  int leader_runs = 0, collisions = 0;
+  double min_gap_m = 0.0;  // over the runs with a leader
 };
 std::vector<StressSummary> summarise(const std::vector<StressOutcome>& outcomes);
 
+// The tables gain the start-infeasible, collision and gap columns when a run had a
+// leader or started outside the feasible set (else they are as before).
 std::string stress_table_markdown(const std::vector<StressSummary>& rows);
 std::string stress_table_csv(const std::vector<StressSummary>& rows);
 

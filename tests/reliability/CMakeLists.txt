@@ -33,6 +33,17 @@ stress_case(discriminating_domain 200 dd-adaptive,dd-fixed --safe dd-adaptive,dd
 stress_case(nndk 50 nndk-adaptive --safe nndk-adaptive)
 stress_case(no_terminal_set 20 none --fails none)
 
+# The adversarial leader (issue 17): on every road a car ahead that brakes at random
+# times at up to b_L = 9 m/s^2 and stops; dd-envelope, whose envelope stops before the
+# leader's worst-case stopping point, must complete every road with 0 collisions and 0
+# departures. Longer roads than above (the leader's stop and stand take their time).
+add_test(NAME stress.leader
+         COMMAND ${ADVROAD} stress --roads 6 --variants dd-envelope --leader --length 120 --run-up 10 --horizon-s 2 --seed 1
+                 --jobs 2 --out ${REL}/stress/leader)
+add_test(NAME stress.leader.check COMMAND ${CHECK_STRESS} ${REL}/stress/leader/stress.json --safe dd-envelope)
+set_tests_properties(stress.leader PROPERTIES LABELS "stress;slow" PROCESSORS 2 TIMEOUT 2400 FIXTURES_SETUP stress_leader)
+set_tests_properties(stress.leader.check PROPERTIES LABELS "stress;slow" FIXTURES_REQUIRED stress_leader)
+
 include(${CMAKE_CURRENT_SOURCE_DIR}/bad_input.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/fault_injection.cmake)
 

@@ -97,6 +97,10 @@ bad_input(nndk_without_network      2 "nndk-adaptive needs --network FILE"
           COMMAND ${ADVROAD} stress --roads 1 --variants nndk-adaptive --out out)
 bad_input(unwritable_output_run     2 "out/run: output folder cannot be created: .*/out is not a folder"
           TOUCH out COMMAND ${ADVROAD} run ${CITY} --out out/run)
+bad_input(stress_leader_decel       2 "--leader-decel 0\\.000000 must be a deceleration > 0"
+          COMMAND ${ADVROAD} stress --roads 1 --leader --leader-decel 0 --out out)
+bad_input(stress_start_speed        2 "--start-speed 30\\.000000 must be in \\[0, --speed-limit\\]"
+          COMMAND ${ADVROAD} stress --roads 1 --start-speed 30 --out out)
 bad_input(unwritable_output_stress  2 "out/stress: output folder cannot be created"
           TOUCH out COMMAND ${ADVROAD} stress --roads 1 --out out/stress)
 bad_input(option_wrong_type         2 "Could not convert: --roads = many"

@@ -2,9 +2,10 @@
 """Checks a stress.json of `advroad stress` against the safety guarantee.
 
   check_stress.py STRESS_JSON --safe VARIANT[,VARIANT...]
-      every run of these variants completed its road with 0 road departures and
-      0 fail-safe steps (steps where no fallback plan was left); every road of the
-      file ran for each of them, without errors.
+      every run of these variants completed its road with 0 road departures,
+      0 fail-safe steps (steps where no fallback plan was left) and, with a leader
+      (stress --leader), 0 collisions; every road of the file ran for each of them,
+      without errors.
   check_stress.py STRESS_JSON --fails VARIANT
       the variant (no terminal set at a short horizon) leaves the road or runs out of
       fallback plans on at least one road.
@@ -37,6 +38,8 @@ def main():
                 bad.append(f"{r['road_departures']} road departure(s)")
             if r["failsafe_steps"] != 0:
                 bad.append(f"{r['failsafe_steps']} fail-safe step(s)")
+            if r.get("collisions", 0) != 0:
+                bad.append(f"a collision with the leader (min gap {r['min_gap_m']:.3f} m)")
             if not r["completed"]:
                 bad.append(f"did not complete ({r['end']})")
             if bad:
@@ -44,7 +47,9 @@ def main():
                                 f" (min edge margin {r['min_edge_margin_m']:.3f} m, fallback steps {r['fallback_steps']})")
         fallbacks = sum(r["fallback_steps"] for r in mine)
         margin = min((r["min_edge_margin_m"] for r in mine), default=float("nan"))
-        print(f"{variant}: {len(mine)} roads, min edge margin {margin:.3f} m, fallback steps {fallbacks}")
+        gaps = [r["min_gap_m"] for r in mine if r.get("leader")]
+        gap = f", min gap to the leader {min(gaps):.3f} m" if gaps else ""
+        print(f"{variant}: {len(mine)} roads, min edge margin {margin:.3f} m, fallback steps {fallbacks}{gap}")
     for variant in filter(None, args.fails.split(",")):
         mine = [r for r in runs if r["variant"] == variant]
         failing = [r for r in mine if r["road_departures"] > 0 or r["failsafe_steps"] > 0]

@@ -4,6 +4,7 @@ target_compile_definitions(test_closed_loop PRIVATE ADVROAD_SOURCE_DIR="${PROJEC
 advroad_add_test(test_step_record SOURCES test_step_record.cpp LIBS advroad_sim LABELS sim)
 advroad_add_test(test_falsify SOURCES test_falsify.cpp LIBS advroad_sim LABELS sim)
 advroad_add_test(test_scripted_leader SOURCES test_scripted_leader.cpp LIBS advroad_sim LABELS sim)
+advroad_add_test(test_stress_families SOURCES test_stress_families.cpp LIBS advroad_sim LABELS sim)
 # The fault-injection sweep: 32 closed-loop runs through a bend, minutes. One label
 # only: gtest_discover_tests spreads a list over separate properties.
 advroad_add_test(test_fallback_sweep SOURCES test_fallback_sweep.cpp LIBS advroad_sim LABELS slow)

@@ -44,6 +44,10 @@ struct StressOptions {
   std::string plant = default_plant_file();
   std::string network;  // nndk-adaptive; empty: the --config file's mpc.nndk.network_file
   std::string replay;   // a case file of advroad falsify (falsify_case.json)
+  double start_v = 0.0;
+  bool no_rate_bound = false;
+  bool leader = false;
+  RandomLeaderSpec leader_spec;
 };
 
 std::vector<std::string> split(const std::string& text) {
@@ -99,6 +103,9 @@ int run(const StressOptions& o) {
   check_positive("--speed-limit", o.speed_limit);
   check_positive("--steering-rate", o.steering_rate);
   check_positive("--time-limit", o.time_limit_s);
+  if (!(o.start_v >= 0 && o.start_v <= o.speed_limit))
+    throw InputError("--start-speed " + std::to_string(o.start_v) + " must be in [0, --speed-limit]");
+  if (o.leader) validate(o.leader_spec);
   if (!(o.run_up_m >= 0 && o.run_up_m < o.length_m))
     throw InputError("--run-up " + std::to_string(o.run_up_m) + " must be in [0, --length)");
   StressSetup setup;
@@ -111,6 +118,10 @@ int run(const StressOptions& o) {
   setup.time_limit_s = o.time_limit_s;
   setup.road = {o.kappa_max, o.length_m, o.half_width, o.speed_limit, o.steering_rate, setup.mpc.ts};
   setup.road.straight_start_m = o.run_up_m;
+  setup.road.rate_bound = !o.no_rate_bound;
+  setup.start_v = o.start_v;
+  setup.leader = o.leader;
+  setup.leader_spec = o.leader_spec;
   try {
     check_dd_parameters(o.kappa_max, setup.car, {o.half_width, o.half_width});
   } catch (const InputError& e) {
@@ -158,9 +169,10 @@ int run(const StressOptions& o) {
         }
         outcomes.push_back(stress_outcome_from_json(j));
         const StressOutcome& r = outcomes.back();
-        fmt::print(stderr, "[{}/{}] {:<14} road {:4}: {:<12} departures {}, fallbacks {}, fail-safe {}, relaxed {}, candidate-infeasible {}\n",
+        fmt::print(stderr, "[{}/{}] {:<14} road {:4}: {:<12} departures {}, fallbacks {}, fail-safe {}, relaxed {}, candidate-infeasible {}{}\n",
                    end.finished, end.total, r.variant, r.road, r.completed ? "completed" : r.end, r.road_departures, r.fallback_steps,
-                   r.failsafe_steps, r.terminal_relaxed_steps, r.candidate_infeasible_steps);
+                   r.failsafe_steps, r.terminal_relaxed_steps, r.candidate_infeasible_steps,
+                   r.leader ? fmt::format(", collisions {}, min gap {:.2f} m", r.collisions, r.min_gap_m) : std::string());
       });
   if (reported < cases.size())
     errors.push_back(std::to_string(cases.size() - reported) + " of " + std::to_string(cases.size()) + " runs did not report");
@@ -181,7 +193,12 @@ int run(const StressOptions& o) {
   nlohmann::json summary = {{"roads", o.roads},         {"seed", o.seed},           {"kappa_max", o.kappa_max},
                             {"length_m", o.length_m},   {"run_up_m", o.run_up_m},   {"half_width", o.half_width},
                             {"speed_limit", o.speed_limit}, {"horizon_s", o.horizon_s}, {"steering_rate", o.steering_rate},
-                            {"variants", variants},     {"runs", all},              {"errors", errors}};
+                            {"variants", variants},     {"runs", all},              {"errors", errors},
+                            {"start_speed", o.start_v}, {"rate_bound", !o.no_rate_bound}};
+  if (o.leader)
+    summary["leader"] = {{"worst_decel_mps2", o.leader_spec.worst_decel_mps2},
+                         {"standstill_gap_m", o.leader_spec.standstill_gap_m},
+                         {"brakings_max", o.leader_spec.brakings_max}};
   std::ofstream(dir / "stress.json") << summary.dump(1) << '\n';
   std::printf("%s", stress_table_markdown(rows).c_str());
   for (const std::string& e : errors) std::fprintf(stderr, "error: %s\n", e.c_str());
@@ -210,6 +227,14 @@ void add_stress_command(CLI::App& app, Action& action) {
   cmd->add_option("--vehicle", o->vehicle, "Vehicle parameters")->capture_default_str();
   cmd->add_option("--plant", o->plant, "Plant parameters")->capture_default_str();
   cmd->add_option("--network", o->network, "NNDK network for nndk-adaptive (default: mpc.nndk.network_file of --config)");
+  cmd->add_option("--start-speed", o->start_v, "Start speed [m/s], up to --speed-limit")->capture_default_str();
+  cmd->add_flag("--no-rate-bound", o->no_rate_bound, "Curvature changes over 1 m instead of at the curvature-rate bound");
+  cmd->add_flag("--leader", o->leader, "A car ahead on every road that brakes at random times at up to b_L and stops");
+  cmd->add_option("--leader-decel", o->leader_spec.worst_decel_mps2, "--leader: its worst-case deceleration b_L [m/s^2]")
+      ->capture_default_str();
+  cmd->add_option("--leader-brakings", o->leader_spec.brakings_max, "--leader: at most this many brakings per road")
+      ->capture_default_str();
+  cmd->add_option("--standstill-gap", o->leader_spec.standstill_gap_m, "--leader: standstill gap g_0 [m]")->capture_default_str();
   cmd->add_option("--replay", o->replay, "Run one case file of advroad falsify (worst_case.json) instead of random roads");
   cmd->callback([o, &action] { action = [o] { return run(*o); }; });
 }
