@@ -95,6 +95,8 @@ FalsifyOutcome outcome_of(const RunResult& run, double run_up_end, double free_r
   o.distance_m = m.distance_m;
   o.sim_time_s = m.sim_time_s;
   o.max_speed_mps = m.v_max_mps;
+  o.min_gap_m = run.min_gap_m.value_or(0.0);
+  o.collisions = run.collisions;
   return o;
 }
 
@@ -115,7 +117,7 @@ nlohmann::json to_json(const FalsifyCase& c) {
     for (const RoadPiece& p : s) pieces.push_back(piece_json(p));
     segments.push_back(pieces);
   }
-  return {{"space", c.space},
+  nlohmann::json out = {{"space", c.space},
           {"variant", c.variant},
           {"horizon_s", c.horizon_s},
           {"reveal", reveal_name(c.reveal)},
@@ -124,6 +126,8 @@ nlohmann::json to_json(const FalsifyCase& c) {
           {"time_limit_s", c.time_limit_s},
           {"segments", segments},
           {"config", {{"mpc", c.mpc_file}, {"vehicle", c.vehicle_file}, {"plant", c.plant_file}, {"network", c.network_file}}}};
+  if (c.leader) out["leader"] = to_json(*c.leader);
+  return out;
 }
 
 FalsifyCase falsify_case_from_json(const nlohmann::json& j, const std::string& where) {
@@ -147,6 +151,7 @@ FalsifyCase falsify_case_from_json(const nlohmann::json& j, const std::string& w
       c.segments.push_back(segment);
     }
     if (c.segments.empty()) throw InputError("segments: none");
+    if (j.contains("leader")) c.leader = scripted_leader_from_json(j.at("leader"));
     const nlohmann::json& config = j.at("config");
     c.mpc_file = config.at("mpc");
     c.vehicle_file = config.at("vehicle");
@@ -175,11 +180,15 @@ FalsifyCase read_falsify_case(const std::string& path) {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FalsifyOutcome, end, completed, start_feasible, min_edge_margin_m, road_margin_m,
                                    road_departures, fallback_steps, failsafe_steps, terminal_relaxed_steps,
                                    candidate_infeasible_steps, solver_failure_steps, distance_m, sim_time_s,
-                                   max_speed_mps)
+                                   max_speed_mps, min_gap_m, collisions)
 
 nlohmann::json to_json(const FalsifyOutcome& o) { return o; }
 
 FalsifyOutcome falsify_outcome_from_json(const nlohmann::json& j) { return j.get<FalsifyOutcome>(); }
+
+double falsify_objective(const FalsifyOutcome& o, bool with_leader) {
+  return with_leader ? std::min(o.road_margin_m, o.min_gap_m) : o.road_margin_m;
+}
 
 FalsifyContext load_falsify_context(const FalsifyCase& c) {
   FalsifyContext context;
@@ -240,6 +249,11 @@ FalsifyRun run_falsify_case(const FalsifyCase& c, const FalsifyContext& context,
     }
     return !finished;
   };
+  std::optional<ScriptedLeader> leader;
+  if (c.leader) {
+    leader.emplace(*c.leader, c.start_s + front_overhang_of(car));
+    options.leader = &*leader;
+  }
   out.run = run_closed_loop(road, mpc, plant, car, options);
   out.road = road;
   const RunResult& run = out.run;

@@ -20,6 +20,7 @@
 #include "mpc/terminal_function.hpp"
 #include "road/road_pieces.hpp"
 #include "sim/closed_loop.hpp"
+#include "sim/scripted_leader.hpp"
 
 namespace advroad {
 
@@ -65,6 +66,8 @@ struct FalsifyCase {
   // segments[0] is known from the start (the run-up); the rest come from the source
   // (whole: all at the start). A recorded case holds every segment revealed.
   std::vector<RoadSegment> segments;
+  // A car ahead with its braking script (the leader space), or none.
+  std::optional<ScriptedLeaderSpec> leader;
   // Configuration files (absolute paths).
   std::string mpc_file, vehicle_file, plant_file, network_file;
 };
@@ -91,8 +94,15 @@ struct FalsifyOutcome {
   int terminal_relaxed_steps = 0, candidate_infeasible_steps = 0, solver_failure_steps = 0;
   double distance_m = 0.0, sim_time_s = 0.0;
   double max_speed_mps = 0.0;
+  // With a leader: the smallest gap from the front bumper to its rear bumper (0
+  // without one), and contacts (0 or 1: the run ends there).
+  double min_gap_m = 0.0;
+  int collisions = 0;
 };
 nlohmann::json to_json(const FalsifyOutcome& o);
+// What the search minimises: the road margin, and with a leader the smaller of it and
+// the gap (both reach 0 where the guarantee breaks: a corner on the edge, contact).
+double falsify_objective(const FalsifyOutcome& o, bool with_leader);
 FalsifyOutcome falsify_outcome_from_json(const nlohmann::json& j);
 
 // Everything an evaluation needs that is loaded once.

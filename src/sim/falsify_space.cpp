@@ -83,6 +83,23 @@ class ReactiveKnots final : public SegmentSource {
   int next_ = 0;
 };
 
+// The leader space's car ahead, from the coordinates after the road's knots.
+ScriptedLeaderSpec leader_of(const FalsifySpaceSpec& spec, const VehicleParams& car, const std::vector<double>& x,
+                             double speed_limit, double start_v) {
+  std::size_t i = kLeading + 2 * static_cast<std::size_t>(spec.knots);
+  ScriptedLeaderSpec leader;
+  leader.worst_decel_mps2 = spec.leader_decel;
+  leader.standstill_gap_m = spec.standstill_gap_m;
+  leader.start_gap_m = spec.standstill_gap_m + start_v * start_v / (2.0 * car.a_comb_max) + 0.5 +
+                       unit(x, i) * spec.leader_gap_max_m;
+  leader.speed_mps = unit(x, i + 1) * speed_limit;
+  i += 2;
+  for (int k = 0; k < spec.brakings; ++k, i += 3)
+    leader.brakings.push_back({unit(x, i) * spec.braking_window_s, (0.05 + 0.95 * unit(x, i + 1)) * spec.leader_decel,
+                               0.3 + 8.0 * unit(x, i + 2)});
+  return leader;
+}
+
 void check_range(const char* option, double value, double lo, double hi) {
   if (!(value >= lo && value <= hi))
     throw InputError(std::string(option) + " " + std::to_string(value) + " must be in [" + std::to_string(lo) + ", " +
@@ -91,12 +108,20 @@ void check_range(const char* option, double value, double lo, double hi) {
 
 }  // namespace
 
-std::string space_name(FalsifySpace space) { return space == FalsifySpace::road ? "road" : "reactive"; }
+std::string space_name(FalsifySpace space) {
+  switch (space) {
+    case FalsifySpace::road: return "road";
+    case FalsifySpace::reactive: return "reactive";
+    case FalsifySpace::leader: return "leader";
+  }
+  return "unknown";
+}
 
 FalsifySpace parse_space(const std::string& name) {
   if (name == "road") return FalsifySpace::road;
   if (name == "reactive") return FalsifySpace::reactive;
-  throw InputError("--space: unknown search space '" + name + "' (road, reactive)");
+  if (name == "leader") return FalsifySpace::leader;
+  throw InputError("--space: unknown search space '" + name + "' (road, reactive, leader)");
 }
 
 void validate(const FalsifySpaceSpec& spec, const VehicleParams& car) {
@@ -115,11 +140,22 @@ void validate(const FalsifySpaceSpec& spec, const VehicleParams& car) {
   } catch (const InputError& e) {
     throw InputError(std::string("--kappa-max / --half-width: ") + e.what());
   }
+  if (spec.space == FalsifySpace::leader) {
+    if (spec.brakings < 1 || spec.brakings > 20)
+      throw InputError("--brakings " + std::to_string(spec.brakings) + " must be in [1, 20]");
+    ScriptedLeaderSpec leader;
+    leader.worst_decel_mps2 = spec.leader_decel;
+    leader.standstill_gap_m = spec.standstill_gap_m;
+    validate(leader);
+    check_range("--leader-gap-max", spec.leader_gap_max_m, 0.0, 1e4);
+    check_range("--braking-window", spec.braking_window_s, 0.0, 1e4);
+  }
   if (!(free_room(spec, car, spec.start_mu_max) > 0))
     throw InputError("--half-width " + std::to_string(spec.half_width) + " leaves the car no room at --start-mu");
 }
 
 int space_dimension(const FalsifySpaceSpec& spec) {
+  if (spec.space == FalsifySpace::leader) return kLeading + 2 * spec.knots + 2 + 3 * spec.brakings;
   return kLeading + (spec.space == FalsifySpace::road ? 2 : 3) * spec.knots;
 }
 
@@ -128,19 +164,20 @@ FalsifyCase decode_case(const FalsifySpaceSpec& spec, const VehicleParams& car, 
   if (static_cast<int>(x.size()) != space_dimension(spec)) throw InputError("falsify: a point of the wrong dimension");
   FalsifyCase c = base;
   c.space = space_name(spec.space);
-  c.reveal = spec.space == FalsifySpace::road ? RoadReveal::whole : RoadReveal::lookahead;
+  c.reveal = spec.space == FalsifySpace::reactive ? RoadReveal::lookahead : RoadReveal::whole;
   const double limit = speed_limit_of(spec, x);
   c.start_v = unit(x, 1) * limit;
   c.start_mu = (2.0 * unit(x, 3) - 1.0) * spec.start_mu_max;
   c.start_d = -car.rear_to_centre * std::sin(c.start_mu) +
               (2.0 * unit(x, 2) - 1.0) * spec.start_d_fraction * free_room(spec, car, c.start_mu);
   c.segments = {{RoadPiece::straight(spec.run_up_m, limit, widths_of(spec))}};
+  if (spec.space == FalsifySpace::leader) c.leader = leader_of(spec, car, x, limit, c.start_v);
   return c;
 }
 
 std::unique_ptr<SegmentSource> decode_source(const FalsifySpaceSpec& spec, const VehicleParams& car,
                                              const std::vector<double>& x) {
-  if (spec.space == FalsifySpace::road) return std::make_unique<RecordedSegments>(fixed_knots(spec, car, x));
+  if (spec.space != FalsifySpace::reactive) return std::make_unique<RecordedSegments>(fixed_knots(spec, car, x));
   return std::make_unique<ReactiveKnots>(spec, car, x);
 }
 

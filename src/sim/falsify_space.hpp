@@ -23,6 +23,13 @@
 //   sign(kappa_k) = -sign((1 - w_k) d / d_room + w_k mu / start_mu_ref), i.e. a bend
 //   that carries a car which sits (w_k = 0) or heads (w_k = 1) to one side further to
 //   that side.
+// - leader: the road space's knots, and a car ahead (sim/scripted_leader.hpp) whose
+//   script is searched: (gap, speed), then per braking (t, decel, duration). Its
+//   cruise speed is x times the speed limit; its start gap g_0 + the ego's stopping
+//   distance from its start speed at a_max + x leader_gap_max_m (else most starts
+//   would lie outside the feasible set); braking k starts at x braking_window_s,
+//   decelerates at (0.05 + 0.95 x) b_L (b_L: leader_decel) for 0.3 + 8 x seconds.
+//   The objective is the smaller of the road margin and the gap (falsify_objective).
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -33,7 +40,7 @@
 
 namespace advroad {
 
-enum class FalsifySpace { road, reactive };
+enum class FalsifySpace { road, reactive, leader };
 std::string space_name(FalsifySpace space);
 FalsifySpace parse_space(const std::string& name);  // InputError naming the value
 
@@ -50,6 +57,12 @@ struct FalsifySpaceSpec {
   double speed_limit_min = 5.0, speed_limit_max = 22.2;
   double start_d_fraction = 0.5;
   double start_mu_max = 0.05;      // [rad]
+  // leader
+  int brakings = 4;                // 1 .. 20
+  double leader_decel = 9.0;       // b_L [m/s^2]
+  double standstill_gap_m = 3.0;   // g_0
+  double leader_gap_max_m = 40.0;
+  double braking_window_s = 40.0;
 };
 
 // InputError naming the option (given as the CLI's flag names) when out of range.

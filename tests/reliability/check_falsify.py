@@ -8,7 +8,8 @@
   that add up, the worst no better than the best-so-far curve's last value, and the
   worst case file replayed by `advroad stress --replay` gives the worst's margin
   exactly (the JSON numbers round-trip every bit);
-- bad input (unknown space or variant, budget or jobs <= 0): one error line, exit 2,
+- leader space (6 evaluations, 1 restart): the same, and its collisions counted;
+- bad input (unknown space or variant, budget or jobs <= 0, a leader deceleration 0): one error line, exit 2,
   and no output folder.
 """
 import json
@@ -22,9 +23,9 @@ SHORT = ["--variant", "dd-adaptive", "--horizon-s", "2", "--hold-min", "3", "--h
 FIELDS = ["evaluations", "departures", "collisions", "start_infeasible", "worst", "best_so_far", "runs", "errors"]
 
 
-def falsify(advroad, out, space, budget, jobs, problems):
+def falsify(advroad, out, space, budget, jobs, problems, extra=()):
     shutil.rmtree(out, ignore_errors=True)
-    cmd = [advroad, "falsify", "--space", space, "--budget", str(budget), "--jobs", str(jobs), "--out", out] + SHORT
+    cmd = [advroad, "falsify", "--space", space, "--budget", str(budget), "--jobs", str(jobs), "--out", out] + SHORT + list(extra)
     run = subprocess.run(cmd, capture_output=True, text=True)
     if run.returncode != 0:
         problems.append(f"{space}: exit {run.returncode}: {run.stderr[-2000:]}")
@@ -51,6 +52,11 @@ def falsify(advroad, out, space, budget, jobs, problems):
     departures = sum(1 for r in valid if r["outcome"]["road_departures"] > 0)
     if departures != data["departures"]:
         problems.append(f"{space}: {data['departures']} departures reported, {departures} in the runs")
+    collisions = sum(1 for r in valid if r["outcome"]["collisions"] > 0)
+    if collisions != data["collisions"]:
+        problems.append(f"{space}: {data['collisions']} collisions reported, {collisions} in the runs")
+    if space == "leader" and valid and not all(r["objective"] <= r["outcome"]["min_gap_m"] for r in valid):
+        problems.append(f"{space}: an objective above its run's gap to the leader")
     for key in ["fallback_steps", "failsafe_steps", "terminal_relaxed_steps", "candidate_infeasible_steps"]:
         if key not in worst.get("outcome", {}):
             problems.append(f"{space}: the worst has no count {key}")
@@ -80,11 +86,14 @@ def bad_input(advroad, work, problems):
         "budget 0": ["--budget", "0"],
         "jobs 0": ["--jobs", "0"],
         "budget -3": ["--budget", "-3"],
+        "leader decel 0": ["--space", "leader", "--leader-decel", "0"],
     }
     for name, args in cases.items():
         out = os.path.join(work, "bad")
         shutil.rmtree(out, ignore_errors=True)
         base = ["--space", "road", "--budget", "4", "--jobs", "1", "--variant", "dd-adaptive"]
+        if "--space" in args:
+            base = base[2:]
         run = subprocess.run([advroad, "falsify"] + base + args + ["--out", out], capture_output=True, text=True)
         text = (run.stdout + run.stderr).strip()
         if run.returncode != 2 or len(text.splitlines()) != 1 or "error" not in text:
@@ -100,6 +109,7 @@ def main():
     bad_input(advroad, work, problems)
     falsify(advroad, os.path.join(work, "road"), "road", 20, 2, problems)
     falsify(advroad, os.path.join(work, "reactive"), "reactive", 8, 1, problems)
+    falsify(advroad, os.path.join(work, "leader"), "leader", 6, 1, problems, ["--braking-window", "6"])
     for p in problems:
         print("FAIL:", p)
     return 1 if problems else 0

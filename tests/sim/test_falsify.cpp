@@ -98,7 +98,50 @@ TEST(FalsifySpace, BadSpecsAreInputErrors) {
   spec = {};
   spec.speed_limit_max = 30.0;
   EXPECT_THROW(validate(spec, car), InputError);
-  EXPECT_THROW(parse_space("leader"), InputError);
+  EXPECT_THROW(parse_space("leaderboard"), InputError);
+  spec = {};
+  spec.space = FalsifySpace::leader;
+  spec.leader_decel = 0.0;
+  EXPECT_THROW(validate(spec, car), InputError);
+  spec.leader_decel = 9.0;
+  spec.brakings = 0;
+  EXPECT_THROW(validate(spec, car), InputError);
+}
+
+TEST(FalsifySpace, LeaderScriptStaysWithinBL) {
+  const VehicleParams car;
+  FalsifySpaceSpec spec;
+  spec.space = parse_space("leader");
+  spec.brakings = 3;
+  validate(spec, car);
+  EXPECT_EQ(space_dimension(spec), 4 + 2 * spec.knots + 2 + 3 * 3);
+  for (const double u : {0.0, 0.37, 1.0}) {
+    const std::vector<double> x(static_cast<std::size_t>(space_dimension(spec)), u);
+    const FalsifyCase c = decode_case(spec, car, x, FalsifyCase{});
+    ASSERT_TRUE(c.leader.has_value());
+    EXPECT_EQ(c.reveal, RoadReveal::whole);
+    EXPECT_EQ(c.leader->brakings.size(), 3u);
+    for (const LeaderBraking& b : c.leader->brakings) {
+      EXPECT_GT(b.decel_mps2, 0.0);
+      EXPECT_LE(b.decel_mps2, spec.leader_decel);
+      EXPECT_GE(b.t_s, 0.0);
+      EXPECT_LE(b.t_s, spec.braking_window_s);
+    }
+    // Outside the ego's stopping distance at the start (the premise of the guarantee).
+    EXPECT_GT(c.leader->start_gap_m, spec.standstill_gap_m + c.start_v * c.start_v / (2 * car.a_comb_max));
+    EXPECT_LE(c.leader->speed_mps, c.segments[0][0].speed_limit);
+    // The road's knots are the road space's.
+    FalsifySpaceSpec road = spec;
+    road.space = FalsifySpace::road;
+    const std::vector<double> xr(x.begin(), x.begin() + space_dimension(road));
+    const RoadSegment a = decode_source(spec, car, x)->next({}), b = decode_source(road, car, xr)->next({});
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].length, b[i].length);
+      EXPECT_EQ(a[i].kappa_end, b[i].kappa_end);
+    }
+    validate(*c.leader);
+  }
 }
 
 TEST(FalsifyCaseFile, RoundTripsEveryBit) {
@@ -109,11 +152,19 @@ TEST(FalsifyCaseFile, RoundTripsEveryBit) {
   c.start_v = std::nextafter(7.0, 8.0);
   c.segments = {{RoadPiece::straight(30.0, 13.89)}, {RoadPiece::clothoid(1.0 / 3.0, 0.0, -0.05, 13.89), RoadPiece::arc(7.1, -0.05, 13.89)}};
   c.mpc_file = "/a/mpc.yaml";
+  c.leader = ScriptedLeaderSpec{};
+  c.leader->start_gap_m = 1.0 / 3.0;
+  c.leader->brakings = {{1.0 / 7.0, 9.0, 2.5}};
   const FalsifyCase back = falsify_case_from_json(nlohmann::json::parse(to_json(c).dump()), "test");
   EXPECT_EQ(to_json(back), to_json(c));
   EXPECT_EQ(back.start_v, c.start_v);
   EXPECT_EQ(back.segments[1][0].length, c.segments[1][0].length);
+  ASSERT_TRUE(back.leader.has_value());
+  EXPECT_EQ(back.leader->brakings[0].t_s, c.leader->brakings[0].t_s);
   EXPECT_THROW(falsify_case_from_json(nlohmann::json::object(), "x.json"), InputError);
+  nlohmann::json bad = to_json(c);
+  bad["leader"]["brakings"][0]["decel_mps2"] = 10.0;  // above b_L
+  EXPECT_THROW(falsify_case_from_json(bad, "x.json"), InputError);
 }
 
 }  // namespace

@@ -106,7 +106,7 @@ int run_restart(const FalsifyOptions& o, const FalsifyCase& base, const FalsifyC
       const FalsifyRun run = run_falsify_case(c, context, *source);
       c.segments = run.segments;
       line["outcome"] = to_json(run.outcome);
-      if (run.outcome.start_feasible) f = run.outcome.road_margin_m;
+      if (run.outcome.start_feasible) f = falsify_objective(run.outcome, c.leader.has_value());
     } catch (const std::exception& e) {
       line["error"] = e.what();
     }
@@ -239,12 +239,13 @@ int run(FalsifyOptions o) {
   }
   std::vector<double> objective, best_so_far;
   std::vector<bool> valid;
-  int departures = 0, start_infeasible = 0, failed = 0;
+  int departures = 0, collisions = 0, start_infeasible = 0, failed = 0;
   double best = std::numeric_limits<double>::infinity();
   std::size_t worst = 0;
   for (std::size_t i = 0; i < all.size(); ++i) {
     const Evaluation& e = all[i];
     departures += e.valid && e.outcome.road_departures > 0;
+    collisions += e.valid && e.outcome.collisions > 0;
     start_infeasible += e.error.empty() && !e.valid;
     failed += !e.error.empty();
     if (e.objective < best) {
@@ -290,6 +291,7 @@ int run(FalsifyOptions o) {
   for (const Evaluation& e : all) evaluations.push_back(evaluation_json(e));
   nlohmann::json worst_json = evaluation_json(w);
   worst_json["margin_m"] = w.valid ? nlohmann::json(w.outcome.road_margin_m) : nlohmann::json();
+  if (worst_case.leader) worst_json["min_gap_m"] = w.valid ? nlohmann::json(w.outcome.min_gap_m) : nlohmann::json();
   worst_json["x"] = w.x;
   worst_json["case_file"] = "worst_case.json";
   worst_json["replay_margin_m"] = replay.outcome.road_margin_m;
@@ -306,7 +308,7 @@ int run(FalsifyOptions o) {
       {"parallel", "independent restarts, one process each; evaluations within a restart sequential"},
       {"evaluations", all.size()},
       {"departures", departures},
-      {"collisions", 0},  // no other car in the road and reactive spaces
+      {"collisions", collisions},  // only the leader space has another car
       {"start_infeasible", start_infeasible},
       {"failed_evaluations", failed},
       {"worst", worst_json},
@@ -314,9 +316,9 @@ int run(FalsifyOptions o) {
       {"runs", evaluations},
       {"errors", errors}};
   std::ofstream(dir / "falsify.json") << summary.dump(1) << '\n';
-  fmt::print("falsify {} {} {:.1f} s: {} evaluations, {} departures, {} infeasible starts; worst margin {:.4f} m ({}), "
+  fmt::print("falsify {} {} {:.1f} s: {} evaluations, {} departures, {} collisions, {} infeasible starts; worst margin {:.4f} m ({}), "
              "fallback {}, fail-safe {}, relaxed {}, candidate-infeasible {}\n",
-             o.space, o.variant, o.horizon_s, all.size(), departures, start_infeasible, w.objective, w.outcome.end,
+             o.space, o.variant, o.horizon_s, all.size(), departures, collisions, start_infeasible, w.objective, w.outcome.end,
              w.outcome.fallback_steps, w.outcome.failsafe_steps, w.outcome.terminal_relaxed_steps,
              w.outcome.candidate_infeasible_steps);
   for (const std::string& e : errors) fmt::print(stderr, "error: {}\n", e);
@@ -330,7 +332,7 @@ void add_falsify_command(CLI::App& app, Action& action) {
   CLI::App* cmd = app.add_subcommand("falsify", "Search for the road and start state with the smallest closed-loop edge margin");
   cmd->add_option("--variant", o->variant, "Terminal variant")->capture_default_str();
   cmd->add_option("--horizon-s", o->horizon_s, "Prediction horizon [s]")->capture_default_str();
-  cmd->add_option("--space", o->space, "Search space: road (known whole) or reactive (revealed, signs against the car)")
+  cmd->add_option("--space", o->space, "Search space: road (known whole), reactive (revealed, signs against the car) or leader (road and a braking car ahead)")
       ->capture_default_str();
   cmd->add_option("--budget", o->budget, "Closed-loop evaluations in all")->capture_default_str();
   cmd->add_option("--seed", o->seed, "Seed of the search")->capture_default_str();
@@ -350,6 +352,13 @@ void add_falsify_command(CLI::App& app, Action& action) {
   cmd->add_option("--start-d-fraction", s.start_d_fraction, "Start offset: at most this fraction of the free room")
       ->capture_default_str();
   cmd->add_option("--start-mu", s.start_mu_max, "Start heading: at most this [rad]")->capture_default_str();
+  cmd->add_option("--brakings", s.brakings, "leader: brakings of the car ahead searched (1 to 20)")->capture_default_str();
+  cmd->add_option("--leader-decel", s.leader_decel, "leader: its worst-case deceleration b_L [m/s^2]")->capture_default_str();
+  cmd->add_option("--standstill-gap", s.standstill_gap_m, "leader: standstill gap g_0 [m]")->capture_default_str();
+  cmd->add_option("--braking-window", s.braking_window_s, "leader: brakings start within this time of the start [s]")
+      ->capture_default_str();
+  cmd->add_option("--leader-gap-max", s.leader_gap_max_m, "leader: start gap beyond what the ego needs to stop, at most [m]")
+      ->capture_default_str();
   cmd->add_option("--reveal-margin", o->reveal_margin_m, "reactive: look-ahead margin beyond horizon + stopping distances [m]")
       ->capture_default_str();
   cmd->add_option("--time-limit", o->time_limit_s, "Time limit per evaluation [s]")->capture_default_str();

@@ -89,7 +89,7 @@ int replay(const StressOptions& o) {
     std::ofstream(dir / "outcome.json") << outcome.dump(1) << '\n';
   }
   std::printf("%s\n", outcome.dump().c_str());
-  return run.outcome.road_departures > 0 ? kFailed : kOk;
+  return run.outcome.road_departures > 0 || run.outcome.collisions > 0 ? kFailed : kOk;
 }
 
 int run(const StressOptions& o) {
