@@ -10,7 +10,7 @@ function(advroad_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
 endfunction()
 
-foreach(area model road safeset mpc sim plot learn nndk plugin cli gate reliability install fuzz)
+foreach(area model road safeset mpc sim plot learn nndk plugin cli gate reliability install cluster fuzz)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt" AND NOT area IN_LIST ADVROAD_SKIP)
     add_subdirectory(${area})
   endif()

@@ -32,12 +32,13 @@ endfunction()
 advroad_subcommand(kernel LIBS advroad_safeset)
 advroad_subcommand(plot LIBS advroad_plot nlohmann_json::nlohmann_json fmt::fmt)
 advroad_subcommand(run LIBS advroad_plugin advroad_plot)
-advroad_subcommand(stress SOURCES process_pool.cpp LIBS advroad_sim fmt::fmt)
-advroad_subcommand(falsify SOURCES process_pool.cpp LIBS advroad_sim advroad_plot nlohmann_json::nlohmann_json fmt::fmt)
-advroad_subcommand(compare SOURCES compare_table.cpp process_pool.cpp
+advroad_subcommand(stress SOURCES process_pool.cpp shard.cpp LIBS advroad_sim fmt::fmt)
+advroad_subcommand(falsify SOURCES process_pool.cpp shard.cpp LIBS advroad_sim advroad_plot nlohmann_json::nlohmann_json fmt::fmt)
+advroad_subcommand(compare SOURCES compare_table.cpp process_pool.cpp shard.cpp
                    LIBS advroad_plugin advroad_plot nlohmann_json::nlohmann_json fmt::fmt)
 advroad_subcommand(check SOURCES baseline.cpp compare_table.cpp LIBS advroad_sim nlohmann_json::nlohmann_json fmt::fmt)
 advroad_subcommand(schema LIBS advroad_sim)
+advroad_subcommand(merge SOURCES shard.cpp LIBS nlohmann_json::nlohmann_json fmt::fmt)
 advroad_subcommand(nn-certify LIBS advroad_plot advroad_mpc nlohmann_json::nlohmann_json fmt::fmt)
 
 # advroad itself: the names and descriptions of the subcommands, asked from their

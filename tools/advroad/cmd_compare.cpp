@@ -30,6 +30,7 @@
 #include "plot/run_plots.hpp"
 #include "process_pool.hpp"
 #include "scenario.hpp"
+#include "shard.hpp"
 #include "sim/metric_schema.hpp"
 #include "subcommand_program.hpp"
 
@@ -43,6 +44,7 @@ struct CompareOptions {
   std::string variants = kDefaultVariants;
   int jobs = 2;
   std::string out;
+  ShardOptions shard;
 };
 
 // One `advroad run` child.
@@ -106,11 +108,25 @@ std::string reason_from_log(const fs::path& log) {
   return reason.empty() ? last : reason;
 }
 
+// Reads the run's metrics.json; else `why` says why not.
+bool read_metrics(Job& job, std::string& why) {
+  const fs::path metrics = job.dir / "metrics.json";
+  try {
+    std::ifstream in(metrics);
+    job.metrics = nlohmann::json::parse(in);
+    if (!job.metrics->is_object()) throw std::runtime_error("not a JSON object");
+    return true;
+  } catch (const std::exception& e) {
+    job.metrics.reset();
+    why = metrics.string() + " is not readable: " + e.what();
+    return false;
+  }
+}
+
 // Reads what a finished child left: metrics.json when it exited 0 (completed) or 1
 // (the task failed); anything else is an error of the comparison.
 void collect(Job& job, const TaskEnd& end) {
   const fs::path log = job.dir / "run.log";
-  const fs::path metrics = job.dir / "metrics.json";
   const int code = WIFEXITED(end.status) ? WEXITSTATUS(end.status) : -1;
   std::string why;
   if (WIFSIGNALED(end.status)) {
@@ -118,20 +134,25 @@ void collect(Job& job, const TaskEnd& end) {
   } else if (code != kOk && code != kFailed) {
     why = end.how();
     if (const std::string reason = reason_from_log(log); !reason.empty()) why += ": " + reason;
-  } else if (!fs::exists(metrics)) {
+  } else if (!fs::exists(job.dir / "metrics.json")) {
     why = end.how() + " without metrics.json";
-  } else {
-    try {
-      std::ifstream in(metrics);
-      job.metrics = nlohmann::json::parse(in);
-      if (!job.metrics->is_object()) throw std::runtime_error("not a JSON object");
-      return;
-    } catch (const std::exception& e) {
-      job.metrics.reset();
-      why = metrics.string() + " is not readable: " + e.what();
-    }
+  } else if (read_metrics(job, why)) {
+    return;
   }
   job.error = why + " (log: " + log.string() + ")";
+}
+
+// --merge: the run's folder copied from the shard that ran it, its metrics read.
+void collect_from_shard(Job& job, const fs::path& out, const fs::path& shard) {
+  const fs::path from = shard / job.dir.lexically_relative(out);
+  std::error_code ec;
+  if (!fs::is_directory(from, ec)) {
+    job.error = from.string() + ": the shard has no folder for this run";
+    return;
+  }
+  fs::copy(from, job.dir, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+  std::string why = "no metrics.json";
+  if (!fs::exists(job.dir / "metrics.json") || !read_metrics(job, why)) job.error = why + " (log: " + (job.dir / "run.log").string() + ")";
 }
 
 std::string summary(const Job& job) {
@@ -145,13 +166,13 @@ std::string summary(const Job& job) {
                      1e3 * num(k::solve_time_mean_s), num(k::fallback_steps), job.wall_s);
 }
 
-// Runs the jobs, at most `parallel` at a time, printing a line per finished run.
-void run_jobs(std::vector<Job>& jobs, const std::vector<Road>& roads, int parallel) {
+// Runs the jobs `mine`, at most `parallel` at a time, printing a line per finished run.
+void run_jobs(std::vector<Job>& jobs, const std::vector<std::size_t>& mine, const std::vector<Road>& roads, int parallel) {
   const fs::path run_program = subcommand_program("run");
   run_in_processes(
-      jobs.size(), parallel, [&](std::size_t i, int) { return exec_run(jobs[i], roads[jobs[i].road].scenario, run_program); },
+      mine.size(), parallel, [&](std::size_t i, int) { return exec_run(jobs[mine[i]], roads[jobs[mine[i]].road].scenario, run_program); },
       [&](const TaskEnd& end) {
-        Job& job = jobs[end.task];
+        Job& job = jobs[mine[end.task]];
         job.wall_s = end.wall_s;
         collect(job, end);
         std::fprintf(stderr, "[%zu/%zu] %s: %s\n", end.finished, end.total, job.label.c_str(), summary(job).c_str());
@@ -219,12 +240,13 @@ int run(const CompareOptions& o) {
   if (o.out.empty()) throw InputError("advroad compare needs --out DIR");
   if (o.jobs < 1) throw InputError("--jobs must be at least 1");
   const std::vector<VariantSpec> variants = parse_variants(o.variants);
+  const Shard shard = o.shard.shard.empty() ? Shard{} : parse_shard(o.shard.shard);
 
   // Everything is checked before the first run starts.
   std::vector<Road> roads;
   std::vector<Job> jobs;
   std::map<std::string, std::size_t> job_index;  // folder -> job (two items may name the same run)
-  const fs::path out(o.out);
+  const fs::path out = shard_output_folder(o.out, shard);
   for (const std::string& file : o.scenarios) {
     Road road{load_scenario(file), {}};
     for (const Road& other : roads)
@@ -250,15 +272,31 @@ int run(const CompareOptions& o) {
     }
     roads.push_back(std::move(road));
   }
-  for (const Job& job : jobs) {
-    prepare_output_folder(job.dir);
+  const std::vector<std::size_t> mine = shard_jobs(jobs.size(), shard);
+  const ShardSet merged = o.shard.merge.empty() ? ShardSet{} : merge_sources(o.shard.merge, "compare", jobs.size());
+  prepare_output_folder(out);
+  for (std::size_t j : mine) {
+    prepare_output_folder(jobs[j].dir);
     std::error_code ec;
-    for (const char* stale : {"metrics.json", "log.csv", "run.log"}) fs::remove(job.dir / stale, ec);
+    for (const char* stale : {"metrics.json", "log.csv", "run.log"}) fs::remove(jobs[j].dir / stale, ec);
   }
 
-  std::fprintf(stderr, "advroad compare: %zu runs (%zu scenarios x %zu variants), %d at a time, into %s\n", jobs.size(), roads.size(),
-               variants.size(), o.jobs, o.out.c_str());
-  run_jobs(jobs, roads, std::min<int>(o.jobs, static_cast<int>(jobs.size())));
+  if (!o.shard.merge.empty()) {
+    for (std::size_t j = 0; j < jobs.size(); ++j) collect_from_shard(jobs[j], out, merged.folders[merged.owner[j]]);
+  } else {
+    std::fprintf(stderr, "advroad compare: %zu runs (%zu scenarios x %zu variants), %d at a time, into %s\n", mine.size(), roads.size(),
+                 variants.size(), o.jobs, out.c_str());
+    run_jobs(jobs, mine, roads, std::min<int>(o.jobs, static_cast<int>(mine.size())));
+  }
+  if (shard.on()) {
+    // A shard's runs are merged into the table by advroad merge.
+    write_shard_manifest(out, "compare", shard, nullptr, mine, jobs.size(), {"--jobs"});
+    std::size_t failed = 0;
+    for (std::size_t j : mine) failed += !jobs[j].metrics;
+    std::printf("shard %d/%d: %zu of %zu runs produced metrics, in %s\n", shard.index, shard.count, mine.size() - failed, mine.size(),
+                out.c_str());
+    return failed == 0 ? kOk : kFailed;
+  }
 
   std::vector<RoadRuns> table;
   for (const Road& road : roads) {
@@ -308,6 +346,7 @@ void add_compare_command(CLI::App& app, Action& action) {
                   "Output folder: table.md, table.csv, <scenario>_speed.png and _lateral.png overlays, and each run's folder "
                   "<scenario>/<terminal>-<horizon>s/")
       ->required();
+  add_shard_options(cmd, o->shard);
   cmd->footer(
       "Exit codes: 0 every run produced metrics (a run that failed its task, e.g. left the road, is a result in the "
       "table); 1 some run produced none (listed; the table is still written); 2 bad input (nothing run).");

@@ -19,6 +19,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 
 #include "cli_common.hpp"
@@ -26,6 +27,7 @@
 #include "plot/falsify_plots.hpp"
 #include "plot/run_plots.hpp"
 #include "process_pool.hpp"
+#include "shard.hpp"
 #include "sim/falsify_search.hpp"
 #include "sim/falsify_space.hpp"
 
@@ -54,6 +56,7 @@ struct FalsifyOptions {
   std::string vehicle = default_vehicle_file();
   std::string plant = default_plant_file();
   std::string network;
+  ShardOptions shard;
 };
 
 // One evaluation as a restart reports it.
@@ -172,6 +175,19 @@ nlohmann::json evaluation_json(const Evaluation& e) {
   return j;
 }
 
+// A shard's restart reports, as they came: restarts/<r>.jsonl.
+void save_restart_report(const std::filesystem::path& dir, std::size_t restart, const std::string& report) {
+  std::filesystem::create_directories(dir / "restarts");
+  std::ofstream(dir / "restarts" / (std::to_string(restart) + ".jsonl")) << report;
+}
+
+std::string read_restart_report(const ShardSet& shards, std::size_t restart) {
+  const std::filesystem::path file = shards.folders[shards.owner[restart]] / "restarts" / (std::to_string(restart) + ".jsonl");
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string() + ": the shard has no report of restart " + std::to_string(restart));
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
 void check_inputs(const FalsifyOptions& o) {
   if (o.out.empty()) throw InputError("advroad falsify needs --out DIR");
   if (o.budget < 1) throw InputError("--budget " + std::to_string(o.budget) + " must be at least 1");
@@ -210,21 +226,35 @@ int run(FalsifyOptions o) {
   }
   o.spec.ts = context.mpc.ts;
   validate(o.spec, context.car);
-  prepare_output_folder(o.out);
-
+  // A shard of a falsify run is a share of its restarts (restart r in shard r mod N):
+  // each restart's search depends only on its seed and budget, so the merged
+  // sequence is the single run's.
+  const Shard shard = o.shard.shard.empty() ? Shard{} : parse_shard(o.shard.shard);
   const int restarts = std::min(o.jobs, o.budget);
+  const std::vector<std::size_t> mine = shard_jobs(static_cast<std::size_t>(restarts), shard);
+  const ShardSet merged = o.shard.merge.empty() ? ShardSet{} : merge_sources(o.shard.merge, "falsify", static_cast<std::size_t>(restarts));
+  const std::filesystem::path dir = shard_output_folder(o.out, shard);
+  prepare_output_folder(dir);
+
   std::vector<Restart> results(static_cast<std::size_t>(restarts));
   std::vector<std::string> errors;
   const auto budget_of = [&](int r) { return o.budget / restarts + (r < o.budget % restarts ? 1 : 0); };
   fmt::print(stderr, "falsify: {} space, {} dimensions, {} evaluations in {} restart(s)\n", o.space, space_dimension(o.spec),
              o.budget, restarts);
-  run_in_processes(
-      static_cast<std::size_t>(restarts), restarts,
-      [&](std::size_t r, int fd) { return run_restart(o, base, context, static_cast<int>(r), budget_of(static_cast<int>(r)), fd); },
-      [&](const TaskEnd& end) {
-        if (!end.exited_ok()) errors.push_back(fmt::format("restart {} {}", end.task, end.how()));
-        results[end.task] = parse_report(end.report, errors);
-      });
+  if (!o.shard.merge.empty()) {
+    for (std::size_t r = 0; r < results.size(); ++r) results[r] = parse_report(read_restart_report(merged, r), errors);
+  } else {
+    run_in_processes(
+        mine.size(), static_cast<int>(mine.size()),
+        [&](std::size_t i, int fd) { return run_restart(o, base, context, static_cast<int>(mine[i]), budget_of(static_cast<int>(mine[i])), fd); },
+        [&](const TaskEnd& end) {
+          const std::size_t r = mine[end.task];
+          if (!end.exited_ok()) errors.push_back(fmt::format("restart {} {}", r, end.how()));
+          results[r] = parse_report(end.report, errors);
+          if (shard.on()) save_restart_report(dir, r, end.report);
+        });
+  }
+  if (shard.on()) write_shard_manifest(dir, "falsify", shard, o.seed, mine, results.size(), {});
 
   // One sequence, round-robin over the restarts.
   std::vector<Evaluation> all;
@@ -260,7 +290,6 @@ int run(FalsifyOptions o) {
     throw std::runtime_error("no evaluation reported");
   }
   const Evaluation& w = all[worst];
-  const std::filesystem::path dir(o.out);
   const nlohmann::json& worst_file = results[static_cast<std::size_t>(w.restart)].best_case;
   if (!worst_file.is_object() || worst_file.value("segments", nlohmann::json::array()).empty()) {
     for (const std::string& e : errors) fmt::print(stderr, "error: {}\n", e);
@@ -358,6 +387,7 @@ void add_falsify_command(CLI::App& app, Action& action) {
   cmd->add_option("--vehicle", o->vehicle, "Vehicle parameters")->capture_default_str();
   cmd->add_option("--plant", o->plant, "Plant parameters")->capture_default_str();
   cmd->add_option("--network", o->network, "NNDK network for nndk-adaptive (default: mpc.nndk.network_file of --config)");
+  add_shard_options(cmd, o->shard);
   cmd->callback([o, &action] { action = [o] { return run(*o); }; });
 }
 

@@ -20,6 +20,7 @@
 #include "process_pool.hpp"
 #include "safeset/discriminating_domain.hpp"
 #include "sim/falsify_case.hpp"
+#include "shard.hpp"
 #include "sim/stress.hpp"
 
 namespace advroad::cli {
@@ -44,6 +45,7 @@ struct StressOptions {
   std::string plant = default_plant_file();
   std::string network;  // nndk-adaptive; empty: the --config file's mpc.nndk.network_file
   std::string replay;   // a case file of advroad falsify (falsify_case.json)
+  ShardOptions shard;
 };
 
 std::vector<std::string> split(const std::string& text) {
@@ -88,11 +90,38 @@ int replay(const StressOptions& o) {
   return run.outcome.road_departures > 0 ? kFailed : kOk;
 }
 
+// --merge: each case's outcome from the stress.json of the shard that ran it, and the
+// shards' errors; returns how many cases reported.
+std::size_t read_shard_outcomes(const ShardSet& shards, const std::vector<StressCase>& cases, std::vector<StressOutcome>& outcomes,
+                                std::vector<std::string>& errors) {
+  std::vector<nlohmann::json> results;
+  for (const std::filesystem::path& f : shards.folders) {
+    const std::filesystem::path file = f / "stress.json";
+    std::ifstream in(file);
+    try {
+      results.push_back(nlohmann::json::parse(in));
+      for (const nlohmann::json& e : results.back().at("errors")) errors.push_back(e.get<std::string>());
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(file.string() + ": not the stress.json of a shard: " + e.what());
+    }
+  }
+  std::size_t reported = 0;
+  for (std::size_t i = 0; i < cases.size(); ++i)
+    for (const nlohmann::json& r : results[shards.owner[i]].at("runs"))
+      if (r.at("road") == cases[i].road && r.at("variant") == cases[i].variant) {
+        outcomes.push_back(stress_outcome_from_json(r));
+        ++reported;
+        break;
+      }
+  return reported;
+}
+
 int run(const StressOptions& o) {
   if (!o.replay.empty()) return replay(o);
   if (o.out.empty()) throw InputError("advroad stress needs --out DIR");
   if (o.roads < 1) throw InputError("--roads must be at least 1");
   if (o.jobs < 1) throw InputError("--jobs must be at least 1");
+  const Shard shard = o.shard.shard.empty() ? Shard{} : parse_shard(o.shard.shard);
   check_positive("--kappa-max", o.kappa_max);
   check_positive("--length", o.length_m);
   check_positive("--half-width", o.half_width);
@@ -133,16 +162,20 @@ int run(const StressOptions& o) {
     if (file.empty()) throw InputError("nndk-adaptive needs --network FILE (or mpc.nndk.network_file in --config)");
     setup.network = load_nndk_terminal(file);  // InputError naming the file; loaded once for every worker
   }
-  prepare_output_folder(o.out);
+  const std::vector<std::size_t> mine = shard_jobs(cases.size(), shard);
+  const ShardSet merged = o.shard.merge.empty() ? ShardSet{} : merge_sources(o.shard.merge, "stress", cases.size());
+  const std::filesystem::path dir = shard_output_folder(o.out, shard);
+  prepare_output_folder(dir);
 
   std::vector<StressOutcome> outcomes;
   std::vector<std::string> errors;
   std::size_t reported = 0;
-  const int jobs = std::min<int>(o.jobs, static_cast<int>(cases.size()));
+  if (!o.shard.merge.empty()) reported = read_shard_outcomes(merged, cases, outcomes, errors);
+  const int jobs = std::min<int>(o.jobs, static_cast<int>(mine.size()));
   run_in_processes(
-      cases.size(), jobs, [&](std::size_t i, int fd) { return run_case(setup, cases[i], fd); },
+      o.shard.merge.empty() ? mine.size() : 0, jobs, [&](std::size_t i, int fd) { return run_case(setup, cases[mine[i]], fd); },
       [&](const TaskEnd& end) {
-        const StressCase& c = cases[end.task];
+        const StressCase& c = cases[mine[end.task]];
         if (!end.exited_ok()) errors.push_back("a worker process (" + c.variant + " road " + std::to_string(c.road) + ") " + end.how());
         nlohmann::json j;
         try {
@@ -162,8 +195,9 @@ int run(const StressOptions& o) {
                    end.finished, end.total, r.variant, r.road, r.completed ? "completed" : r.end, r.road_departures, r.fallback_steps,
                    r.failsafe_steps, r.terminal_relaxed_steps, r.candidate_infeasible_steps);
       });
-  if (reported < cases.size())
-    errors.push_back(std::to_string(cases.size() - reported) + " of " + std::to_string(cases.size()) + " runs did not report");
+  const std::size_t expected = o.shard.merge.empty() ? mine.size() : cases.size();
+  if (reported < expected)
+    errors.push_back(std::to_string(expected - reported) + " of " + std::to_string(expected) + " runs did not report");
 
   std::sort(outcomes.begin(), outcomes.end(), [](const StressOutcome& a, const StressOutcome& b) {
     return a.road != b.road ? a.road < b.road : a.variant < b.variant;
@@ -173,7 +207,6 @@ int run(const StressOptions& o) {
   std::stable_sort(rows.begin(), rows.end(), [&](const StressSummary& a, const StressSummary& b) {
     return std::find(variants.begin(), variants.end(), a.variant) < std::find(variants.begin(), variants.end(), b.variant);
   });
-  const std::filesystem::path dir(o.out);
   std::ofstream(dir / "stress.md") << stress_table_markdown(rows);
   std::ofstream(dir / "stress.csv") << stress_table_csv(rows);
   nlohmann::json all = nlohmann::json::array();
@@ -183,6 +216,7 @@ int run(const StressOptions& o) {
                             {"speed_limit", o.speed_limit}, {"horizon_s", o.horizon_s}, {"steering_rate", o.steering_rate},
                             {"variants", variants},     {"runs", all},              {"errors", errors}};
   std::ofstream(dir / "stress.json") << summary.dump(1) << '\n';
+  if (shard.on()) write_shard_manifest(dir, "stress", shard, o.seed, mine, cases.size(), {"--jobs"});
   std::printf("%s", stress_table_markdown(rows).c_str());
   for (const std::string& e : errors) std::fprintf(stderr, "error: %s\n", e.c_str());
   return errors.empty() ? kOk : kFailed;
@@ -211,6 +245,7 @@ void add_stress_command(CLI::App& app, Action& action) {
   cmd->add_option("--plant", o->plant, "Plant parameters")->capture_default_str();
   cmd->add_option("--network", o->network, "NNDK network for nndk-adaptive (default: mpc.nndk.network_file of --config)");
   cmd->add_option("--replay", o->replay, "Run one case file of advroad falsify (worst_case.json) instead of random roads");
+  add_shard_options(cmd, o->shard);
   cmd->callback([o, &action] { action = [o] { return run(*o); }; });
 }
 
