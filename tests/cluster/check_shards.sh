@@ -17,4 +17,4 @@ for ((i = 0; i < n; i++)); do
   [[ -s $work/shards/shard-$i-of-$n/shard.json ]] || fail "shard $i/$n wrote no shard.json"
 done
 "$advroad" merge "$work/shards" --out "$work/merged" >"$work/merge.log" 2>&1 || fail "merge exited $?: $(tail -3 "$work/merge.log")"
-python3 "$here/../cli/same_outputs.py" "$work/single" "$work/merged"
+python3 "$here/same_outputs.py" "$work/single" "$work/merged"

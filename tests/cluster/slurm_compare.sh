@@ -137,4 +137,4 @@ echo "array: $states; merge: $merge_state"
 for i in 0 1 2 3; do
   [[ -s $work/out/shards/shard-$i-of-4/shard.json ]] || fail "array task $i wrote no shard-$i-of-4/shard.json"
 done
-python3 "$here/../cli/same_outputs.py" "$work/single" "$work/out/merged"
+python3 "$here/same_outputs.py" "$work/single" "$work/out/merged"

@@ -240,7 +240,7 @@ int run(const CompareOptions& o) {
   if (o.out.empty()) throw InputError("advroad compare needs --out DIR");
   if (o.jobs < 1) throw InputError("--jobs must be at least 1");
   const std::vector<VariantSpec> variants = parse_variants(o.variants);
-  const Shard shard = o.shard.shard.empty() ? Shard{} : parse_shard(o.shard.shard);
+  const Shard shard = shard_of(o.shard);
 
   // Everything is checked before the first run starts.
   std::vector<Road> roads;

@@ -229,7 +229,7 @@ int run(FalsifyOptions o) {
   // A shard of a falsify run is a share of its restarts (restart r in shard r mod N):
   // each restart's search depends only on its seed and budget, so the merged
   // sequence is the single run's.
-  const Shard shard = o.shard.shard.empty() ? Shard{} : parse_shard(o.shard.shard);
+  const Shard shard = shard_of(o.shard);
   const int restarts = std::min(o.jobs, o.budget);
   const std::vector<std::size_t> mine = shard_jobs(static_cast<std::size_t>(restarts), shard);
   const ShardSet merged = o.shard.merge.empty() ? ShardSet{} : merge_sources(o.shard.merge, "falsify", static_cast<std::size_t>(restarts));

@@ -121,7 +121,7 @@ int run(const StressOptions& o) {
   if (o.out.empty()) throw InputError("advroad stress needs --out DIR");
   if (o.roads < 1) throw InputError("--roads must be at least 1");
   if (o.jobs < 1) throw InputError("--jobs must be at least 1");
-  const Shard shard = o.shard.shard.empty() ? Shard{} : parse_shard(o.shard.shard);
+  const Shard shard = shard_of(o.shard);
   check_positive("--kappa-max", o.kappa_max);
   check_positive("--length", o.length_m);
   check_positive("--half-width", o.half_width);

@@ -116,11 +116,11 @@ std::string seed_text(const nlohmann::json& seed) { return seed.is_null() ? "non
 }  // namespace
 
 void add_shard_options(CLI::App* cmd, ShardOptions& o) {
-  CLI::Option* shard = cmd->add_option("--shard", o.shard,
+  cmd->add_option("--shard", o.shard,
                   "Run only shard I/N of the job list (job j in shard j mod N, I from 0) into <--out>/shard-<I>-of-<N>/; "
                   "'slurm': I and N of this Slurm array task. Put the shards together with advroad merge");
   // From advroad merge only: not listed in --help.
-  cmd->add_option("--merge", o.merge, "Shard folders to read instead of running the jobs")->group("")->excludes(shard);
+  cmd->add_option("--merge", o.merge, "Shard folders to read instead of running the jobs")->group("");
 }
 
 Shard parse_shard(const std::string& text) {
@@ -136,6 +136,12 @@ Shard parse_shard(const std::string& text) {
   const std::optional<long> count = slash == std::string::npos ? std::nullopt : whole_number(text.substr(slash + 1));
   if (!index || !count) throw InputError("--shard '" + text + "' must be I/N (two whole numbers, 0 <= I < N) or slurm");
   return checked(text, *index, *count);
+}
+
+Shard shard_of(const ShardOptions& o) {
+  if (o.shard.empty()) return {};
+  if (!o.merge.empty()) throw InputError("--shard and --merge exclude each other");
+  return parse_shard(o.shard);
 }
 
 std::vector<std::size_t> shard_jobs(std::size_t total, const Shard& shard) {

@@ -41,6 +41,8 @@ struct Shard {
 // "I/N", or "slurm": SLURM_ARRAY_TASK_ID (less SLURM_ARRAY_TASK_MIN when set) of
 // SLURM_ARRAY_TASK_COUNT. InputError naming the text or the variable.
 Shard parse_shard(const std::string& text);
+// The options' shard (parse_shard of --shard; none without it).
+Shard shard_of(const ShardOptions& o);
 
 // The jobs of a shard among `total`: j with j mod N == I, ascending (all without --shard).
 std::vector<std::size_t> shard_jobs(std::size_t total, const Shard& shard);
