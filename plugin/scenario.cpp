@@ -21,6 +21,25 @@ std::string resolve(const fs::path& base, const std::string& path) {
   return (p.is_absolute() ? p : (base / p)).lexically_normal().string();
 }
 
+// outputs.dir. A scenario in the data folder (a bundled one, or installed in
+// <prefix>/share/advroad where users may not write) writes where its relative dir
+// points when the data folder's layout is laid over the current folder: city.yaml's
+// ../out/city is ./out/city. Any other scenario's dir is relative to its file.
+std::string resolve_output_dir(const fs::path& base, const std::string& dir) {
+  const std::string beside = resolve(base, dir);
+  if (dir.empty() || fs::path(dir).is_absolute()) return beside;
+  std::error_code ec;
+  const fs::path data = fs::weakly_canonical(fs::absolute(data_dir()), ec);
+  if (ec) return beside;
+  const fs::path scenario_in_data = fs::weakly_canonical(base, ec).lexically_relative(data);
+  if (ec || scenario_in_data.empty() || *scenario_in_data.begin() == "..") return beside;
+  const fs::path in_data = fs::weakly_canonical(beside, ec).lexically_relative(data);
+  const fs::path cwd = fs::current_path();
+  // A dir that leaves the data folder: relative to the current folder as written.
+  if (ec || in_data.empty() || *in_data.begin() == "..") return (cwd / dir).lexically_normal().string();
+  return (cwd / in_data).lexically_normal().string();
+}
+
 std::vector<std::string> string_list(const YAML::Node& node, const std::string& origin, const std::string& key) {
   std::vector<std::string> out;
   if (!node.IsDefined() || node.IsNull()) return out;
@@ -193,7 +212,7 @@ Scenario load_scenario(const std::string& path) {
     throw InputError(path + ": road.e_max_m must be a number of metres >= 0");
 
   FieldReader(child(root, "outputs"), path + ": outputs").text("dir", sc.outputs.dir).boolean("fcd", sc.outputs.fcd).reject_unknown();
-  sc.outputs.dir = resolve(base, sc.outputs.dir);
+  sc.outputs.dir = resolve_output_dir(base, sc.outputs.dir);
   return sc;
 }
 

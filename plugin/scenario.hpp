@@ -44,7 +44,7 @@
 //     e_max_m: 0.5                    # [m] cap of the band round a kinked centre line the
 //                                     #   reference may use (per lane at most (width - car width) / 4); 0: off
 //   outputs:
-//     dir: ../out/city                # run folder (--out overrides)
+//     dir: ../out/city                # run folder (--out overrides); in the data folder: under the current one
 //     fcd: true                       # SUMO FCD output fcd.xml for replay
 //   seed: 42
 #include <optional>

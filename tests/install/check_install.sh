@@ -5,7 +5,8 @@
 #      to the program; the installed file is the one read: a broken copy is reported);
 #   2. a short installed scenario (the city road's first bend, without the ego's own
 #      files, so the defaults come from the installed config/) whose net and routes are
-#      the installed sumo_nets/ ones, named relative to the scenario;
+#      the installed sumo_nets/ ones, named relative to the scenario; its outputs.dir
+#      (../out/<name>, as the bundled ones) is under the current folder, not in share/;
 #   3. ADVROAD_DATA_DIR overriding the installed data folder.
 set -eu
 cmake=$1 build=$2 work=$3
@@ -47,11 +48,13 @@ end:
   pos: 30
   time_limit_s: 60
 outputs:
+  dir: ../out/city-first-bend
   fcd: false
 YAML
-"$advroad" run "$data/scenarios/city-first-bend.yaml" --terminal dd-adaptive --horizon-s 2 --out run >run.log 2>&1 ||
+"$advroad" run "$data/scenarios/city-first-bend.yaml" --terminal dd-adaptive --horizon-s 2 >run.log 2>&1 ||
   fail "run: $(tail -5 run.log)"
-[[ -s run/metrics.json ]] || fail "run wrote no metrics.json"
+[[ -s out/city-first-bend/metrics.json ]] || fail "run wrote no out/city-first-bend/metrics.json in the current folder"
+[[ ! -e $data/out ]] || fail "run wrote into the installed data folder: $data/out"
 echo "ok: $(grep -m1 "^city-first-bend" run.log)"
 
 # 3. ADVROAD_DATA_DIR overrides the installed folder.

@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <cstdlib>
 #include <fstream>
+#include <regex>
 
+#include "model/data_dir.hpp"
 #include "model/error.hpp"
 #include "scenario.hpp"
 
@@ -114,4 +117,32 @@ TEST_F(ScenarioFiles, TrafficSection) {
   EXPECT_NE(error_of(std::string(kValid) + "traffic:\n  yield_gap: 3\n").find("did you mean 'yield_gap_s'"), std::string::npos);
   EXPECT_NE(error_of(std::string(kValid) + "traffic:\n  leader_decell: 3\n").find("did you mean 'leader_decel'"),
             std::string::npos);
+}
+
+// A scenario in the data folder (bundled, or installed where users may not write)
+// writes its outputs.dir under the current folder; any other beside itself.
+TEST_F(ScenarioFiles, OutputsDirOfADataFolderScenarioIsUnderTheCurrentFolder) {
+  fs::create_directories(dir_ / "data" / "scenarios");
+  fs::copy(data_dir() / "config", dir_ / "data" / "config", fs::copy_options::recursive);  // the defaults
+  fs::copy_file(dir_ / "x.net.xml", dir_ / "data" / "x.net.xml");
+  fs::copy_file(dir_ / "x.rou.xml", dir_ / "data" / "x.rou.xml");
+  const std::string text = std::string(kValid) + "outputs:\n  dir: ../out/t\n";
+  const std::string replaced = std::regex_replace(text, std::regex("x\\.(net|rou)\\.xml"), "../x.$1.xml");
+  const fs::path in_data = dir_ / "data" / "scenarios" / "s.yaml";
+  std::ofstream(in_data) << replaced;
+  fs::create_directories(dir_ / "elsewhere" / "scenarios");
+  fs::copy_file(in_data, dir_ / "elsewhere" / "scenarios" / "s.yaml");
+  fs::copy_file(dir_ / "x.net.xml", dir_ / "elsewhere" / "x.net.xml");
+  fs::copy_file(dir_ / "x.rou.xml", dir_ / "elsewhere" / "x.rou.xml");
+
+  const char* before = std::getenv("ADVROAD_DATA_DIR");
+  const std::string saved = before ? before : "";
+  ::setenv("ADVROAD_DATA_DIR", (dir_ / "data").c_str(), 1);
+  const fs::path cwd = fs::current_path();
+  const Scenario installed = load_scenario(in_data.string());
+  const Scenario own = load_scenario((dir_ / "elsewhere" / "scenarios" / "s.yaml").string());
+  if (before) ::setenv("ADVROAD_DATA_DIR", saved.c_str(), 1); else ::unsetenv("ADVROAD_DATA_DIR");
+
+  EXPECT_EQ(installed.outputs.dir, (cwd / "out" / "t").string());
+  EXPECT_EQ(own.outputs.dir, (dir_ / "elsewhere" / "out" / "t").lexically_normal().string());
 }
