@@ -14,9 +14,9 @@ add_test(NAME cluster.shards.stress
          COMMAND ${CHECK_SHARDS} ${CLUSTER}/stress 4 -- ${ADVROAD} stress --roads 3 --variants dd-adaptive,none --length 55
                  --run-up 10 --horizon-s 2 --seed 1 --jobs 2)
 set_tests_properties(cluster.shards.stress PROPERTIES LABELS "cluster;cli" PROCESSORS 2 TIMEOUT 600)
-# falsify: 3 restarts in 2 shards (restarts 0 and 2, restart 1).
+# falsify: 3 restarts in 4 shards (restarts 0, 1, 2 and a shard without one).
 add_test(NAME cluster.shards.falsify
-         COMMAND ${CHECK_SHARDS} ${CLUSTER}/falsify 2 -- ${ADVROAD} falsify --space road --budget 6 --jobs 3 --variant dd-adaptive
+         COMMAND ${CHECK_SHARDS} ${CLUSTER}/falsify 4 -- ${ADVROAD} falsify --space road --budget 6 --jobs 3 --variant dd-adaptive
                  --horizon-s 2 --hold-min 3 --hold-max 6 --time-limit 8 --seed 3)
 set_tests_properties(cluster.shards.falsify PROPERTIES LABELS "cluster;cli" PROCESSORS 2 TIMEOUT 600)
 

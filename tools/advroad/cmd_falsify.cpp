@@ -255,6 +255,12 @@ int run(FalsifyOptions o) {
         });
   }
   if (shard.on()) write_shard_manifest(dir, "falsify", shard, o.seed, mine, results.size(), {});
+  if (shard.on() && mine.empty()) {
+    // More shards than restarts: this one has none, which is not a failure (the
+    // array's merge waits for every task to end well).
+    fmt::print("falsify shard {}/{}: none of the {} restart(s)\n", shard.index, shard.count, restarts);
+    return kOk;
+  }
 
   // One sequence, round-robin over the restarts.
   std::vector<Evaluation> all;
