@@ -19,7 +19,7 @@ function(advroad_add_test name)
   endif()
 endfunction()
 
-foreach(area model road safeset mpc sim plot learn nndk plugin cli gate reliability install fuzz)
+foreach(area model road safeset mpc sim plot learn nndk plugin cli gate reliability install cluster fuzz)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt" AND NOT area IN_LIST ADVROAD_SKIP)
     add_subdirectory(${area})
   endif()
