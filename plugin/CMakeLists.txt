@@ -3,6 +3,7 @@
 # sumo-gui over TraCI). Their C++ APIs are the same, in different namespaces.
 find_package(SUMO REQUIRED)
 find_package(fmt REQUIRED)
+find_package(Threads REQUIRED)
 
 add_library(advroad_sumo_libsumo OBJECT sumo_backend.cpp)
 target_link_libraries(advroad_sumo_libsumo PRIVATE SUMO::libsumocpp)
@@ -12,6 +13,7 @@ target_link_libraries(advroad_sumo_traci PRIVATE SUMO::libtracicpp)
 
 add_library(advroad_plugin route_lanes.cpp scenario.cpp run_config.cpp sumo_session.cpp ego_vehicle.cpp ego_bridge.cpp road_feed.cpp
             run_outputs.cpp traffic_view.cpp traffic_rules.cpp yield_rule.cpp cut_in.cpp ssm_summary.cpp cosim.cpp
+            controlled_vehicle.cpp fleet.cpp fleet_outputs.cpp solve_pool.cpp
             $<TARGET_OBJECTS:advroad_sumo_libsumo> $<TARGET_OBJECTS:advroad_sumo_traci>)
 target_include_directories(advroad_plugin PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(advroad_plugin PUBLIC advroad_sim PRIVATE fmt::fmt SUMO::libsumocpp SUMO::libtracicpp)
+target_link_libraries(advroad_plugin PUBLIC advroad_sim PRIVATE fmt::fmt Threads::Threads SUMO::libsumocpp SUMO::libtracicpp)

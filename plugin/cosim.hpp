@@ -3,6 +3,9 @@
 // the Road (road_feed.hpp), runs the closed loop (measure -> MPC -> plant), pushes
 // the plant's pose into SUMO (ego_bridge.hpp: moveToXY, keepRoute = 1, with the
 // sublane model so d is kept), and steps SUMO with its other traffic around the ego.
+// With a fleet (scenario key `fleet`, fleet.hpp) the same is done for each fleet
+// vehicle (controlled_vehicle.hpp), the step's solves in parallel (solve_pool.hpp);
+// SUMO is called from the calling thread only.
 #include <functional>
 #include <optional>
 #include <string>
@@ -34,6 +37,7 @@ struct RunSettings {
   std::optional<double> horizon_s;
   std::optional<int> seed;
   std::string out_dir;                     // overrides the scenario's outputs.dir
+  int threads = 0;                         // of the solves of a step with a fleet; 0: one per core
   FaultPolicy faults;
 };
 

@@ -2,6 +2,7 @@
 
 #include <stdlib.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -46,6 +47,7 @@ nlohmann::json cosim_metrics_json(const Scenario& sc, const CoSimResult& r) {
     if (r.ssm->max_drac_mps2) put_metric(j, k::ssm_max_drac_mps2, *r.ssm->max_drac_mps2);
     if (r.ssm->min_pet_s) put_metric(j, k::ssm_min_pet_s, *r.ssm->min_pet_s);
   }
+  if (r.fleet) put_fleet_metrics(j, *r.fleet);
   put_metric(j, k::sumo_steps, r.sumo_steps);
   put_metric(j, k::real_time_factor, r.real_time_factor);
   put_metric(j, k::wall_time_s, r.wall_time_s);
@@ -62,6 +64,15 @@ void write_run_outputs(const Scenario& sc, CoSimResult& result, const fs::path& 
   const double sim_time = result.run.metrics.sim_time_s;
   result.real_time_factor = result.wall_time_s > 0 ? sim_time / result.wall_time_s : 0.0;
   write_log_csv((out_dir / "log.csv").string(), result.run.records);
+  if (result.fleet) {
+    write_fleet_csv(out_dir / "fleet.csv", result.fleet->rows);
+    fs::create_directories(out_dir / "fleet");
+    for (const auto& [id, records] : result.fleet_logs) {
+      std::string name = id;
+      std::replace(name.begin(), name.end(), '/', '_');  // an id is any text
+      write_log_csv((out_dir / "fleet" / (name + ".csv")).string(), records);
+    }
+  }
   write_json((out_dir / "metrics.json").string(), cosim_metrics_json(sc, result));
 }
 

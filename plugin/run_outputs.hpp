@@ -2,11 +2,13 @@
 // What a co-simulation run produces: its result, and the files of its output folder
 // (log.csv, metrics.json, and SUMO's fcd.xml, staged while SUMO runs).
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "fleet_outputs.hpp"
 #include "scenario.hpp"
 #include "sim/closed_loop.hpp"
 #include "ssm_summary.hpp"
@@ -36,6 +38,10 @@ struct CoSimResult {
   std::string terminal;
   double horizon_s = 0.0;
   std::string out_dir;    // where the outputs were written
+  // A run with a fleet (scenario key `fleet`): its vehicles, and their log.csv rows
+  // (fleet/<id>.csv).
+  std::optional<FleetSummary> fleet;
+  std::map<std::string, std::vector<StepRecord>> fleet_logs;
 };
 
 // The metrics.json content of a result.

@@ -100,6 +100,16 @@ void read_ego_route_and_vehicle(const YAML::Node& ego, const std::string& path, 
                      closest_name(out.vclass, classes) + "'?)");
 }
 
+void read_fleet(const YAML::Node& node, const std::string& path, Scenario::Fleet& fleet) {
+  if (!node.IsDefined() || node.IsNull()) return;
+  FieldReader(node, path + ": fleet").text("type", fleet.type).number("share", fleet.share).reject_unknown();
+  if (!(fleet.share >= 0.0 && fleet.share <= 1.0))
+    throw InputError(path + ": fleet.share must be a fraction in [0, 1], not " + std::to_string(fleet.share));
+  if (fleet.type.empty() && !child(node, "share").IsDefined())
+    throw InputError(path + ": fleet needs a vType (fleet.type) or a share (fleet.share)");
+  fleet.enabled = true;
+}
+
 }  // namespace
 
 const std::vector<std::string>& sumo_vehicle_classes() {
@@ -117,7 +127,7 @@ Scenario load_scenario(const std::string& path) {
   sc.file = path;
   const fs::path base = fs::absolute(path).parent_path();
   FieldReader top(root, path);
-  top.text("name", sc.name).section("sumo").section("ego").section("controller").section("end").section("traffic").section("road").section("outputs").integer("seed", sc.seed);
+  top.text("name", sc.name).section("sumo").section("ego").section("controller").section("end").section("traffic").section("fleet").section("road").section("outputs").integer("seed", sc.seed);
   top.reject_unknown();
   if (sc.name.empty()) throw InputError(path + ": key 'name' is required");
 
@@ -187,6 +197,8 @@ Scenario load_scenario(const std::string& path) {
   if (!(sc.end.time_limit_s > 0)) throw InputError(path + ": end.time_limit_s must be > 0");
 
   read_traffic(child(root, "traffic"), path, sc.traffic);
+
+  read_fleet(child(root, "fleet"), path, sc.fleet);
 
   FieldReader(child(root, "road"), path + ": road").number("e_max_m", sc.road.e_max_m).reject_unknown();
   if (!(std::isfinite(sc.road.e_max_m) && sc.road.e_max_m >= 0))

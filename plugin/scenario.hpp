@@ -40,6 +40,16 @@
 //     comfort_decel: 3.0              # [m/s^2] a yellow light is a stop while the ego can stop at this
 //     standstill_gap_m: 3.0           # g_0: the gap kept to a stopped leader [m]
 //     yield_gap_s: 5.0                # [s] a minor link is clear when no foe comes this soon after the ego
+//   fleet:                            # more vehicles the controller drives (penetration studies)
+//     type: car                       # every vehicle of this vType of the route files, from its
+//                                     #   departure to its arrival; and/or:
+//     share: 0.3                      # this fraction of the departing passenger vehicles, chosen
+//                                     #   by a hash of the vehicle's id and the seed (0: none, the
+//                                     #   study's baseline: SUMO's trip outputs are still written)
+//                                     # Each is driven along its own route (lanes as the ego's) with
+//                                     # its own controller (the ego's settings) and plant; every
+//                                     # other vehicle is its traffic. Their size must be the
+//                                     # vehicle file's. The run still ends with the ego.
 //   road:                             # reference path (SPEC 8.4)
 //     e_max_m: 0.5                    # [m] cap of the band round a kinked centre line the
 //                                     #   reference may use (per lane at most (width - car width) / 4); 0: off
@@ -94,6 +104,12 @@ struct Scenario {
     double standstill_gap_m = 3.0;
     double yield_gap_s = 5.0;
   } traffic;
+  struct Fleet {
+    std::string type;   // "": no vType is driven as a whole
+    double share = 0.0; // in [0, 1]
+    bool enabled = false;  // the section is given (also with share 0: the study's baseline)
+    bool active() const { return enabled; }
+  } fleet;
   struct Road {
     double e_max_m = 0.5;
   } road;

@@ -101,6 +101,9 @@ class SumoApi {
   virtual double vehicle_angle_deg(const std::string& id) = 0;  // 0 = north, clockwise
   virtual double vehicle_speed(const std::string& id) = 0;
   virtual std::string vehicle_lane(const std::string& id) = 0;
+  virtual int vehicle_lane_index(const std::string& id) = 0;
+  virtual std::string vehicle_type(const std::string& id) = 0;               // its vType's id
+  virtual std::vector<std::string> vehicle_route(const std::string& id) = 0;  // its route's edges
   virtual void set_speed_mode(const std::string& id, int mode) = 0;
   virtual void set_lane_change_mode(const std::string& id, int mode) = 0;
   virtual void move_to_xy(const std::string& id, const std::string& edge, int lane, double x, double y, double angle_deg,

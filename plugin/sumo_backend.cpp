@@ -146,6 +146,15 @@ class ADVROAD_BACKEND_CLASS final : public SumoApi {
   std::string vehicle_lane(const std::string& id) override {
     return guarded(("lane of " + id).c_str(), [&] { return api::Vehicle::getLaneID(id); });
   }
+  int vehicle_lane_index(const std::string& id) override {
+    return guarded(("lane index of " + id).c_str(), [&] { return api::Vehicle::getLaneIndex(id); });
+  }
+  std::string vehicle_type(const std::string& id) override {
+    return guarded(("type of " + id).c_str(), [&] { return api::Vehicle::getTypeID(id); });
+  }
+  std::vector<std::string> vehicle_route(const std::string& id) override {
+    return guarded(("route of " + id).c_str(), [&] { return api::Vehicle::getRoute(id); });
+  }
   void set_speed_mode(const std::string& id, int mode) override {
     guarded(("speed mode of " + id).c_str(), [&] { api::Vehicle::setSpeedMode(id, mode); });
   }

@@ -92,6 +92,12 @@ std::vector<std::string> sumo_command(const Scenario& sc, bool gui, int seed, co
   for (const std::string& a : sc.sumo.args) has_lateral = has_lateral || a == "--lateral-resolution";
   if (!has_lateral) args.insert(args.end(), {"--lateral-resolution", "0.8"});
   if (sc.outputs.fcd) args.insert(args.end(), {"--fcd-output", (sumo_out_dir / "fcd.xml").string()});
+  // A fleet's network-wide effect: every vehicle's trip (also those still under way when
+  // the run ends) and the network each step.
+  if (sc.fleet.active())
+    args.insert(args.end(), {"--tripinfo-output", (sumo_out_dir / "tripinfo.xml").string(),
+                             "--tripinfo-output.write-unfinished", "true", "--summary-output",
+                             (sumo_out_dir / "summary.xml").string()});
   const std::vector<std::string> ssm = ssm_device_args(sc.ego.id, sumo_out_dir / "ssm.xml");
   args.insert(args.end(), ssm.begin(), ssm.end());
   if (gui) args.insert(args.end(), {"--start", "true", "--quit-on-end", "true"});

@@ -12,7 +12,7 @@
 namespace advroad {
 
 // sumo (or sumo-gui) with the scenario's network, traffic and options, SUMO's outputs
-// (fcd.xml, and ssm.xml of the ego's SSM device) written into `sumo_out_dir`.
+// (fcd.xml, ssm.xml of the ego's SSM device, and with a fleet tripinfo.xml and summary.xml) written into `sumo_out_dir`.
 std::vector<std::string> sumo_command(const Scenario& scenario, bool gui, int seed, const std::filesystem::path& sumo_out_dir);
 
 // SUMO's error as one line: "Error: x\n In file 'f'\n At line 4" -> "x In file 'f' At

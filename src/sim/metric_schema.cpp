@@ -185,6 +185,64 @@ std::vector<MetricSpec> build_schema() {
       {"ssm_min_pet_s", kNumber, "s", kCosim, nullptr,
        "smallest post-encroachment time over the SSM conflicts (absent: none measured)",  //
        shown(), no_row()},
+      // The fleet (scenario key `fleet`, plugin/fleet.hpp): written only by a run with one.
+      {"fleet_vehicles", kInt, "", kCosim, nullptr,
+       "vehicles of SUMO's traffic the controller drove besides the ego (fleet.type, fleet.share); one row each in "
+       "fleet.csv",
+       shown(), no_row()},
+      {"fleet_skipped", kInt, "", kCosim, nullptr,
+       "fleet vehicles SUMO kept driving: their route needs what the controller cannot drive (a lane change, a lane "
+       "narrower than the car)",
+       shown(), no_row()},
+      {"fleet_collisions", kInt, "", kCosim, nullptr,
+       "collision events SUMO reported with a fleet vehicle in them while the controller drove it",  //
+       must_be(0), no_row()},
+      {"fleet_road_departures", kInt, "", kCosim, nullptr,
+       "steps of fleet vehicles with a car corner outside the lane, summed over the fleet",  //
+       must_be(0), no_row()},
+      {"fleet_red_light_entries", kInt, "", kCosim, nullptr, "stop lines fleet vehicles crossed on red, summed",  //
+       must_be(0), no_row()},
+      {"fleet_fallback_steps", kInt, "", kCosim, nullptr, "fallback steps of the fleet's controllers, summed",  //
+       shown(), no_row()},
+      {"fleet_errors", kInt, "", kCosim, nullptr,
+       "fleet vehicles handed back to SUMO after their step failed (fleet.csv's end 'error')",  //
+       must_be(0), no_row()},
+      {"fleet_arrived", kInt, "", kCosim, nullptr, "fleet vehicles SUMO reported arrived", shown(), no_row()},
+      {"fleet_min_gap_m", kNumber, "m", kCosim, nullptr,
+       "smallest gap of a fleet vehicle to the vehicle ahead on its path (absent: none seen)",  //
+       shown(), no_row()},
+      {"fleet_min_edge_margin_m", kNumber, "m", kCosim, nullptr,
+       "smallest edge margin over the fleet's steps (the worst vehicle's min_edge_margin_m)",  //
+       shown(), no_row()},
+      {"fleet_comb_acc_mean", kNumber, "m/s^2", kCosim, nullptr,
+       "mean over the fleet vehicles of their comb_acc_mean (comfort)",  //
+       shown(), no_row()},
+      {"fleet_solve_time_mean_s", kNumber, "s", kCosim, nullptr,
+       "mean over the fleet's steps of the solve time (threads share the cores: see fleet_threads)",  //
+       none(), no_row()},
+      {"fleet_threads", kInt, "", kCosim, nullptr, "threads the step's solves ran on (--threads)", none(), no_row()},
+      {"network_trips", kInt, "", kCosim, nullptr,
+       "trips of the run in tripinfo.xml, ego and fleet included, those still under way at the run's end with their "
+       "figures so far (--tripinfo-output.write-unfinished)",  //
+       shown(), no_row()},
+      {"network_mean_travel_time_s", kNumber, "s", kCosim, nullptr,
+       "mean duration of the trips (tripinfo.xml)",  //
+       shown(), no_row()},
+      {"network_mean_time_loss_s", kNumber, "s", kCosim, nullptr,
+       "mean time loss of the trips: the time lost to driving below the ideal speed (tripinfo.xml)",  //
+       shown(), no_row()},
+      {"network_halts", kInt, "", kCosim, nullptr,
+       "halts (SUMO's waitingCount: speed below 0.1 m/s) summed over the trips (tripinfo.xml)",  //
+       shown(), no_row()},
+      {"network_max_halting", kInt, "", kCosim, nullptr,
+       "most vehicles halting at once in the network (summary.xml)",  //
+       shown(), no_row()},
+      {"network_fleet_mean_time_loss_s", kNumber, "s", kCosim, nullptr,
+       "mean time loss of the fleet's trips (absent: none)",  //
+       shown(), no_row()},
+      {"network_others_mean_time_loss_s", kNumber, "s", kCosim, nullptr,
+       "mean time loss of the trips of the vehicles neither ego nor fleet (absent: none)",  //
+       shown(), no_row()},
       {"sumo_steps", kInt, "", kCosim, nullptr, "SUMO simulation steps", none(), no_row()},
       {"wall_time_s", kNumber, "s", kCosim, nullptr, "wall-clock time of the co-simulation", none(), no_row()},
       {"scenario", kText, "", kIdentity, nullptr, "the scenario's name", none(), no_row()},

@@ -39,11 +39,14 @@ TEST(MetricSchema, ToJsonWritesTheClosedLoopsKeys) {
 
 // A real run's metrics.json (advroad run): every key is in the schema, and every key
 // the co-simulation writes is there (message only when the run did not complete, the
-// SSM measures only when SUMO logged a conflict; the closed loop's keys are checked on
-// to_json above, sample-run.json predating full_accel_steps).
+// SSM measures only when SUMO logged a conflict, the fleet_* and network_* keys only in
+// a run with a fleet; the closed loop's keys are checked on to_json above,
+// sample-run.json predating full_accel_steps).
 bool written_when_measured(const std::string& key) {
   namespace k = metric_key;
-  return key == k::message || key == k::ssm_min_ttc_s || key == k::ssm_max_drac_mps2 || key == k::ssm_min_pet_s;
+  const bool fleet_run_only = key.rfind("fleet_", 0) == 0 || key.rfind("network_", 0) == 0;
+  return key == k::message || key == k::ssm_min_ttc_s || key == k::ssm_max_drac_mps2 || key == k::ssm_min_pet_s ||
+         fleet_run_only;
 }
 
 TEST(MetricSchema, ARunsMetricsMatchTheSchema) {

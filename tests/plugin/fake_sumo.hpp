@@ -38,7 +38,8 @@ class FakeSumo final : public sumo::SumoApi {
   std::map<std::string, Lane> lanes;
   std::map<std::string, int> edges;  // edge id -> lane count
   std::map<std::string, Type> types{{"DEFAULT_VEHTYPE", {}}};
-  std::map<std::string, std::string> vehicle_types;  // vehicle id -> its type, as added
+  std::map<std::string, std::string> vehicle_types;  // vehicle id -> its type, as added (or placed with one)
+  std::map<std::string, std::vector<std::string>> vehicle_routes;  // vehicle id -> its edges
 
   // The simulation.
   double step_length = 0.05;
@@ -74,8 +75,14 @@ class FakeSumo final : public sumo::SumoApi {
     start_args = args;
     is_running = true;
   }
+  // A vehicle handed back to SUMO's driver (speed mode other than 0) at the end of its
+  // route arrives in the next step.
   void step() override {
     ++steps;
+    arrived_.clear();
+    for (const std::string& id : handed_back_)
+      if (vehicles.erase(id)) arrived_.push_back(id);
+    handed_back_.clear();
     for (auto& [id, v] : pending_) vehicles[id] = v;
     pending_.clear();
   }
@@ -156,6 +163,7 @@ class FakeSumo final : public sumo::SumoApi {
                    double depart_speed, int depart_lane) override {
     type_of(type);
     vehicle_types[id] = type;
+    vehicle_routes[id] = routes.at(route);
     const std::string lane = sumo::lane_id(routes.at(route).front(), depart_lane);
     Vehicle v = at_position(lane, depart_pos);
     v.speed = depart_speed;
@@ -170,7 +178,24 @@ class FakeSumo final : public sumo::SumoApi {
   double vehicle_angle_deg(const std::string& id) override { return vehicle(id).angle_deg; }
   double vehicle_speed(const std::string& id) override { return vehicle(id).speed; }
   std::string vehicle_lane(const std::string& id) override { return vehicle(id).lane; }
-  void set_speed_mode(const std::string& id, int) override { vehicle(id); }
+  int vehicle_lane_index(const std::string& id) override {
+    const std::string& lane = vehicle(id).lane;
+    return std::stoi(lane.substr(lane.rfind('_') + 1));
+  }
+  std::string vehicle_type(const std::string& id) override {
+    vehicle(id);
+    const auto it = vehicle_types.find(id);
+    return it == vehicle_types.end() ? "DEFAULT_VEHTYPE" : it->second;
+  }
+  std::vector<std::string> vehicle_route(const std::string& id) override {
+    vehicle(id);
+    const auto it = vehicle_routes.find(id);
+    return it == vehicle_routes.end() ? std::vector<std::string>{} : it->second;
+  }
+  void set_speed_mode(const std::string& id, int mode) override {
+    vehicle(id);
+    if (mode != 0) handed_back_.push_back(id);
+  }
   void set_lane_change_mode(const std::string& id, int) override { vehicle(id); }
   void move_to_xy(const std::string& id, const std::string&, int, double x, double y, double angle_deg, int) override {
     Vehicle& v = vehicle(id);
@@ -190,7 +215,7 @@ class FakeSumo final : public sumo::SumoApi {
     return out;
   }
   std::vector<std::string> teleporting_ids() override { return scripted(teleporting_at); }
-  std::vector<std::string> arrived_ids() override { return {}; }
+  std::vector<std::string> arrived_ids() override { return arrived_; }
 
   std::vector<std::string> lane_vehicle_ids(const std::string& lane) override {
     std::vector<std::string> out;
@@ -258,6 +283,7 @@ class FakeSumo final : public sumo::SumoApi {
     return v;
   }
   std::map<std::string, Vehicle> pending_;
+  std::vector<std::string> handed_back_, arrived_;
 };
 
 }  // namespace advroad::testing

@@ -84,6 +84,24 @@ TEST_F(ScenarioFiles, MalformedFilesNameTheProblem) {
   EXPECT_NE(error_of(std::string(kValid) + "seed: many\n").find("seed"), std::string::npos);
 }
 
+TEST_F(ScenarioFiles, FleetSection) {
+  Scenario sc = load_scenario(write(kValid));
+  EXPECT_FALSE(sc.fleet.active());
+  sc = load_scenario(write(std::string(kValid) + "fleet:\n  type: car\n  share: 0.3\n"));
+  EXPECT_TRUE(sc.fleet.active());
+  EXPECT_EQ(sc.fleet.type, "car");
+  EXPECT_DOUBLE_EQ(sc.fleet.share, 0.3);
+  sc = load_scenario(write(std::string(kValid) + "fleet:\n  share: 0\n"));  // the study's baseline
+  EXPECT_TRUE(sc.fleet.active());
+  for (const char* bad : {"1.5", "-0.1"})
+    EXPECT_NE(error_of(std::string(kValid) + "fleet:\n  share: " + bad + "\n").find("fleet.share must be a fraction in [0, 1], not "),
+              std::string::npos);
+  EXPECT_NE(error_of(std::string(kValid) + "fleet:\n  typ: car\n").find("unknown key 'typ' (did you mean 'type'?)"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(kValid) + "fleet: {}\n").find("fleet needs a vType (fleet.type) or a share (fleet.share)"),
+            std::string::npos);
+}
+
 TEST_F(ScenarioFiles, TrafficSection) {
   using LeaderDecel = Scenario::Traffic::LeaderDecel;
   Scenario sc = load_scenario(write(kValid));

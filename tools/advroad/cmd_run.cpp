@@ -20,6 +20,8 @@ struct RunOptions {
   std::string sumo_mode = "embedded";
   bool gui = false;
   int seed = -1;
+  int threads = 0;  // 0: one per core
+  double fleet_share = std::nan("");  // NaN: the scenario's
   // Hidden, for tests only (tests/reliability): faults injected into the run.
   std::string test_fault;                      // FIRST,LAST[,MAX_ITER]
   double test_remove_ego_at_s = std::nan("");  // NaN: none
@@ -75,8 +77,32 @@ CoSimObserver progress_printer() {
   };
 }
 
+void print_fleet(const FleetSummary& fleet) {
+  int collisions = 0, departures = 0, red = 0, fallbacks = 0;
+  for (const FleetRow& r : fleet.rows) {
+    collisions += r.collisions;
+    departures += r.metrics.road_departures;
+    red += r.tally.red_light_entries;
+    fallbacks += r.metrics.fallback_steps;
+  }
+  std::printf("  fleet: %zu vehicles (%d left to SUMO), collisions %d, departures %d, red-light entries %d, fallbacks %d, "
+              "%d threads\n",
+              fleet.rows.size(), fleet.skipped, collisions, departures, red, fallbacks, fleet.threads);
+  if (const auto& n = fleet.network)
+    std::printf("  network: %d trips, mean travel time %.1f s, mean time loss %.1f s (fleet %.1f s, others %.1f s), "
+                "halts %ld\n",
+                n->all.trips, n->all.mean_duration_s, n->all.mean_time_loss_s, n->fleet.mean_time_loss_s,
+                n->others.mean_time_loss_s, n->all.halts);
+}
+
 int run(const RunOptions& o) {
-  const Scenario scenario = load_scenario(o.scenario);
+  Scenario scenario = load_scenario(o.scenario);
+  if (!std::isnan(o.fleet_share)) {
+    if (!(o.fleet_share >= 0.0 && o.fleet_share <= 1.0))
+      throw InputError("--fleet-share " + std::to_string(o.fleet_share) + " must be a fraction in [0, 1]");
+    scenario.fleet.share = o.fleet_share;
+    scenario.fleet.enabled = true;
+  }
   RunSettings settings;
   if (o.sumo_mode == "traci") {
     settings.backend = sumo::Backend::traci;
@@ -89,6 +115,8 @@ int run(const RunOptions& o) {
   if (!std::isnan(o.horizon_s)) settings.horizon_s = o.horizon_s;
   if (o.seed >= 0) settings.seed = o.seed;
   settings.out_dir = o.out;
+  if (o.threads < 0) throw InputError("--threads " + std::to_string(o.threads) + " must be >= 1 (or 0: one per core)");
+  settings.threads = o.threads;
   settings.faults = test_faults(o);
   if (settings.faults.any()) std::fprintf(stderr, "advroad run: injected faults are active (--test-*)\n");
   const CoSimResult result = run_scenario(scenario, settings, progress_printer());
@@ -110,8 +138,9 @@ int run(const RunOptions& o) {
                 "SSM conflicts %d\n",
                 result.min_gap_m.value_or(NAN), result.cut_ins, result.red_light_entries, result.yellow_entries,
                 result.other_collisions, result.ssm ? result.ssm->conflicts : 0);
-  std::printf("  outputs in %s: log.csv, metrics.json%s%s, %zu plots\n", result.out_dir.c_str(), scenario.outputs.fcd ? ", fcd.xml" : "",
-              result.ssm ? ", ssm.xml" : "", plots.size());
+  if (result.fleet) print_fleet(*result.fleet);
+  std::printf("  outputs in %s: log.csv, metrics.json%s%s%s, %zu plots\n", result.out_dir.c_str(), scenario.outputs.fcd ? ", fcd.xml" : "",
+              result.ssm ? ", ssm.xml" : "", result.fleet ? ", fleet.csv, fleet/, tripinfo.xml, summary.xml" : "", plots.size());
   return result.outcome == RunOutcome::completed ? kOk : kFailed;
 }
 
@@ -127,6 +156,8 @@ void add_run_command(CLI::App& app, Action& action) {
   cmd->add_option("--sumo-mode", o->sumo_mode, "embedded (libsumo) or traci (external sumo)")->capture_default_str();
   cmd->add_flag("--gui", o->gui, "Show sumo-gui (with --sumo-mode traci)");
   cmd->add_option("--seed", o->seed, "SUMO's random seed (default: the scenario's)");
+  cmd->add_option("--fleet-share", o->fleet_share, "The fleet's share of the departing passenger vehicles (overrides fleet.share)");
+  cmd->add_option("--threads", o->threads, "Threads for the controllers' solves of a fleet (default 0: one per core)");
   // Not in --help (group ""): tests/reliability drives the fallback and ego-removal paths with them.
   cmd->add_option("--test-fault", o->test_fault, "Controller steps FIRST,LAST[,MAX_ITER] whose solves are made to fail")->group("");
   cmd->add_option("--test-remove-ego-at", o->test_remove_ego_at_s, "SUMO time [s] at which the ego is removed")->group("");
