@@ -1,5 +1,5 @@
 advroad_add_test(test_plugin SOURCES test_route_lanes.cpp test_scenario.cpp test_cosim.cpp test_traffic.cpp test_yield.cpp test_ego_vehicle.cpp
-                 test_ssm_summary.cpp LIBS advroad_plugin)
+                 test_ssm_summary.cpp test_fleet.cpp LIBS advroad_plugin)
 target_include_directories(test_plugin PRIVATE ${PROJECT_SOURCE_DIR}/plugin)
 
 # Integration: both scenarios headless with dd-adaptive at 2 s, through live SUMO
@@ -314,3 +314,19 @@ outputs:
   set_tests_properties(run.traffic.priority_yield.metrics PROPERTIES LABELS "sumo;integration;traffic"
                        DEPENDS run.traffic.priority_yield)
 endif()
+
+# A fleet on the city road (scenarios/city-fleet.yaml's network and traffic, the ego
+# stopping 60 m after the side-road junction): at shares 0.3 and 1.0 of the departing
+# cars the controller drives them, and no collision involves a controlled vehicle.
+foreach(share 0.3 1.0)
+  add_test(NAME run.fleet.city_share_${share}
+           COMMAND $<TARGET_FILE:advroad> run ${CMAKE_CURRENT_SOURCE_DIR}/fleet/city-fleet-short.yaml --fleet-share ${share}
+                   --out ${RUNS}/fleet-city-${share})
+  add_test(NAME run.fleet.city_share_${share}.metrics
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${RUNS}/fleet-city-${share}/metrics.json
+                   completed == true collisions == 0 fleet_collisions == 0 fleet_errors == 0 fleet_vehicles > 0
+                   fleet_road_departures == 0 fleet_red_light_entries == 0 red_light_entries == 0 network_trips >= 0)
+  set_tests_properties(run.fleet.city_share_${share} PROPERTIES LABELS "sumo;integration;fleet" TIMEOUT 1500)
+  set_tests_properties(run.fleet.city_share_${share}.metrics PROPERTIES LABELS "sumo;integration;fleet"
+                       DEPENDS run.fleet.city_share_${share})
+endforeach()
