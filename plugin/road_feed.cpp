@@ -16,7 +16,8 @@ constexpr double kFirstReadStepM = 50.0;
 
 sumo::RouteLanes checked_lanes(sumo::SumoApi& api, const Scenario& sc, const EgoVehicle& ego, const VehicleParams& car) {
   try {
-    sumo::RouteLanes lanes(api, ego.route, sc.ego.lane, ego.vclass);
+    const sumo::LaneChangeOptions changes{.duration_s = sc.road.lane_change_s, .min_length_m = sc.road.lane_change_min_m};
+    sumo::RouteLanes lanes(api, ego.route, sc.ego.lane, ego.vclass, changes);
     for (const sumo::LaneSpan& span : lanes.lanes()) {
       const double width = api.lane_width(span.lane);
       if (!(width > car.width))

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -25,6 +26,8 @@ bool contains(const std::vector<std::string>& names, const std::string& name) {
   return std::find(names.begin(), names.end(), name) != names.end();
 }
 
+int lane_index(const std::string& lane) { return std::stoi(lane.substr(lane.rfind('_') + 1)); }
+
 bool on_edge(const std::string& lane, const std::string& edge) {
   return lane.rfind(edge + "_", 0) == 0 && lane.size() > edge.size() + 1 && lane.find('_', edge.size() + 1) == std::string::npos;
 }
@@ -45,8 +48,10 @@ std::string lane_permissions(SumoApi& sumo, const std::string& lane) {
   return fmt::format("all but {}", fmt::join(disallowed, " "));
 }
 
-RouteLanes::RouteLanes(SumoApi& sumo, std::vector<std::string> route_edges, int start_lane, std::string vclass)
-    : sumo_(sumo), vclass_(std::move(vclass)) {
+RouteLanes::RouteLanes(SumoApi& sumo, std::vector<std::string> route_edges, int start_lane, std::string vclass,
+                       const LaneChangeOptions& change_options)
+    : sumo_(sumo), vclass_(std::move(vclass)), change_options_(change_options) {
+  change_options_.validate();
   plan(route_edges, start_lane);
 }
 
@@ -66,28 +71,58 @@ void RouteLanes::check_start_lane(const std::string& edge, int start_lane) {
                                               : fmt::format("ego.lane {} does", fmt::join(others, " or "))));
 }
 
-std::optional<LaneLink> RouteLanes::connection(const std::string& lane, const std::string& from_edge, const std::string& edge) {
-  std::vector<LaneLink> to_edge;
+std::vector<LaneLink> RouteLanes::allowed_links(const std::string& lane, const std::string& edge) {
+  std::vector<LaneLink> out;
   for (const LaneLink& l : sumo_.lane_links(lane))
-    if (on_edge(l.to_lane, edge)) to_edge.push_back(l);
-  if (to_edge.empty()) return std::nullopt;
-  for (const LaneLink& l : to_edge)
-    if (allows(l.to_lane) && (l.via_lane.empty() || allows(l.via_lane))) return l;
-  const LaneLink& first = to_edge.front();
-  throw refused(lane, from_edge, edge, allows(first.to_lane) ? first.via_lane : first.to_lane);
+    if (on_edge(l.to_lane, edge) && allows(l.to_lane) && (l.via_lane.empty() || allows(l.via_lane))) out.push_back(l);
+  return out;
 }
 
-std::string RouteLanes::lane_leading_to(const std::string& edge, const std::string& lane, const std::string& next_edge) {
-  const int count = sumo_.edge_lane_count(edge);
-  const int index = std::stoi(lane.substr(lane.rfind('_') + 1));
-  for (int offset = 1; offset < count; ++offset)
-    for (const int other : {index - offset, index + offset}) {
-      if (other < 0 || other >= count || !allows(lane_id(edge, other))) continue;
-      for (const LaneLink& l : sumo_.lane_links(lane_id(edge, other)))
-        if (on_edge(l.to_lane, next_edge) && allows(l.to_lane) && (l.via_lane.empty() || allows(l.via_lane)))
-          return lane_id(edge, other);
+int RouteLanes::goes_on(const std::vector<std::string>& route, std::size_t i, const std::string& lane) {
+  if (i + 1 >= route.size()) return 1;
+  const auto key = std::make_pair(i, lane);
+  if (const auto it = goes_on_.find(key); it != goes_on_.end()) return it->second;
+  int best = 0;
+  for (const LaneLink& l : allowed_links(lane, route[i + 1])) best = std::max(best, goes_on(route, i + 1, l.to_lane));
+  return goes_on_[key] = 1 + best;
+}
+
+std::optional<LaneLink> RouteLanes::connection(const std::vector<std::string>& route, std::size_t i, const std::string& lane) {
+  std::vector<LaneLink> to_edge;
+  for (const LaneLink& l : sumo_.lane_links(lane))
+    if (on_edge(l.to_lane, route[i])) to_edge.push_back(l);
+  if (to_edge.empty()) return std::nullopt;
+  std::optional<LaneLink> best;
+  int best_on = -1;
+  for (const LaneLink& l : allowed_links(lane, route[i])) {
+    const int on = goes_on(route, i, l.to_lane);
+    if (on > best_on || (on == best_on && lane_index(l.to_lane) < lane_index(best->to_lane))) {
+      best = l;
+      best_on = on;
     }
-  return "";
+  }
+  if (best) return best;
+  const LaneLink& first = to_edge.front();
+  throw refused(lane, route[i - 1], route[i], allows(first.to_lane) ? first.via_lane : first.to_lane);
+}
+
+std::string RouteLanes::lane_leading_to(const std::vector<std::string>& route, std::size_t i, const std::string& lane) {
+  const std::string& edge = route[i - 1];
+  const int count = sumo_.edge_lane_count(edge), index = lane_index(lane);
+  std::string best;
+  std::tuple<int, int, int> best_rank{0, 0, 0};  // farthest on, fewest crossed, rightmost
+  for (int other = 0; other < count; ++other) {
+    const std::string candidate = lane_id(edge, other);
+    if (other == index || !allows(candidate)) continue;
+    const std::vector<LaneLink> links = allowed_links(candidate, route[i]);
+    if (links.empty()) continue;
+    const std::tuple<int, int, int> rank{goes_on(route, i - 1, candidate), -std::abs(other - index), -other};
+    if (best.empty() || rank > best_rank) {
+      best = candidate;
+      best_rank = rank;
+    }
+  }
+  return best;
 }
 
 InputError RouteLanes::refused(const std::string& lane, const std::string& from_edge, const std::string& edge,
@@ -104,13 +139,8 @@ void RouteLanes::plan(const std::vector<std::string>& route, int start_lane) {
   for (const std::string& edge : route)
     if (!known.count(edge)) throw InputError("ego route: edge '" + edge + "' is not in the network");
   check_start_lane(route.front(), start_lane);
-  std::vector<LaneChange> changes;
-  lanes_ = walk(route, start_lane, changes);
-  if (!changes.empty()) throw InputError(lane_change_message(route, start_lane, changes));
-  for (LaneSpan& span : lanes_) {
-    span.length = polyline_length(sumo_.lane_shape(span.lane));
-    total_length_ += span.length;
-  }
+  lanes_ = walk(route, start_lane, changes_);
+  build_points();
 }
 
 std::vector<LaneSpan> RouteLanes::walk(const std::vector<std::string>& route, int start_lane, std::vector<LaneChange>& changes) {
@@ -118,16 +148,16 @@ std::vector<LaneSpan> RouteLanes::walk(const std::vector<std::string>& route, in
   std::string lane = lane_id(route.front(), start_lane);
   lanes.push_back({lane, route.front(), 0.0});
   for (std::size_t i = 1; i < route.size(); ++i) {
-    std::optional<LaneLink> link = connection(lane, route[i - 1], route[i]);
+    std::optional<LaneLink> link = connection(route, i, lane);
     if (!link) {
-      const std::string other = lane_leading_to(route[i - 1], lane, route[i]);
+      const std::string other = lane_leading_to(route, i, lane);
       if (other.empty())
         throw InputError("ego route is not connected: no connection from lane '" + lane + "' (edge '" + route[i - 1] +
                          "') to edge '" + route[i] + "'");
       changes.push_back({route[i - 1], lane, other, route[i]});
       lane = other;
       lanes.push_back({lane, route[i - 1], 0.0});
-      link = connection(lane, route[i - 1], route[i]);
+      link = connection(route, i, lane);
     }
     // Internal lanes may be split (a junction with an internal stop point): follow
     // them until the route's next edge. A split lane links either to the target
@@ -154,44 +184,51 @@ std::vector<LaneSpan> RouteLanes::walk(const std::vector<std::string>& route, in
   return lanes;
 }
 
-std::string RouteLanes::lane_change_message(const std::vector<std::string>& route, int start_lane,
-                                            const std::vector<LaneChange>& changes) {
-  std::vector<std::string> where;
-  for (const LaneChange& c : changes)
-    where.push_back(fmt::format("on edge '{}' from lane '{}' to lane '{}' (for edge '{}')", c.edge, c.from_lane, c.to_lane,
-                                c.next_edge));
-  // A start lane from which the route needs no change, if there is one.
-  std::string advice = fmt::format("no lane of edge '{}' drives it without one", route.front());
-  for (int k = 0; k < sumo_.edge_lane_count(route.front()); ++k) {
-    if (k == start_lane || !allows(lane_id(route.front(), k))) continue;
-    std::vector<LaneChange> other;
-    try {
-      walk(route, k, other);
-    } catch (const InputError&) {
-      continue;
-    }
-    if (other.empty()) {
-      advice = fmt::format("ego.lane {} drives it without one", k);
-      break;
-    }
-  }
-  return fmt::format("ego route needs {} lane change{}, which the ego does not make yet: {}; {}", changes.size(),
-                     changes.size() == 1 ? "" : "s", fmt::join(where, ", "), advice);
+LaneGeometry RouteLanes::geometry(const std::string& lane) {
+  return {lane, sumo_.lane_shape(lane), sumo_.lane_width(lane) / 2.0, sumo_.lane_max_speed(lane)};
 }
 
 std::vector<PathPoint> RouteLanes::centre_points(const LaneSpan& span) {
-  const double speed = sumo_.lane_max_speed(span.lane);
-  const double half = sumo_.lane_width(span.lane) / 2.0;
+  const LaneGeometry lane = geometry(span.lane);
   std::vector<PathPoint> points;
-  for (const Point& p : sumo_.lane_shape(span.lane)) points.push_back({p.x, p.y, speed, {half, half}});
+  for (const Point& p : lane.shape) points.push_back({p.x, p.y, lane.speed_limit, {lane.half_width, lane.half_width}});
   return points;
+}
+
+void RouteLanes::build_points() {
+  points_.assign(lanes_.size(), {});
+  std::size_t change = 0;
+  double s = 0.0;
+  for (std::size_t k = 0; k < lanes_.size(); ++k) {
+    LaneSpan& span = lanes_[k];
+    const bool changes_here = k + 1 < lanes_.size() && !span.edge.empty() && lanes_[k + 1].edge == span.edge;
+    if (changes_here) {
+      LaneSpan& next = lanes_[k + 1];
+      const int crossed = std::abs(lane_index(next.lane) - lane_index(span.lane));
+      const LaneChangePath path = plan_lane_change(geometry(span.lane), geometry(next.lane), lane_index(next.lane) > lane_index(span.lane),
+                                                   crossed, span.edge, change_options_);
+      points_[k] = path.on_from;
+      points_[k + 1] = path.on_to;
+      next.begin = path.to_split_m;
+      changes_[change].start_s = s + path.start_m;
+      changes_[change].end_s = s + path.end_m;
+      ++change;
+    } else if (points_[k].empty()) {
+      points_[k] = centre_points(span);
+    }
+    std::vector<Point> xy;
+    for (const PathPoint& p : points_[k]) xy.push_back({p.x, p.y});
+    span.length = polyline_length(xy);
+    s += span.length;
+    total_length_ += span.length;
+  }
 }
 
 void RouteLanes::use_band(const BandOptions& options) {
   std::vector<PathPoint> centre;
   std::vector<std::size_t> lane_of;  // per centre point
   for (std::size_t k = 0; k < lanes_.size(); ++k) {
-    const std::vector<PathPoint> points = centre_points(lanes_[k]);
+    const std::vector<PathPoint>& points = points_[k];
     centre.insert(centre.end(), points.begin(), points.end());
     lane_of.insert(lane_of.end(), points.size(), k);
   }
@@ -206,7 +243,7 @@ std::vector<PathPoint> RouteLanes::read_until(double distance) {
   std::vector<PathPoint> points;
   while (next_ < lanes_.size() && length_read_ < distance) {
     const LaneSpan& span = lanes_[next_];
-    const std::vector<PathPoint> lane = band_points_.empty() ? centre_points(span) : band_points_[next_];
+    const std::vector<PathPoint>& lane = band_points_.empty() ? points_[next_] : band_points_[next_];
     ++next_;
     max_speed_ = std::max(max_speed_, sumo_.lane_max_speed(span.lane));
     points.insert(points.end(), lane.begin(), lane.end());

@@ -4,12 +4,14 @@
 // half-widths from each lane). Nothing here assumes our networks: real lane
 // shapes have unequal spacing, duplicate points and short internal lanes; the
 // Road's fit deals with those.
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "model/error.hpp"
 #include "road/band_smoother.hpp"
+#include "lane_change.hpp"
 #include "road/path_point.hpp"
 #include "sumo_api.hpp"
 
@@ -18,7 +20,8 @@ namespace advroad::sumo {
 struct LaneSpan {
   std::string lane;
   std::string edge;     // "" for internal lanes
-  double length = 0.0;  // polyline length of the lane's shape
+  double length = 0.0;  // polyline length of the span's points (the lane's shape, or its part before/after a change)
+  double begin = 0.0;   // [m] where on the lane's shape the span starts (after a lane change's middle)
 };
 
 // Whether `lane` allows vehicle class `vclass` (SUMO's "ignoring" goes everywhere).
@@ -30,16 +33,23 @@ std::string lane_permissions(SumoApi& sumo, const std::string& lane);
 struct LaneChange {
   std::string edge, from_lane, to_lane;
   std::string next_edge;  // the edge only `to_lane` leads to
+  double start_s = 0.0, end_s = 0.0;  // [m] the change on the path (s = 0 at the route's start)
 };
 
 class RouteLanes {
  public:
   // Checks that every edge exists and the route is connected from `start_lane`
   // (the lane index on the first edge) through lanes that allow vehicle class
-  // `vclass` ("": any) without a lane change; InputError naming the edge and lane
-  // where it breaks, or every lane change the route needs (and a start lane that
-  // needs none, if one does).
-  RouteLanes(SumoApi& sumo, std::vector<std::string> route_edges, int start_lane, std::string vclass = "");
+  // `vclass` ("": any), changing lanes within an edge where the route needs it
+  // (SPEC 8.3, lane_change.hpp); InputError naming the edge and lane where it
+  // breaks (no lane of the edge leads on, or the edge is too short to change).
+  //
+  // The lane sequence: stay in lane where the route goes on from it; at a junction
+  // with several lanes onward, and where a change is needed, take the lane from
+  // which the route goes on farthest without another change (counted in edges, as
+  // SUMO's best lanes), then the fewest lanes crossed, then the rightmost.
+  RouteLanes(SumoApi& sumo, std::vector<std::string> route_edges, int start_lane, std::string vclass = "",
+             const LaneChangeOptions& change_options = {});
 
   // Points of the lanes after those already read, until `distance` metres of
   // lane geometry have been read in total (or the route ends).
@@ -56,6 +66,8 @@ class RouteLanes {
   double distance_to_edge(const std::string& edge) const;
   double total_length() const { return total_length_; }
   const std::vector<LaneSpan>& lanes() const { return lanes_; }
+  // The lane changes along the route, in order.
+  const std::vector<LaneChange>& lane_changes() const { return changes_; }
   double max_speed() const { return max_speed_; }
 
  private:
@@ -65,18 +77,30 @@ class RouteLanes {
   // allows; where it needs another lane of the edge (the nearest that leads on), the
   // walk goes on from there and records the change in `changes`.
   std::vector<LaneSpan> walk(const std::vector<std::string>& route, int start_lane, std::vector<LaneChange>& changes);
-  std::string lane_change_message(const std::vector<std::string>& route, int start_lane, const std::vector<LaneChange>& changes);
-  // The connection from `lane` to a lane of `edge` (the first one whose lanes allow
-  // the class); none when no link leads there, InputError when the class may not.
-  std::optional<LaneLink> connection(const std::string& lane, const std::string& from_edge, const std::string& edge);
-  // The lane of `edge` nearest to `lane` with a connection to `next_edge` for the
-  // class; "" when there is none.
-  std::string lane_leading_to(const std::string& edge, const std::string& lane, const std::string& next_edge);
+  // The connection from `lane` (on route[i - 1]) to a lane of route[i] (of those
+  // whose lanes allow the class, the one going on farthest, then the rightmost);
+  // none when no link leads there, InputError when the class may not.
+  std::optional<LaneLink> connection(const std::vector<std::string>& route, std::size_t i, const std::string& lane);
+  // The allowed links from `lane` to lanes of `edge`.
+  std::vector<LaneLink> allowed_links(const std::string& lane, const std::string& edge);
+  // How many edges of the route, from route[i] on, lane `lane` of route[i] leads
+  // through without a lane change (1: only its own).
+  int goes_on(const std::vector<std::string>& route, std::size_t i, const std::string& lane);
+  // The lane of route[i - 1] to change to from `lane` for route[i] (the order
+  // above); "" when no lane of it leads there.
+  std::string lane_leading_to(const std::vector<std::string>& route, std::size_t i, const std::string& lane);
+  // Each span's points (lane centres, lane changes inserted) and lengths.
+  void build_points();
   InputError refused(const std::string& lane, const std::string& from_edge, const std::string& edge, const std::string& refusing);
   bool allows(const std::string& lane) { return vclass_.empty() || lane_allows(sumo_, lane, vclass_); }
   std::vector<PathPoint> centre_points(const LaneSpan& span);
+  LaneGeometry geometry(const std::string& lane);
   SumoApi& sumo_;
   std::string vclass_;
+  LaneChangeOptions change_options_;
+  std::vector<LaneChange> changes_;
+  std::vector<std::vector<PathPoint>> points_;       // per lane span: the centre line (changes inserted)
+  std::map<std::pair<std::size_t, std::string>, int> goes_on_;  // memo of goes_on
   std::vector<std::vector<PathPoint>> band_points_;  // per lane; empty: the centre line is read
   std::vector<LaneSpan> lanes_;
   std::size_t next_ = 0;

@@ -188,7 +188,15 @@ Scenario load_scenario(const std::string& path) {
 
   read_traffic(child(root, "traffic"), path, sc.traffic);
 
-  FieldReader(child(root, "road"), path + ": road").number("e_max_m", sc.road.e_max_m).reject_unknown();
+  FieldReader(child(root, "road"), path + ": road")
+      .number("e_max_m", sc.road.e_max_m)
+      .number("lane_change_s", sc.road.lane_change_s)
+      .number("lane_change_min_m", sc.road.lane_change_min_m)
+      .reject_unknown();
+  if (!(std::isfinite(sc.road.lane_change_s) && sc.road.lane_change_s >= 2))
+    throw InputError(path + ": road.lane_change_s must be a number of seconds >= 2");
+  if (!(std::isfinite(sc.road.lane_change_min_m) && sc.road.lane_change_min_m > 0))
+    throw InputError(path + ": road.lane_change_min_m must be a number of metres > 0");
   if (!(std::isfinite(sc.road.e_max_m) && sc.road.e_max_m >= 0))
     throw InputError(path + ": road.e_max_m must be a number of metres >= 0");
 

@@ -43,6 +43,8 @@
 //   road:                             # reference path (SPEC 8.4)
 //     e_max_m: 0.5                    # [m] cap of the band round a kinked centre line the
 //                                     #   reference may use (per lane at most (width - car width) / 4); 0: off
+//     lane_change_s: 4.0              # [s] a lane change takes this long at the lane's speed limit (>= 2; SPEC 8.3)
+//     lane_change_min_m: 40.0         # [m] and is never shorter (per lane crossed)
 //   outputs:
 //     dir: ../out/city                # run folder (--out overrides)
 //     fcd: true                       # SUMO FCD output fcd.xml for replay
@@ -96,6 +98,8 @@ struct Scenario {
   } traffic;
   struct Road {
     double e_max_m = 0.5;
+    double lane_change_s = 4.0;
+    double lane_change_min_m = 40.0;
   } road;
   struct Outputs {
     std::string dir;

@@ -35,8 +35,8 @@ TrafficView::TrafficView(sumo::SumoApi& api, const sumo::RouteLanes& lanes, std:
   double s = 0.0;
   for (const sumo::LaneSpan& span : lanes_.lanes()) {
     lane_start_.push_back(s);
-    const double length = api_.lane_length(span.lane);
-    lane_scale_.push_back(length > 0 ? span.length / length : 1.0);
+    const double length = api_.lane_length(span.lane), shape = sumo::polyline_length(api_.lane_shape(span.lane));
+    lane_scale_.push_back(length > 0 ? shape / length : 1.0);
     s += span.length;
   }
   lane_start_.push_back(s);
@@ -110,7 +110,8 @@ std::optional<LeaderView> TrafficView::find_leader(const Road& road, double fron
     if (lane_start_[i] > front_s + range || (best && lane_start_[i] > best->rear_s)) break;
     for (const std::string& id : api_.lane_vehicle_ids(spans[i].lane)) {
       if (id == ego_) continue;
-      const double front_hint = lane_start_[i] + api_.vehicle_lane_position(id) * lane_scale_[i];
+      // A span after a lane change's middle starts `begin` metres into its lane.
+      const double front_hint = lane_start_[i] + api_.vehicle_lane_position(id) * lane_scale_[i] - spans[i].begin;
       if (front_hint <= front_s) continue;  // behind the ego (or beside it)
       const double length = api_.vehicle_length(id);
       if (best && front_hint - length > best->rear_s + 5.0) continue;

@@ -1,4 +1,4 @@
-advroad_add_test(test_plugin SOURCES test_route_lanes.cpp test_scenario.cpp test_cosim.cpp test_traffic.cpp test_yield.cpp test_ego_vehicle.cpp
+advroad_add_test(test_plugin SOURCES test_route_lanes.cpp test_lane_change.cpp test_scenario.cpp test_cosim.cpp test_traffic.cpp test_yield.cpp test_ego_vehicle.cpp
                  test_ssm_summary.cpp LIBS advroad_plugin)
 target_include_directories(test_plugin PRIVATE ${PROJECT_SOURCE_DIR}/plugin)
 

@@ -188,7 +188,7 @@ TEST(EgoRouting, TheEgosTypeAndRouteInSumo) {
             "s.yaml: ego.type 'my_buss' is not a vType of the scenario's SUMO files (did you mean 'my_bus'?)");
 }
 
-TEST(EgoLanes, TheLaneChangesARouteNeedsAreNamed) {
+TEST(EgoLanes, TheLaneChangesARouteNeedsAreMade) {
   // e (2 lanes): only e_1 leads to f; f (2 lanes): only f_0 leads to g.
   FakeSumo sumo;
   for (int i = 0; i < 2; ++i) {
@@ -199,12 +199,11 @@ TEST(EgoLanes, TheLaneChangesARouteNeedsAreNamed) {
   sumo.link("e_1", "f_1");
   sumo.link("f_0", "g_0");
   EXPECT_EQ(sumo::RouteLanes(sumo, {"e", "f"}, 1).lanes().size(), 2u);  // in lane: no change
-  EXPECT_EQ(error_of([&] { sumo::RouteLanes(sumo, {"e", "f"}, 0); }),
-            "ego route needs 1 lane change, which the ego does not make yet: on edge 'e' from lane 'e_0' to lane 'e_1' (for "
-            "edge 'f'); ego.lane 1 drives it without one");
-  EXPECT_EQ(error_of([&] { sumo::RouteLanes(sumo, {"e", "f", "g"}, 0); }),
-            "ego route needs 2 lane changes, which the ego does not make yet: on edge 'e' from lane 'e_0' to lane 'e_1' (for "
-            "edge 'f'), on edge 'f' from lane 'f_1' to lane 'f_0' (for edge 'g'); no lane of edge 'e' drives it without one");
+  EXPECT_EQ(sumo::RouteLanes(sumo, {"e", "f"}, 0).lane_changes().size(), 1u);
+  const sumo::RouteLanes both(sumo, {"e", "f", "g"}, 0);
+  ASSERT_EQ(both.lane_changes().size(), 2u);
+  EXPECT_EQ(both.lane_changes()[0].to_lane, "e_1");
+  EXPECT_EQ(both.lane_changes()[1].to_lane, "f_0");
   // A lane the class may not use is no way round: the route is not connected for it.
   sumo.lanes["e_1"].allowed = {"bus"};
   sumo.lanes["e_1"].disallowed = {"passenger"};
