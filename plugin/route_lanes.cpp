@@ -143,17 +143,30 @@ void RouteLanes::plan(const std::vector<std::string>& route, int start_lane) {
   build_points();
 }
 
+bool RouteLanes::change_fits(const std::string& from, const std::string& to) {
+  const int crossed = std::abs(lane_index(to) - lane_index(from));
+  const double speed = std::max(sumo_.lane_max_speed(from), sumo_.lane_max_speed(to));
+  return lane_change_length(change_options_, speed, crossed) + 2.0 * change_options_.margin_m <=
+         polyline_length(sumo_.lane_shape(from));
+}
+
 std::vector<LaneSpan> RouteLanes::walk(const std::vector<std::string>& route, int start_lane, std::vector<LaneChange>& changes) {
   std::vector<LaneSpan> lanes;
   std::string lane = lane_id(route.front(), start_lane);
   lanes.push_back({lane, route.front(), 0.0});
   for (std::size_t i = 1; i < route.size(); ++i) {
     std::optional<LaneLink> link = connection(route, i, lane);
-    if (!link) {
-      const std::string other = lane_leading_to(route, i, lane);
-      if (other.empty())
-        throw InputError("ego route is not connected: no connection from lane '" + lane + "' (edge '" + route[i - 1] +
-                         "') to edge '" + route[i] + "'");
+    const std::string other = lane_leading_to(route, i, lane);
+    if (!link && other.empty())
+      throw InputError("ego route is not connected: no connection from lane '" + lane + "' (edge '" + route[i - 1] +
+                       "') to edge '" + route[i] + "'");
+    // A change is needed here or later: made here, where the edge has room for it
+    // and another lane goes on farther (as SUMO's drivers change to their best lane
+    // early), and always where the lane does not lead on.
+    const bool change_later = link && goes_on(route, i - 1, lane) < static_cast<int>(route.size() - (i - 1));
+    const bool change_here = !link || (change_later && !other.empty() &&
+                                       goes_on(route, i - 1, other) > goes_on(route, i - 1, lane) && change_fits(lane, other));
+    if (change_here) {
       changes.push_back({route[i - 1], lane, other, route[i]});
       lane = other;
       lanes.push_back({lane, route[i - 1], 0.0});

@@ -44,10 +44,11 @@ class RouteLanes {
   // (SPEC 8.3, lane_change.hpp); InputError naming the edge and lane where it
   // breaks (no lane of the edge leads on, or the edge is too short to change).
   //
-  // The lane sequence: stay in lane where the route goes on from it; at a junction
-  // with several lanes onward, and where a change is needed, take the lane from
-  // which the route goes on farthest without another change (counted in edges, as
-  // SUMO's best lanes), then the fewest lanes crossed, then the rightmost.
+  // The lane sequence: stay in lane where the route goes on to its end from it; at a
+  // junction with several lanes onward, and where a change is needed, take the lane
+  // from which the route goes on farthest without another change (counted in edges,
+  // as SUMO's best lanes), then the fewest lanes crossed, then the rightmost. A
+  // change the route needs later is made on the first edge that has room for it.
   RouteLanes(SumoApi& sumo, std::vector<std::string> route_edges, int start_lane, std::string vclass = "",
              const LaneChangeOptions& change_options = {});
 
@@ -89,6 +90,8 @@ class RouteLanes {
   // The lane of route[i - 1] to change to from `lane` for route[i] (the order
   // above); "" when no lane of it leads there.
   std::string lane_leading_to(const std::vector<std::string>& route, std::size_t i, const std::string& lane);
+  // Whether edge lane `from` is long enough for the change to `to` (lane_change.hpp).
+  bool change_fits(const std::string& from, const std::string& to);
   // Each span's points (lane centres, lane changes inserted) and lengths.
   void build_points();
   InputError refused(const std::string& lane, const std::string& from_edge, const std::string& edge, const std::string& refusing);

@@ -194,11 +194,43 @@ if(EXISTS "${GRID6}")
   routing_scenario(grid6-no-route ${GRID6} "from: left0to0/0" "to: 2/1toright1")
   routing_bad(grid6-no-route "grid6-no-route\\.yaml: ego\\.from/ego\\.to in .*grid6\\.net\\.xml: SUMO's router finds no route for vehicle class 'passenger' from edge 'left0to0/0' to edge '2/1toright1'")
   # The route of docs/networks.md from the feeder road's left lane: only its right
-  # lane leads on, a lane change the ego does not make yet; lane 0 needs none.
+  # lane leads on, and the feeder road is too short for the change (4 s at 13.9 m/s).
   routing_scenario(grid6-lane-change ${GRID6} "route: [left_in, gneE16, left0to0/0, 0/0to1/0]" "lane: 1")
-  routing_bad(grid6-lane-change "grid6-lane-change\\.yaml: ego\\.route in .*grid6\\.net\\.xml: ego route needs 1 lane change, which the ego does not make yet: on edge 'left_in' from lane 'left_in_1' to lane 'left_in_0' \\(for edge 'gneE16'\\); ego\\.lane 0 drives it without one")
+  routing_bad(grid6-lane-change "grid6-lane-change\\.yaml: ego\\.route in .*grid6\\.net\\.xml: edge 'left_in' is 53\\.4 m long, too short for the lane change from lane 'left_in_1' to lane 'left_in_0' \\(55\\.6 m and 5 m at either end\\)")
   routing_scenario(grid6-unknown-edge ${GRID6} "from: left_inn" "to: right_out")
   routing_bad(grid6-unknown-edge "grid6-unknown-edge\\.yaml: ego\\.from: edge 'left_inn' is not in the network .*grid6\\.net\\.xml \\(did you mean 'left_in'\\?\\)")
+endif()
+
+# SUMO's A10KW motorway game network (an OpenStreetMap import of Berlin's ring
+# motorway) with its own motorway traffic: from the left lane of a three-lane
+# carriageway to an exit only its right lane leads to, two lane changes on the
+# first edge (SPEC 8.3), the exit ramp driven to its end.
+set(A10KW "${ADVROAD_SUMO_HOME}/tools/game/A10KW")
+if(EXISTS "${A10KW}/osm.net.xml")
+  file(WRITE ${ROUTING}/a10kw-exit.yaml
+"name: a10kw-exit
+sumo:
+  net: ${A10KW}/osm.net.xml
+  routes: [${A10KW}/osm.passenger_mw.rou.xml]
+ego:
+  route: [290296351, 240042212, 151495018, 222448597#0]
+  lane: 2
+end:
+  time_limit_s: 200
+outputs:
+  fcd: false
+")
+  add_test(NAME run.routing.a10kw_exit COMMAND $<TARGET_FILE:advroad> run ${ROUTING}/a10kw-exit.yaml --out ${ROUTING}/a10kw-exit)
+  add_test(NAME run.routing.a10kw_exit.checks
+           COMMAND sh -c "${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${ROUTING}/a10kw-exit/metrics.json completed == true road_departures == 0 collisions == 0 background_vehicles > 50 && grep -q ',290296351_1,' ${ROUTING}/a10kw-exit/log.csv && grep -q ',290296351_0,' ${ROUTING}/a10kw-exit/log.csv && grep -q ',151495018_0,' ${ROUTING}/a10kw-exit/log.csv")
+  set_tests_properties(run.routing.a10kw_exit PROPERTIES LABELS "sumo;integration;routing" TIMEOUT 900)
+  set_tests_properties(run.routing.a10kw_exit.checks PROPERTIES LABELS "sumo;integration;routing" DEPENDS run.routing.a10kw_exit)
+  # No lane of the first edge leads to an edge that does not follow it; the last
+  # carriageway edge before the exit is too short to cross three lanes on.
+  routing_scenario(a10kw-disconnected ${A10KW}/osm.net.xml "route: [290296351, 151495018]" "lane: 2")
+  routing_bad(a10kw-disconnected "a10kw-disconnected\\.yaml: ego\\.route in .*osm\\.net\\.xml: ego route is not connected: no connection from lane '290296351_2' \\(edge '290296351'\\) to edge '151495018'")
+  routing_scenario(a10kw-short ${A10KW}/osm.net.xml "route: [240042212, 151495018]" "lane: 3")
+  routing_bad(a10kw-short "a10kw-short\\.yaml: ego\\.route in .*osm\\.net\\.xml: edge '240042212' is [0-9.]+ m long, too short for the lane change from lane '240042212_3' to lane '240042212_0'")
 endif()
 
 # SUMO's spreewaldring racing circuit (an OpenStreetMap import) allows only `vip` on

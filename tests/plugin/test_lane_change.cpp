@@ -113,6 +113,24 @@ TEST(LaneSequence, RefusesARouteNoLaneLeadsOnOrTooShortToChange) {
   EXPECT_EQ(sumo::RouteLanes(sumo, {"e", "f", "g"}, 0).lane_changes().at(0).edge, "f");
 }
 
+TEST(LaneSequence, AChangeNeededLaterIsMadeOnTheFirstEdgeWithRoomForIt) {
+  // A long edge e, then f too short to change on, where only f_0 leads to the exit x
+  // (as a motorway's last stretch before an exit): the change is made on e.
+  FakeSumo sumo;
+  add_edge(sumo, "e", 3, 0, 900, 27.8);
+  add_edge(sumo, "f", 3, 900, 1000, 27.8);
+  sumo.add_lane("x", 0, {{1000, -3}, {1100, -30}});
+  for (int i = 0; i < 3; ++i) sumo.link("e_" + std::to_string(i), "f_" + std::to_string(i));
+  sumo.link("f_0", "x_0");
+  const sumo::RouteLanes lanes(sumo, {"e", "f", "x"}, 2);
+  EXPECT_EQ(lane_ids(lanes), (std::vector<std::string>{"e_2", "e_0", "f_0", "x_0"}));
+  ASSERT_EQ(lanes.lane_changes().size(), 1u);
+  EXPECT_EQ(lanes.lane_changes()[0].edge, "e");
+  EXPECT_NEAR(lanes.lane_changes()[0].end_s - lanes.lane_changes()[0].start_s, 2 * 4.0 * 27.8, 1e-9);
+  // Where the route stays on e and f, the ego stays in its lane.
+  EXPECT_TRUE(sumo::RouteLanes(sumo, {"e", "f"}, 2).lane_changes().empty());
+}
+
 TEST(LaneChangePath, OffsetIsTheQuinticSmoothstepAndTheCorridorTheUnionOfBothLanes) {
   FakeSumo sumo;
   add_edge(sumo, "e", 2, 0, 300, 20.0);
