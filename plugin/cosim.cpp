@@ -10,6 +10,7 @@
 
 #include "cut_in.hpp"
 #include "ego_bridge.hpp"
+#include "lane_change_gate.hpp"
 #include "model/error.hpp"
 #include "road_feed.hpp"
 #include "run_config.hpp"
@@ -61,6 +62,7 @@ class CoSimulation {
     ClosedLoop loop(mpc, plant, car, config.ts);
     TrafficView traffic(api_, feed.lanes(), sc_.ego.id);
     YieldRule yield(sc_.traffic);
+    LaneChangeGate gate(api_, feed.lanes(), traffic, sc_.ego.id);
     CutInGuard cut_ins(std::min(-car.accel_min, car.a_comb_max * config.planning_accel_fraction));
     // A cut-in's steps brake as hard as U(v) allows, whatever the controller planned.
     const InputOverride brake_for_cut_in = [&](const PathState<double>& x) -> std::optional<Input<double>> {
@@ -79,7 +81,7 @@ class CoSimulation {
         result_.outcome = RunOutcome::completed;
         break;
       }
-      const TrafficSnapshot seen = follow_traffic(traffic, yield, cut_ins, road, mpc, car, s, plant.speed());
+      const TrafficSnapshot seen = follow_traffic(traffic, yield, gate, cut_ins, road, mpc, car, s, plant.speed());
       StepRecord record = loop.step(road, brake_for_cut_in);
       record.lane_id = ego.lane();
       record_traffic(record, seen, s + front_overhang(car), cut_ins.braking());
@@ -135,11 +137,15 @@ class CoSimulation {
 
   // The traffic ahead as constraints of the next solve (SPEC 8.2), a cut-in, and the
   // counts and gaps of metrics.json.
-  TrafficSnapshot follow_traffic(TrafficView& traffic, YieldRule& yield, CutInGuard& cut_ins, const Road& road,
-                                 MpcController& mpc, const VehicleParams& car, double s, double speed) {
+  TrafficSnapshot follow_traffic(TrafficView& traffic, YieldRule& yield, LaneChangeGate& gate, CutInGuard& cut_ins,
+                                 const Road& road, MpcController& mpc, const VehicleParams& car, double s, double speed) {
     const double front = s + front_overhang(car);
     const TrafficSnapshot seen = traffic.observe(road, front, std::max(road.length() - front, kMinTrafficRangeM));
-    const TrafficLimits limits = traffic_limits(seen, sc_.traffic, car, s, speed, yield.must_stop(seen, car, s, speed));
+    TrafficLimits limits = traffic_limits(seen, sc_.traffic, car, s, speed, yield.must_stop(seen, car, s, speed));
+    if (const std::optional<double> hold = gate.hold_s(sc_.traffic, car, s, speed)) {  // a lane change waits for its gaps
+      limits.limit.stop_s = std::min(limits.limit.stop_s, *hold);
+      limits.obstacles_s.insert(std::upper_bound(limits.obstacles_s.begin(), limits.obstacles_s.end(), *hold), *hold);
+    }
     mpc.set_path_limit(limits.limit);
     mpc.set_obstacles(limits.obstacles_s);
     if (const std::optional<CutInEvent> cut_in = cut_ins.update(seen, limits.limit, s, front, speed, api_.time())) {

@@ -5,12 +5,17 @@
 
 #include <cmath>
 #include <functional>
+#include <optional>
 
 #include "fake_sumo.hpp"
 #include "lane_change.hpp"
+#include "lane_change_gate.hpp"
 #include "model/error.hpp"
+#include "model/vehicle.hpp"
 #include "road/road.hpp"
 #include "route_lanes.hpp"
+#include "traffic_rules.hpp"
+#include "traffic_view.hpp"
 
 using namespace advroad;
 using advroad::testing::FakeSumo;
@@ -188,4 +193,60 @@ TEST(LaneChangePath, OptionsBelowTwoSecondsAreRefused) {
   add_edge(sumo, "e", 1, 0, 100);
   EXPECT_EQ(error_of([&] { sumo::RouteLanes(sumo, {"e"}, 0, "", {.duration_s = 1.0}); }),
             "lane change duration 1 s must be at least 2 s");
+}
+
+// The gap rule before a change (lane_change_gate.hpp): d (50 m, 2 lanes) is too
+// short to change on, so the change from e_0 to e_1 (for x) starts 5 m into e, at
+// s = 55; followers come on e_1 or on d_1, which leads into it.
+class LaneChangeGateTest : public ::testing::Test {
+ protected:
+  LaneChangeGateTest() {
+    add_edge(sumo, "d", 2, 0, 50);
+    add_edge(sumo, "e", 2, 50, 350);
+    sumo.add_lane("x", 0, {{350, 3}, {450, 3}});
+    sumo.link("d_0", "e_0");
+    sumo.link("d_1", "e_1");
+    sumo.link("e_1", "x_0");
+  }
+  std::optional<double> hold(double rear_s, double speed) {
+    sumo::RouteLanes lanes(sumo, {"d", "e", "x"}, 0);
+    EXPECT_EQ(lanes.lane_changes().at(0).edge, "e");
+    EXPECT_NEAR(lanes.lane_changes().at(0).start_s, 55.0, 1e-9);
+    TrafficView view(sumo, lanes, "ego");
+    LaneChangeGate gate(sumo, lanes, view, "ego");
+    return gate.hold_s(traffic, car, rear_s, speed);
+  }
+  FakeSumo sumo;
+  Scenario::Traffic traffic;  // comfort 3 m/s^2, g_0 3 m
+  const VehicleParams car = load_vehicle(default_vehicle_file());
+};
+
+TEST_F(LaneChangeGateTest, AnEmptyTargetLaneLetsTheChangeGo) { EXPECT_FALSE(hold(20.0, 5.0)); }
+
+TEST_F(LaneChangeGateTest, ACarAlongsideHoldsTheEgoBeforeTheChangesStart) {
+  sumo.place("side", "d_1", 20.0 + car.rear_to_centre, 5.0);  // front bumper level with the ego's centre
+  const std::optional<double> stop = hold(20.0, 5.0);
+  ASSERT_TRUE(stop);
+  EXPECT_NEAR(*stop, 55.0 - kStopLineMarginM - front_overhang(car), 1e-9);
+  // Too fast to stop comfortably before the start: the change goes ahead.
+  EXPECT_FALSE(hold(20.0, 14.0));
+}
+
+TEST_F(LaneChangeGateTest, AFollowerMustBeItsOwnStoppingDistanceBehind) {
+  const double back = 20.0 + car.rear_to_centre - car.half_length();
+  sumo.place("follower", "d_1", back - 14.0, 10.0);  // needs 10^2 / (2 4.5) + 3 = 14.1 m
+  EXPECT_TRUE(hold(20.0, 5.0));
+  sumo.vehicles["follower"].speed = 9.0;  // needs 12.0 m
+  EXPECT_FALSE(hold(20.0, 5.0));
+}
+
+TEST_F(LaneChangeGateTest, ALeaderOnTheTargetLaneMustLeaveRoomToStopBehindItsWorstCase) {
+  // At 12 m/s the ego needs 24 m at 3 m/s^2; a stopped car on e_1 with its rear at
+  // s = 47.5 + 4.52 leaves 52.02 - 3 - front.
+  const double front = 20.0 + front_overhang(car);
+  sumo.place("ahead", "e_1", front + 3.0 + 24.0 + 4.52 + 1.0 - 50.0, 0.0);
+  EXPECT_FALSE(hold(20.0, 12.0));
+  sumo.vehicles.clear();
+  sumo.place("ahead", "e_1", front + 3.0 + 24.0 + 4.52 - 1.0 - 50.0, 0.0);
+  EXPECT_TRUE(hold(20.0, 12.0));
 }
