@@ -53,6 +53,7 @@ void ControlledVehicle::start(double speed, double route_s, bool switch_off_driv
   if (route_s > 0) feed_.grow(*road_, route_s, speed);
   loop_.emplace(mpc_, *plant_, car_, ts_);
   traffic_.emplace(api_, feed_.lanes(), view_.ego.id);
+  gate_.emplace(api_, feed_.lanes(), *traffic_, view_.ego.id);
   if (switch_off_driver) {
     api_.set_speed_mode(id(), 0);  // the controller decides, not SUMO's driver
     api_.set_lane_change_mode(id(), 0);
@@ -96,8 +97,11 @@ TrafficSnapshot ControlledVehicle::follow_traffic(double s, double speed) {
   const Road& road = *road_;
   const double front = s + front_overhang(car_);
   const TrafficSnapshot seen = traffic_->observe(road, front, std::max(road.length() - front, kMinTrafficRangeM));
-  const TrafficLimits limits =
-      traffic_limits(seen, view_.traffic, car_, s, speed, yield_.must_stop(seen, car_, s, speed));
+  TrafficLimits limits = traffic_limits(seen, view_.traffic, car_, s, speed, yield_.must_stop(seen, car_, s, speed));
+  if (const std::optional<double> hold = gate_->hold_s(view_.traffic, car_, s, speed)) {  // a lane change waits for its gaps
+    limits.limit.stop_s = std::min(limits.limit.stop_s, *hold);
+    limits.obstacles_s.insert(std::upper_bound(limits.obstacles_s.begin(), limits.obstacles_s.end(), *hold), *hold);
+  }
   mpc_.set_path_limit(limits.limit);
   mpc_.set_obstacles(limits.obstacles_s);
   if (const std::optional<CutInEvent> cut_in = cut_ins_.update(seen, limits.limit, s, front, speed, api_.time())) {

@@ -25,6 +25,7 @@
 #include "sim/plant.hpp"
 #include "sim/step_record.hpp"
 #include "sumo_api.hpp"
+#include "lane_change_gate.hpp"
 #include "traffic_view.hpp"
 #include "yield_rule.hpp"
 
@@ -86,6 +87,7 @@ class ControlledVehicle {
   std::optional<Road> road_;
   std::optional<ClosedLoop> loop_;
   std::optional<TrafficView> traffic_;
+  std::optional<LaneChangeGate> gate_;  // a lane change of the route waits for its gaps
   YieldRule yield_;
   CutInGuard cut_ins_;
   // The step in flight.
