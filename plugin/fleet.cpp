@@ -104,7 +104,7 @@ void Fleet::take_over(const std::string& id) {
   std::unique_ptr<ControlledVehicle> driven;
   try {
     driven = std::make_unique<ControlledVehicle>(api_, view, vehicle, config_, car_, plant_, false);
-  } catch (const InputError& e) {  // a route the controller cannot drive (a lane change, a narrow lane)
+  } catch (const InputError& e) {  // a route the controller cannot drive (a lane change on a short edge, a narrow lane)
     ++skipped_;
     fmt::print(stderr, "fleet: SUMO keeps driving {}: {}\n", id, e.what());
     return;

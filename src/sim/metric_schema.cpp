@@ -191,8 +191,8 @@ std::vector<MetricSpec> build_schema() {
        "fleet.csv",
        shown(), no_row()},
       {"fleet_skipped", kInt, "", kCosim, nullptr,
-       "fleet vehicles SUMO kept driving: their route needs what the controller cannot drive (a lane change, a lane "
-       "narrower than the car)",
+       "fleet vehicles SUMO kept driving: their route needs what the controller cannot drive (a lane change on an "
+       "edge too short for it, a lane narrower than the car) or they were first seen inside a junction",
        shown(), no_row()},
       {"fleet_collisions", kInt, "", kCosim, nullptr,
        "collision events SUMO reported with a fleet vehicle in them while the controller drove it",  //
