@@ -10,29 +10,12 @@
 
 #include "model/error.hpp"
 #include "sim/metric_schema.hpp"
+#include "sumo_xml.hpp"
 
 namespace advroad {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// The value of attribute `name` of the element starting at `tag`; "" when absent.
-std::string attribute(const std::string& xml, std::size_t tag, const std::string& name) {
-  const std::size_t end = xml.find('>', tag);
-  const std::string key = " " + name + "=\"";
-  const std::size_t at = xml.find(key, tag);
-  if (at == std::string::npos || at > end) return "";
-  const std::size_t begin = at + key.size();
-  const std::size_t close = xml.find('"', begin);
-  return close == std::string::npos ? "" : xml.substr(begin, close - begin);
-}
 
 double number(const std::string& text) { return text.empty() ? 0.0 : std::strtod(text.c_str(), nullptr); }
 
@@ -59,20 +42,20 @@ std::optional<NetworkFigures> read_network_figures(const fs::path& dir, const st
                                                    const std::set<std::string>& fleet_ids) {
   if (!fs::exists(dir / "tripinfo.xml")) return std::nullopt;
   NetworkFigures n;
-  const std::string trips = read_text(dir / "tripinfo.xml");
+  const std::string trips = read_sumo_output(dir / "tripinfo.xml").value_or("");
   for (std::size_t at = trips.find("<tripinfo "); at != std::string::npos; at = trips.find("<tripinfo ", at + 1)) {
-    const std::string id = attribute(trips, at, "id");
-    const double duration = number(attribute(trips, at, "duration"));
-    const double loss = number(attribute(trips, at, "timeLoss"));
-    const long halts = std::lround(number(attribute(trips, at, "waitingCount")));
+    const std::string id = xml_attribute(trips, at, "id");
+    const double duration = number(xml_attribute(trips, at, "duration"));
+    const double loss = number(xml_attribute(trips, at, "timeLoss"));
+    const long halts = std::lround(number(xml_attribute(trips, at, "waitingCount")));
     add_trip(n.all, duration, loss, halts);
     if (fleet_ids.count(id)) add_trip(n.fleet, duration, loss, halts);
     else if (id != ego_id) add_trip(n.others, duration, loss, halts);
   }
   for (TripTotals* t : {&n.all, &n.fleet, &n.others}) average(*t);
-  const std::string steps = read_text(dir / "summary.xml");
+  const std::string steps = read_sumo_output(dir / "summary.xml").value_or("");
   for (std::size_t at = steps.find("<step "); at != std::string::npos; at = steps.find("<step ", at + 1))
-    n.max_halting = std::max(n.max_halting, static_cast<int>(number(attribute(steps, at, "halting"))));
+    n.max_halting = std::max(n.max_halting, static_cast<int>(number(xml_attribute(steps, at, "halting"))));
   return n;
 }
 

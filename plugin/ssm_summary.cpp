@@ -3,23 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
+
+#include "sumo_xml.hpp"
 
 namespace advroad {
 namespace {
-
-// The value of attribute `name` in the element that starts at `tag` (up to its '>');
-// empty when absent.
-std::string attribute(const std::string& xml, std::size_t tag, const std::string& name) {
-  const std::size_t end = xml.find('>', tag);
-  const std::string key = " " + name + "=\"";
-  const std::size_t at = xml.find(key, tag);
-  if (at == std::string::npos || at > end) return "";
-  const std::size_t begin = at + key.size();
-  const std::size_t close = xml.find('"', begin);
-  return close == std::string::npos ? "" : xml.substr(begin, close - begin);
-}
 
 std::optional<double> number(const std::string& text) {
   if (text.empty()) return std::nullopt;
@@ -34,7 +22,7 @@ template <typename Pick>
 void fold(const std::string& xml, const std::string& name, std::optional<double>& into, Pick pick) {
   const std::string open = "<" + name + " ";
   for (std::size_t at = xml.find(open); at != std::string::npos; at = xml.find(open, at + 1))
-    if (const std::optional<double> v = number(attribute(xml, at, "value"))) into = into ? pick(*into, *v) : *v;
+    if (const std::optional<double> v = number(xml_attribute(xml, at, "value"))) into = into ? pick(*into, *v) : *v;
 }
 
 int count(const std::string& xml, const std::string& what) {
@@ -63,11 +51,9 @@ SsmSummary ssm_summary_of(const std::string& xml) {
 }
 
 std::optional<SsmSummary> read_ssm_summary(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) return std::nullopt;
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ssm_summary_of(text.str());
+  const std::optional<std::string> xml = read_sumo_output(file);
+  if (!xml) return std::nullopt;
+  return ssm_summary_of(*xml);
 }
 
 }  // namespace advroad
