@@ -19,6 +19,30 @@ function(advroad_add_test name)
   endif()
 endfunction()
 
+# The city road's first 220 m (its first bend) as a scenario written into the build
+# tree, for the gate's and the cluster's compare runs; named "city" so that the paper's
+# figures for dd-adaptive at 2 s show in its tables.
+function(advroad_write_city_first_bend file)
+  file(WRITE ${file}
+"name: city
+sumo:
+  net: ${ADVROAD_SUMO_NET_DIR}/city.net.xml
+  routes: [${PROJECT_SOURCE_DIR}/sumo_nets/city.rou.xml]
+ego:
+  route: [k0, k1, k2, k3, k4, k5, k6, k7]
+  vehicle: ${PROJECT_SOURCE_DIR}/config/vehicle.yaml
+  plant: ${PROJECT_SOURCE_DIR}/config/plant.yaml
+controller:
+  long_horizon_s: 9.0
+end:
+  edge: k2
+  pos: 30
+  time_limit_s: 60
+outputs:
+  fcd: false
+")
+endfunction()
+
 foreach(area model road safeset mpc sim plot learn nndk plugin cli gate reliability install cluster fuzz)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt" AND NOT area IN_LIST ADVROAD_SKIP)
     add_subdirectory(${area})

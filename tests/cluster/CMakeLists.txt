@@ -22,24 +22,7 @@ set_tests_properties(cluster.shards.falsify PROPERTIES LABELS "cluster;cli" PROC
 
 # The city road's first bend (as tests/gate's compare), for compare and the Slurm test.
 if(DEFINED ADVROAD_SUMO_NET_DIR AND NOT "plugin" IN_LIST ADVROAD_SKIP)
-  file(WRITE ${CLUSTER}/city-short.yaml
-"name: city
-sumo:
-  net: ${ADVROAD_SUMO_NET_DIR}/city.net.xml
-  routes: [${PROJECT_SOURCE_DIR}/sumo_nets/city.rou.xml]
-ego:
-  route: [k0, k1, k2, k3, k4, k5, k6, k7]
-  vehicle: ${PROJECT_SOURCE_DIR}/config/vehicle.yaml
-  plant: ${PROJECT_SOURCE_DIR}/config/plant.yaml
-controller:
-  long_horizon_s: 9.0
-end:
-  edge: k2
-  pos: 30
-  time_limit_s: 60
-outputs:
-  fcd: false
-")
+  advroad_write_city_first_bend(${CLUSTER}/city-short.yaml)
   # compare: 2 runs in 3 shards (one shard has none).
   add_test(NAME cluster.shards.compare
            COMMAND ${CHECK_SHARDS} ${CLUSTER}/compare 3 -- ${ADVROAD} compare ${CLUSTER}/city-short.yaml

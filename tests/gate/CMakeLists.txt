@@ -57,27 +57,9 @@ add_test(NAME gate.schema.docs_up_to_date
 set_tests_properties(gate.schema.docs_up_to_date PROPERTIES LABELS "gate;cli")
 
 # --- advroad compare ---------------------------------------------------------------
-# A short city scenario (the first 220 m: the first bend), written into the build
-# tree; named "city" so that the paper's figures for dd-adaptive at 2 s show.
+# The city road's first bend (tests/CMakeLists.txt writes it).
 set(COMPARE ${CMAKE_CURRENT_BINARY_DIR}/compare)
-file(WRITE ${COMPARE}/city-short.yaml
-"name: city
-sumo:
-  net: ${ADVROAD_SUMO_NET_DIR}/city.net.xml
-  routes: [${PROJECT_SOURCE_DIR}/sumo_nets/city.rou.xml]
-ego:
-  route: [k0, k1, k2, k3, k4, k5, k6, k7]
-  vehicle: ${PROJECT_SOURCE_DIR}/config/vehicle.yaml
-  plant: ${PROJECT_SOURCE_DIR}/config/plant.yaml
-controller:
-  long_horizon_s: 9.0
-end:
-  edge: k2
-  pos: 30
-  time_limit_s: 60
-outputs:
-  fcd: false
-")
+advroad_write_city_first_bend(${COMPARE}/city-short.yaml)
 set(SHORT ${COMPARE}/city-short.yaml)
 add_test(NAME gate.compare.two_variants
          COMMAND ${ADVROAD} compare ${SHORT} --variants dd-adaptive@2,none@2 --jobs 2 --out ${COMPARE}/out)
