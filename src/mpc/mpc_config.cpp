@@ -26,7 +26,9 @@ std::string join(const std::vector<std::string>& names) {
 double ipopt_number(const std::vector<std::pair<std::string, std::string>>& options, const std::string& name) {
   for (auto it = options.rbegin(); it != options.rend(); ++it)
     if (it->first == name) return std::stod(it->second);
-  return IpoptApplicationFactory()->RegOptions()->GetOption(name)->DefaultNumber();
+  // The factory hands over ownership: held by a SmartPtr, or the application leaks.
+  const Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  return app->RegOptions()->GetOption(name)->DefaultNumber();
 }
 
 // A point Ipopt calls optimal or acceptable is used only if it also passes the
