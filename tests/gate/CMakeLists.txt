@@ -1,12 +1,10 @@
 # advroad check (the regression gate) and advroad compare.
 
 # Unit tests of the baseline rules, the comparison table, the metrics schema and the
-# process pool (the sources of the advroad program, compiled in).
+# process pool (the advroad program's libraries of them).
 advroad_add_test(test_gate
   SOURCES test_baseline.cpp test_compare_table.cpp test_metric_schema.cpp test_process_pool.cpp
-          ${PROJECT_SOURCE_DIR}/tools/advroad/baseline.cpp ${PROJECT_SOURCE_DIR}/tools/advroad/compare_table.cpp
-          ${PROJECT_SOURCE_DIR}/tools/advroad/process_pool.cpp
-  LIBS advroad_sim nlohmann_json::nlohmann_json fmt::fmt
+  LIBS advroad_cli_tables advroad_cli_jobs advroad_sim nlohmann_json::nlohmann_json fmt::fmt
   LABELS gate)
 target_include_directories(test_gate PRIVATE ${PROJECT_SOURCE_DIR}/tools/advroad)
 target_compile_definitions(test_gate PRIVATE ADVROAD_GATE_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"

@@ -29,16 +29,25 @@ function(advroad_subcommand name)
   set_property(GLOBAL APPEND PROPERTY ADVROAD_SUBCOMMANDS ${name})
 endfunction()
 
+# Sources several subcommands share, compiled once: the job slicing and the worker
+# processes (compare, stress, falsify, merge), the comparison table and the
+# baseline rules (compare, check; test_gate).
+add_library(advroad_cli_jobs STATIC shard.cpp process_pool.cpp)
+target_link_libraries(advroad_cli_jobs PUBLIC advroad_cli_common nlohmann_json::nlohmann_json fmt::fmt)
+add_library(advroad_cli_tables STATIC compare_table.cpp baseline.cpp)
+target_include_directories(advroad_cli_tables PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(advroad_cli_tables PUBLIC advroad_sim nlohmann_json::nlohmann_json fmt::fmt)
+
 advroad_subcommand(kernel LIBS advroad_safeset)
 advroad_subcommand(plot LIBS advroad_plot nlohmann_json::nlohmann_json fmt::fmt)
 advroad_subcommand(run LIBS advroad_plugin advroad_plot)
-advroad_subcommand(stress SOURCES process_pool.cpp shard.cpp LIBS advroad_sim fmt::fmt)
-advroad_subcommand(falsify SOURCES process_pool.cpp shard.cpp LIBS advroad_sim advroad_plot nlohmann_json::nlohmann_json fmt::fmt)
-advroad_subcommand(compare SOURCES compare_table.cpp process_pool.cpp shard.cpp
-                   LIBS advroad_plugin advroad_plot nlohmann_json::nlohmann_json fmt::fmt)
-advroad_subcommand(check SOURCES baseline.cpp compare_table.cpp LIBS advroad_sim nlohmann_json::nlohmann_json fmt::fmt)
+advroad_subcommand(stress LIBS advroad_cli_jobs advroad_sim fmt::fmt)
+advroad_subcommand(falsify LIBS advroad_cli_jobs advroad_sim advroad_plot nlohmann_json::nlohmann_json fmt::fmt)
+advroad_subcommand(compare LIBS advroad_cli_jobs advroad_cli_tables advroad_plugin advroad_plot
+                   nlohmann_json::nlohmann_json fmt::fmt)
+advroad_subcommand(check LIBS advroad_cli_tables advroad_sim nlohmann_json::nlohmann_json fmt::fmt)
 advroad_subcommand(schema LIBS advroad_sim)
-advroad_subcommand(merge SOURCES shard.cpp LIBS nlohmann_json::nlohmann_json fmt::fmt)
+advroad_subcommand(merge LIBS advroad_cli_jobs nlohmann_json::nlohmann_json fmt::fmt)
 advroad_subcommand(nn-certify LIBS advroad_plot advroad_mpc nlohmann_json::nlohmann_json fmt::fmt)
 
 # advroad itself: the names and descriptions of the subcommands, asked from their

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <fstream>
 #include <sstream>
@@ -53,6 +54,19 @@ int parse_and_run(CLI::App& app, const Action& action, int argc, char** argv, co
     std::fprintf(stderr, "%s: failed: %s\n", program, e.what());
     return kFailed;
   }
+}
+
+int run_subcommand_program(int argc, char** argv, void (*add_command)(CLI::App&, Action&)) {
+  CLI::App app{"advroad"};
+  app.require_subcommand(1);
+  Action action;
+  add_command(app, action);
+  if (argc == 2 && std::strcmp(argv[1], "--advroad-describe") == 0) {
+    const CLI::App* cmd = app.get_subcommands({}).at(0);
+    std::printf("%s\n%s\n", cmd->get_name().c_str(), cmd->get_description().c_str());
+    return kOk;
+  }
+  return parse_and_run(app, action, argc, argv, "advroad");
 }
 
 }  // namespace advroad::cli

@@ -29,6 +29,14 @@ void configure_train_command(CLI::App& app, Action& action);
 // a parse error or InputError -> kBadInput, any other exception -> kFailed.
 int parse_and_run(CLI::App& app, const Action& action, int argc, char** argv, const char* program);
 
+// main() of a subcommand's program advroad-<name>: registers that one subcommand
+// (add_command) on an app named advroad and parses the arguments advroad was given
+// (argv[1] is the subcommand's name), so its --help, errors and exit codes are those
+// of `advroad <name>`. `advroad-<name> --advroad-describe` prints the subcommand's
+// name and one-line description: the build collects them into advroad's own --help
+// (describe_subcommands.cmake).
+int run_subcommand_program(int argc, char** argv, void (*add_command)(CLI::App&, Action&));
+
 // An output folder: created with its parents and probed for writing, so that a long
 // job does not fail at its end; InputError naming the folder when it cannot be.
 // Call it once every input is known to be good (bad input leaves nothing behind).
