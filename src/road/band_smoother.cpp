@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "model/error.hpp"
+#include "road/plane.hpp"
 
 namespace advroad {
 namespace {
@@ -35,8 +36,6 @@ constexpr double kAnchor = 1e-6;
 // curvature term charges one sample for sliding, so samples may even out their
 // spacing round a kink but stay near where their offset is measured.
 constexpr double kSlide = 1.0;
-
-Eigen::Vector2d left_normal(const Eigen::Vector2d& t) { return {-t.y(), t.x()}; }
 
 void require_positive(double value, const char* name) {
   if (std::isfinite(value) && value > 0.0) return;

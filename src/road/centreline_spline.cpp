@@ -12,7 +12,7 @@ namespace {
 
 constexpr int kDegree = CentrelineSpline::kDegree;
 constexpr int kOrder = kDegree + 1;
-constexpr auto kBasis = bspline::blending_matrix<CentrelineSpline::kDegree>();
+constexpr auto kCentrelineBasis = bspline::blending_matrix<CentrelineSpline::kDegree>();
 constexpr auto kGram3 = bspline::derivative_gram<CentrelineSpline::kDegree>(3);
 constexpr auto kGram2 = bspline::derivative_gram<CentrelineSpline::kDegree>(2);
 
@@ -143,7 +143,7 @@ void CentrelineSpline::fit(std::span<const FitSample> samples, int first_free) {
   for (; sample != samples.end(); ++sample) {
     const double position = (sample->s - s_begin_) / spacing_;
     const int k = std::clamp(static_cast<int>(std::floor(position)), 0, interval_count() - 1);
-    const auto weights = bspline::blend_weights<kDegree>(kBasis, position - k);
+    const auto weights = bspline::blend_weights<kDegree>(kCentrelineBasis, position - k);
     const Eigen::Map<const Eigen::Matrix<double, kOrder, 1>> basis(weights.data());
     const double weight = sample->weight * sample->boost;
     equations.add(k, weight * basis * basis.transpose(), weight * basis * sample->point.transpose());
@@ -161,7 +161,7 @@ void CentrelineSpline::rebuild_polys(int first_interval) {
     double inverse_power = 1.0;
     for (int m = 0; m < kOrder; ++m) {
       Eigen::Vector2d coefficient = Eigen::Vector2d::Zero();
-      for (int j = 0; j < kOrder; ++j) coefficient += kBasis[j][m] * controls_[static_cast<std::size_t>(k + j)];
+      for (int j = 0; j < kOrder; ++j) coefficient += kCentrelineBasis[j][m] * controls_[static_cast<std::size_t>(k + j)];
       poly[m] = coefficient * inverse_power;
       inverse_power /= spacing_;
     }

@@ -8,7 +8,7 @@
 namespace advroad {
 namespace {
 
-constexpr auto kBasis = bspline::blending_matrix<3>();
+constexpr auto kCubicBasis = bspline::blending_matrix<3>();
 
 double cubic_value(const std::array<double, 4>& c, double u) { return ((c[3] * u + c[2]) * u + c[1]) * u + c[0]; }
 
@@ -26,7 +26,7 @@ void CurvatureSpline::rebuild(int first_interval) {
     double inverse_power = 1.0;
     for (int m = 0; m < 4; ++m) {
       double coefficient = 0.0;
-      for (int j = 0; j < 4; ++j) coefficient += kBasis[j][m] * coefficients_[static_cast<std::size_t>(k + j)];
+      for (int j = 0; j < 4; ++j) coefficient += kCubicBasis[j][m] * coefficients_[static_cast<std::size_t>(k + j)];
       poly[m] = coefficient * inverse_power;
       inverse_power /= spacing_;
     }

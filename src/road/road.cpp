@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "model/error.hpp"
+#include "road/plane.hpp"
 
 namespace advroad {
 namespace {
@@ -25,8 +26,6 @@ void require_positive_option(double value, const char* name) {
   message << "road option " << name << " must be positive and finite, got " << value;
   throw InputError(message.str());
 }
-
-Eigen::Vector2d left_normal(const Eigen::Vector2d& tangent) { return {-tangent.y(), tangent.x()}; }
 
 }  // namespace
 

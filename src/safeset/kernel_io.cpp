@@ -10,9 +10,13 @@
 #include <unistd.h>
 
 #include "model/error.hpp"
+#include "safeset/file_support.hpp"
 
 namespace advroad {
 namespace {
+
+using file_support::read_all;
+using file_support::vehicle_json;
 
 using nlohmann::json;
 namespace fs = std::filesystem;
@@ -42,13 +46,6 @@ int int_at(const json& obj, const char* name, const std::string& key, const std:
 
 Axis axis_from(const json& j, const std::string& key, const std::string& side) {
   return {j.at("start").get<double>(), j.at("end").get<double>(), int_at(j, "n", key + ".n", side)};
-}
-
-json vehicle_json(const VehicleParams& p) {
-  return {{"wheelbase", p.wheelbase}, {"rear_to_centre", p.rear_to_centre}, {"length", p.length},
-          {"width", p.width},         {"a_comb_max", p.a_comb_max},         {"delta_max", p.delta_max},
-          {"accel_min", p.accel_min}, {"accel_max", p.accel_max},           {"mu_max", p.mu_max},
-          {"v_cap", p.v_cap}};
 }
 
 VehicleParams vehicle_from(const json& j) {
@@ -138,14 +135,6 @@ void write_file(const std::string& path, const std::string& prefix, const std::v
     if (!out) throw InputError(path + ": write failed");
   }
   fs::rename(tmp, path);
-}
-
-std::string read_all(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot be read");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return buf.str();
 }
 
 void expect_same(const std::string& path, const std::string& what, double found, double wanted) {

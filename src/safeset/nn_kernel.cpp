@@ -12,9 +12,13 @@
 #include <unistd.h>
 
 #include "model/error.hpp"
+#include "safeset/file_support.hpp"
 
 namespace advroad {
 namespace {
+
+using file_support::read_all;
+using file_support::vehicle_json;
 
 using nlohmann::json;
 
@@ -27,14 +31,6 @@ std::string number_text(double x, int digits) {
     return std::string(buf, r.ptr);
   }
   return fmt::format("{:.{}g}", x, digits);
-}
-
-std::string read_all(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot be read");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return buf.str();
 }
 
 // Line and column of a byte offset, for parse errors.
@@ -93,13 +89,6 @@ class Reader {
  private:
   std::string path_;
 };
-
-json vehicle_json(const VehicleParams& p) {
-  return {{"wheelbase", p.wheelbase}, {"rear_to_centre", p.rear_to_centre}, {"length", p.length},
-          {"width", p.width},         {"a_comb_max", p.a_comb_max},         {"delta_max", p.delta_max},
-          {"accel_min", p.accel_min}, {"accel_max", p.accel_max},           {"mu_max", p.mu_max},
-          {"v_cap", p.v_cap}};
-}
 
 }  // namespace
 

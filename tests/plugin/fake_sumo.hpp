@@ -4,12 +4,15 @@
 // moveToXY taken as given, removal, scripted background vehicles, collisions and
 // teleports) that run_scenario can be driven with.
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <numbers>
 #include <stdexcept>
 
+#include "model/error.hpp"
+#include "road/road.hpp"
 #include "route_lanes.hpp"
 #include "sumo_api.hpp"
 
@@ -285,5 +288,18 @@ class FakeSumo final : public sumo::SumoApi {
   std::map<std::string, Vehicle> pending_;
   std::vector<std::string> handed_back_, arrived_;
 };
+
+// The road the plugin builds from a route's lanes, all of them.
+inline Road road_of(sumo::RouteLanes& lanes) { return Road::from_polyline(lanes.read_until(1e9)); }
+
+// The message of the InputError f throws; "" when it throws none.
+inline std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
 
 }  // namespace advroad::testing

@@ -15,6 +15,7 @@
 
 using namespace advroad;
 using advroad::testing::FakeSumo;
+using advroad::testing::error_of;
 namespace fs = std::filesystem;
 
 namespace {
@@ -64,14 +65,6 @@ FakeSumo bus_network() {
   return sumo;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 }  // namespace
 

@@ -23,14 +23,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kLimit = 10.0;  // [m/s]
+constexpr double kFleetSpeedLimit = 10.0;  // [m/s]
 
 // Edges a (60 m) and b (80 m) along x; vType `car` of the vehicle file's size, `van`
 // of another; the fleet candidates `f1` and `f2` on b at 8 m/s, of vType `car`.
-FakeSumo straight_network() {
+FakeSumo fleet_network() {
   FakeSumo sumo;
-  sumo.add_lane("a", 0, {{0, 0}, {30, 0}, {60, 0}}, kLimit);
-  sumo.add_lane("b", 0, {{60, 0}, {100, 0}, {140, 0}}, kLimit);
+  sumo.add_lane("a", 0, {{0, 0}, {30, 0}, {60, 0}}, kFleetSpeedLimit);
+  sumo.add_lane("b", 0, {{60, 0}, {100, 0}, {140, 0}}, kFleetSpeedLimit);
   sumo.link("a_0", "b_0");
   const VehicleParams car = load_vehicle(default_vehicle_file());
   sumo.types["car"] = {car.length, car.width, "passenger"};
@@ -104,7 +104,7 @@ TEST(FleetHash, IsAFractionThatDependsOnIdAndSeed) {
 }
 
 TEST_F(FleetTest, DrivesTheVehiclesOfItsTypeToTheirRouteEnd) {
-  FakeSumo sumo = straight_network();
+  FakeSumo sumo = fleet_network();
   const fs::path out = base_ / "run";
   const CoSimResult result = run_scenario(fleet_scenario(out), RunSettings{}, sumo);
   EXPECT_EQ(result.outcome, RunOutcome::completed) << result.message;
@@ -117,7 +117,7 @@ TEST_F(FleetTest, DrivesTheVehiclesOfItsTypeToTheirRouteEnd) {
     EXPECT_EQ(row.collisions, 0);
     EXPECT_EQ(row.metrics.road_departures, 0);
     EXPECT_EQ(row.metrics.fallback_steps, 0);
-    EXPECT_LE(row.metrics.v_max_mps, kLimit + 0.1);
+    EXPECT_LE(row.metrics.v_max_mps, kFleetSpeedLimit + 0.1);
     // Driven from where it stood to its route's end less the car's length and 2 m.
     const std::vector<StepRecord>& log = result.fleet_logs.at(row.id);
     ASSERT_FALSE(log.empty());
@@ -146,7 +146,7 @@ TEST_F(FleetTest, DrivesTheVehiclesOfItsTypeToTheirRouteEnd) {
 TEST_F(FleetTest, OneThreadAndTwoGiveTheSameLogs) {
   std::map<int, fs::path> outs;
   for (const int threads : {1, 2}) {
-    FakeSumo sumo = straight_network();
+    FakeSumo sumo = fleet_network();
     outs[threads] = base_ / ("threads-" + std::to_string(threads));
     RunSettings settings;
     settings.threads = threads;
@@ -163,7 +163,7 @@ TEST_F(FleetTest, OneThreadAndTwoGiveTheSameLogs) {
 }
 
 TEST_F(FleetTest, AShareTakesPassengerVehiclesOfTheCarsSize) {
-  FakeSumo sumo = straight_network();
+  FakeSumo sumo = fleet_network();
   sumo.types["lorry"] = {12.0, 2.5, "truck"};
   sumo.place("t1", "a_0", 55.0, 0.0);  // ahead of the ego: it stops behind it
   sumo.vehicle_types["t1"] = "lorry";
@@ -189,21 +189,21 @@ TEST_F(FleetTest, BadInputIsOneLineNamingTheKey) {
     return "no error";
   };
   {
-    FakeSumo sumo = straight_network();
+    FakeSumo sumo = fleet_network();
     Scenario sc = fleet_scenario(base_ / "unknown");
     sc.fleet.type = "cart";
     EXPECT_EQ(message(sc, sumo), "fleet.yaml: fleet.type 'cart' is not a vType of the scenario's SUMO files (did you mean 'car'?)");
     EXPECT_FALSE(fs::exists(base_ / "unknown"));
   }
   {
-    FakeSumo sumo = straight_network();
+    FakeSumo sumo = fleet_network();
     Scenario sc = fleet_scenario(base_ / "size");
     sc.fleet.type = "van";
     EXPECT_NE(message(sc, sumo).find("fleet.yaml: fleet.type 'van' is 6.000 m long and 2.200 m wide, the car of "), std::string::npos)
         << message(sc, sumo);
   }
   {
-    FakeSumo sumo = straight_network();
+    FakeSumo sumo = fleet_network();
     sumo.vehicle_types["f1"] = "van";
     Scenario sc = fleet_scenario(base_ / "share");
     sc.fleet.type.clear();

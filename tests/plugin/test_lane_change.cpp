@@ -19,19 +19,12 @@
 
 using namespace advroad;
 using advroad::testing::FakeSumo;
+using advroad::testing::error_of;
 
 namespace {
 
 constexpr double kLaneGap = 3.0;  // the fake's lanes are 3 m wide
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 // Edge `edge` with `lanes` parallel straight lanes from x0 to x1 (lane i at y = 3 i).
 void add_edge(FakeSumo& sumo, const std::string& edge, int lanes, double x0, double x1, double speed = 13.89) {

@@ -35,7 +35,7 @@ std::vector<Point> arc(double cx, double cy, double r, double a0, double a1, dou
   return out;
 }
 
-Road road_of(FakeSumo& sumo, const std::vector<std::string>& route) {
+Road road_along(FakeSumo& sumo, const std::vector<std::string>& route) {
   sumo::RouteLanes lanes(sumo, route, 0);
   const auto points = lanes.read_until(1e9);
   return Road::from_polyline(points);
@@ -48,7 +48,7 @@ TEST(RouteLanes, CircleLaneGivesItsCurvature) {
     FakeSumo sumo;
     // A lane sampled every ~1 m on a circle: 270 degrees, counter-clockwise.
     sumo.add_lane("ring", 0, arc(0, 0, radius, -std::numbers::pi / 2, std::numbers::pi, 1.0));
-    const Road road = road_of(sumo, {"ring"});
+    const Road road = road_along(sumo, {"ring"});
     const double length = road.length();
     double worst = 0;
     for (double s = 10; s < length - 10; s += 0.5) worst = std::max(worst, std::abs(road.curvature(s).kappa * radius - 1.0));

@@ -16,6 +16,7 @@
 
 using namespace advroad;
 using advroad::testing::FakeSumo;
+using advroad::testing::road_of;
 namespace fs = std::filesystem;
 
 namespace {
@@ -31,7 +32,6 @@ FakeSumo junction_network() {
   return sumo;
 }
 
-Road road_of(sumo::RouteLanes& lanes) { return Road::from_polyline(lanes.read_until(1e9)); }
 
 TEST(TrafficView, FindsTheNearestVehicleAheadAcrossTheJunction) {
   FakeSumo sumo = junction_network();

@@ -16,6 +16,7 @@
 
 using namespace advroad;
 using advroad::testing::FakeSumo;
+using advroad::testing::road_of;
 namespace fs = std::filesystem;
 
 namespace {
@@ -40,7 +41,6 @@ FakeSumo crossing_network(char ego_link) {
   return sumo;
 }
 
-Road road_of(sumo::RouteLanes& lanes) { return Road::from_polyline(lanes.read_until(1e9)); }
 
 TEST(MinorLink, TheViewTimesTheFoesToTheJunction) {
   FakeSumo sumo = crossing_network('m');
