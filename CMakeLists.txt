@@ -13,6 +13,16 @@ endif()
 # no FMA contraction anywhere (the successor is computed with plain IEEE operations).
 add_compile_options(-Wall -Wextra -ffp-contract=off -fno-fast-math)
 
+# tools/test builds with CMAKE_UNITY_BUILD=ON (a clean build in about half the time):
+# each batch of a target's sources is one compiler run. So two sources of one
+# target must not define the same name in an anonymous namespace.
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 16 CACHE STRING "Sources per unity batch")
+if(CMAKE_UNITY_BUILD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC takes a source the batch includes for a header, and so warns of every class
+  # that derives from a type of that source's anonymous namespace (test fixtures).
+  add_compile_options(-Wno-subobject-linkage)
+endif()
+
 # AddressSanitizer + UBSan for everything built here (tools/test --sanitize). Any
 # finding aborts the program, so a test with undefined behaviour fails.
 # float-cast-overflow is named because GCC's "undefined" leaves it out. Libraries
