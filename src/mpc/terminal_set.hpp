@@ -44,7 +44,7 @@ struct TerminalContext {
   double plan_s = 0.0, plan_v = 0.0;
   int plan_age = 0;
   // Points on the road (arc length) the car must stop before (SPEC 8.2).
-  std::span<const double> obstacles_s;
+  std::span<const double> obstacles_s{};
 };
 
 // What a terminal set is built from.
