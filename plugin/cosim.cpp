@@ -65,43 +65,59 @@ class CoSimulation {
     }
     result_.sumo_steps += ego.insert();
     ego.start(sc_.ego.depart_speed);
+    const bool by_sumo = settings_.ego_by_sumo;
+    result_.ego_by_sumo = by_sumo;
+    if (by_sumo) {
+      api_.set_speed_mode(sc_.ego.id, sumo::kDefaultSpeedMode);
+      api_.set_lane_change_mode(sc_.ego.id, sumo::kDefaultLaneChangeMode);
+    }
 
     const auto wall_start = Clock::now();
     std::set<std::string> others_seen;
     bool removed_by_fault = false;
     result_.outcome = RunOutcome::time_limit;
     std::vector<ControlledVehicle*> stepping;
-    while (ego.time() < sc_.end.time_limit_s - 1e-9) {
-      if (!ego.sense()) {
+    double sumo_ego_time = 0.0;  // the ego's time when SUMO drives it (no closed loop counts it)
+    while ((by_sumo ? sumo_ego_time : ego.time()) < sc_.end.time_limit_s - 1e-9) {
+      stepping.clear();
+      if (!by_sumo) {
+        if (!ego.sense()) {
+          result_.outcome = RunOutcome::completed;
+          break;
+        }
+        stepping.push_back(&ego);
+      } else if (sumo_ego_at_end()) {
         result_.outcome = RunOutcome::completed;
         break;
       }
-      stepping.assign({&ego});
       if (fleet) {
         const std::vector<ControlledVehicle*> more = fleet->sense();
         stepping.insert(stepping.end(), more.begin(), more.end());
         pool->solve(stepping);
-      } else {
+      } else if (!by_sumo) {
         ego.solve();
       }
-      if (ego.error()) std::rethrow_exception(ego.error());
-      const StepRecord& record = ego.finish();
-      if (record.edge_margin < 0) {
-        result_.outcome = RunOutcome::road_departure;
-        result_.message = "the ego left its lane at s = " + std::to_string(record.s) + " m";
-        break;
+      if (!by_sumo) {
+        if (ego.error()) std::rethrow_exception(ego.error());
+        const StepRecord& record = ego.finish();
+        if (record.edge_margin < 0) {
+          result_.outcome = RunOutcome::road_departure;
+          result_.message = "the ego left its lane at s = " + std::to_string(record.s) + " m";
+          break;
+        }
       }
-      if (fleet) fleet->finish({stepping.begin() + 1, stepping.end()});
-      ego.push();
+      if (fleet) fleet->finish({stepping.begin() + (by_sumo ? 0 : 1), stepping.end()});
+      if (!by_sumo) ego.push();
       if (faults.remove_ego_at_s && api_.time() >= *faults.remove_ego_at_s - 1e-9 && !removed_by_fault) {
         ego.bridge().remove();
         removed_by_fault = true;
       }
       api_.step();
       ++result_.sumo_steps;
+      sumo_ego_time += sc_.sumo.step_length;
       if (!check_traffic(others_seen, fleet ? &*fleet : nullptr)) break;
       result_.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
-      if (observer) observer(result_.run.records.back(), result_);
+      if (observer && !result_.run.records.empty()) observer(result_.run.records.back(), result_);
     }
     result_.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
     result_.background_vehicles = static_cast<int>(others_seen.size());
@@ -139,7 +155,13 @@ class CoSimulation {
     if (ego_hit) return end(RunOutcome::collision, "SUMO reports a collision of the ego");
     if (contains(teleporting, ego)) return end(RunOutcome::teleport, "SUMO teleported the ego");
     const auto ids = api_.vehicle_ids();
-    if (!contains(ids, ego)) return end(RunOutcome::ego_removed, "SUMO removed the ego");
+    if (!contains(ids, ego)) {
+      if (result_.ego_by_sumo && contains(api_.arrived_ids(), ego)) {  // its driver took it to its route's end
+        result_.outcome = RunOutcome::completed;
+        return false;
+      }
+      return end(RunOutcome::ego_removed, "SUMO removed the ego");
+    }
     for (const std::string& id : ids) {
       if (id == ego) continue;
       others_seen.insert(id);
@@ -155,6 +177,20 @@ class CoSimulation {
     return true;
   }
 
+  // With SUMO's driver on the ego: whether it has reached the scenario's end (end.edge
+  // at end.pos by its front bumper, or beyond that edge); without end.edge its arrival
+  // ends the run (check_traffic).
+  bool sumo_ego_at_end() {
+    if (sc_.end.edge.empty()) return false;
+    const std::string lane = api_.vehicle_lane(sc_.ego.id);
+    const std::string edge = lane.substr(0, lane.rfind('_'));
+    if (edge == sc_.end.edge) {
+      on_end_edge_ = true;
+      return sc_.end.pos >= 0 && api_.vehicle_lane_position(sc_.ego.id) >= sc_.end.pos;
+    }
+    return on_end_edge_;
+  }
+
   bool end(RunOutcome outcome, const std::string& what) {
     result_.outcome = outcome;
     result_.message = what + " at t = " + std::to_string(api_.time()) + " s";
@@ -166,6 +202,7 @@ class CoSimulation {
   sumo::SumoApi& api_;
   CoSimResult& result_;
   std::set<std::string> fleet_ids_;
+  bool on_end_edge_ = false;  // SUMO's driver has had the ego on end.edge
 };
 
 }  // namespace

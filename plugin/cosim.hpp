@@ -38,6 +38,10 @@ struct RunSettings {
   std::optional<int> seed;
   std::string out_dir;                     // overrides the scenario's outputs.dir
   int threads = 0;                         // of the solves of a step with a fleet; 0: one per core
+  // SUMO's own driver drives the ego (its vType, route and departure as ever), so that
+  // a fleet study's share 0 has no controlled vehicle; the run still ends with the ego
+  // (at the scenario's end: end.edge at end.pos by its front bumper, else its arrival).
+  bool ego_by_sumo = false;
   FaultPolicy faults;
 };
 

@@ -14,9 +14,6 @@ namespace {
 
 // [m] a vType's length and width must match the car's this closely (as the ego's).
 constexpr double kSizeToleranceM = 1e-3;
-// SUMO's defaults, restored when its driver takes a vehicle back.
-constexpr int kSumoSpeedMode = 31;
-constexpr int kSumoLaneChangeMode = 1621;
 
 bool same_size(sumo::SumoApi& api, const std::string& type, const VehicleParams& car) {
   return std::abs(api.type_length(type) - car.length) <= kSizeToleranceM &&
@@ -171,8 +168,8 @@ void Fleet::release(const std::string& id, const std::string& end, bool hand_to_
   ControlledVehicle& v = *it->second;
   if (hand_to_sumo) {
     try {
-      api_.set_speed_mode(id, kSumoSpeedMode);
-      api_.set_lane_change_mode(id, kSumoLaneChangeMode);
+      api_.set_speed_mode(id, sumo::kDefaultSpeedMode);
+      api_.set_lane_change_mode(id, sumo::kDefaultLaneChangeMode);
     } catch (const sumo::SumoError&) {  // already out of the network (a collision's teleport)
     }
   }

@@ -19,14 +19,19 @@ namespace fs = std::filesystem;
 
 double number(const std::string& text) { return text.empty() ? 0.0 : std::strtod(text.c_str(), nullptr); }
 
-void add_trip(TripTotals& t, double duration, double time_loss, long halts) {
-  t.mean_duration_s += duration;  // sums until averaged
-  t.mean_time_loss_s += time_loss;
-  t.halts += halts;
+void add_trip(TripTotals& t, const Trip& trip) {
+  t.mean_duration_s += trip.duration_s;  // sums until averaged
+  t.mean_time_loss_s += trip.time_loss_s;
+  if (const double v = trip.mean_speed_mps(); std::isfinite(v)) {
+    t.mean_speed_mps += v;
+    ++t.timed_trips;
+  }
+  t.halts += trip.halts;
   ++t.trips;
 }
 
 void average(TripTotals& t) {
+  if (t.timed_trips > 0) t.mean_speed_mps /= t.timed_trips;
   if (t.trips == 0) return;
   t.mean_duration_s /= t.trips;
   t.mean_time_loss_s /= t.trips;
@@ -38,19 +43,31 @@ std::string optional_number(const std::optional<double>& v, const char* format =
 
 }  // namespace
 
+double Trip::mean_speed_mps() const { return duration_s > 0 ? route_length_m / duration_s : NAN; }
+
+std::vector<Trip> read_trips(const fs::path& tripinfo) {
+  std::vector<Trip> out;
+  const std::string trips = read_sumo_output(tripinfo).value_or("");
+  for (std::size_t at = trips.find("<tripinfo "); at != std::string::npos; at = trips.find("<tripinfo ", at + 1)) {
+    Trip t;
+    t.id = xml_attribute(trips, at, "id");
+    t.duration_s = number(xml_attribute(trips, at, "duration"));
+    t.route_length_m = number(xml_attribute(trips, at, "routeLength"));
+    t.time_loss_s = number(xml_attribute(trips, at, "timeLoss"));
+    t.halts = std::lround(number(xml_attribute(trips, at, "waitingCount")));
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
 std::optional<NetworkFigures> read_network_figures(const fs::path& dir, const std::string& ego_id,
                                                    const std::set<std::string>& fleet_ids) {
   if (!fs::exists(dir / "tripinfo.xml")) return std::nullopt;
   NetworkFigures n;
-  const std::string trips = read_sumo_output(dir / "tripinfo.xml").value_or("");
-  for (std::size_t at = trips.find("<tripinfo "); at != std::string::npos; at = trips.find("<tripinfo ", at + 1)) {
-    const std::string id = xml_attribute(trips, at, "id");
-    const double duration = number(xml_attribute(trips, at, "duration"));
-    const double loss = number(xml_attribute(trips, at, "timeLoss"));
-    const long halts = std::lround(number(xml_attribute(trips, at, "waitingCount")));
-    add_trip(n.all, duration, loss, halts);
-    if (fleet_ids.count(id)) add_trip(n.fleet, duration, loss, halts);
-    else if (id != ego_id) add_trip(n.others, duration, loss, halts);
+  for (const Trip& trip : read_trips(dir / "tripinfo.xml")) {
+    add_trip(n.all, trip);
+    if (fleet_ids.count(trip.id)) add_trip(n.fleet, trip);
+    else if (trip.id != ego_id) add_trip(n.others, trip);
   }
   for (TripTotals* t : {&n.all, &n.fleet, &n.others}) average(*t);
   const std::string steps = read_sumo_output(dir / "summary.xml").value_or("");
@@ -113,10 +130,13 @@ void put_fleet_metrics(nlohmann::json& j, const FleetSummary& fleet) {
     put_metric(j, "network_trips", n->all.trips);
     put_metric(j, "network_mean_travel_time_s", n->all.mean_duration_s);
     put_metric(j, "network_mean_time_loss_s", n->all.mean_time_loss_s);
+    if (n->all.timed_trips > 0) put_metric(j, "network_mean_speed_mps", n->all.mean_speed_mps);
     put_metric(j, "network_halts", n->all.halts);
     put_metric(j, "network_max_halting", n->max_halting);
     if (n->fleet.trips > 0) put_metric(j, "network_fleet_mean_time_loss_s", n->fleet.mean_time_loss_s);
     if (n->others.trips > 0) put_metric(j, "network_others_mean_time_loss_s", n->others.mean_time_loss_s);
+    if (n->fleet.timed_trips > 0) put_metric(j, "network_fleet_mean_speed_mps", n->fleet.mean_speed_mps);
+    if (n->others.timed_trips > 0) put_metric(j, "network_others_mean_speed_mps", n->others.mean_speed_mps);
   }
 }
 

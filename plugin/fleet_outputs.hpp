@@ -35,10 +35,24 @@ struct FleetRow {
   std::string message;             // what went wrong (end error)
 };
 
+// One trip of SUMO's tripinfo.xml.
+struct Trip {
+  std::string id;
+  double duration_s = 0.0, route_length_m = 0.0, time_loss_s = 0.0;
+  long halts = 0;  // waitingCount
+  // Its average speed [m/s]; NaN for a trip of no duration.
+  double mean_speed_mps() const;
+};
+
+// The trips of a tripinfo.xml (empty without the file).
+std::vector<Trip> read_trips(const std::filesystem::path& tripinfo);
+
 // Trips of SUMO's tripinfo.xml.
 struct TripTotals {
   int trips = 0;
   double mean_duration_s = 0.0, mean_time_loss_s = 0.0;
+  double mean_speed_mps = 0.0;  // of the trips with a duration
+  int timed_trips = 0;          // those
   long halts = 0;  // waitingCount summed
 };
 

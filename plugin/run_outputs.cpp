@@ -47,7 +47,10 @@ nlohmann::json cosim_metrics_json(const Scenario& sc, const CoSimResult& r) {
     if (r.ssm->max_drac_mps2) put_metric(j, k::ssm_max_drac_mps2, *r.ssm->max_drac_mps2);
     if (r.ssm->min_pet_s) put_metric(j, k::ssm_min_pet_s, *r.ssm->min_pet_s);
   }
-  if (r.fleet) put_fleet_metrics(j, *r.fleet);
+  if (r.fleet) {
+    put_fleet_metrics(j, *r.fleet);
+    put_metric(j, "controlled_vehicles", (r.ego_by_sumo ? 0 : 1) + static_cast<int>(r.fleet->rows.size()));
+  }
   put_metric(j, k::sumo_steps, r.sumo_steps);
   put_metric(j, k::real_time_factor, r.real_time_factor);
   put_metric(j, k::wall_time_s, r.wall_time_s);

@@ -38,6 +38,7 @@ struct CoSimResult {
   std::string terminal;
   double horizon_s = 0.0;
   std::string out_dir;    // where the outputs were written
+  bool ego_by_sumo = false;  // SUMO's driver drove the ego (RunSettings::ego_by_sumo): no records
   // A run with a fleet (scenario key `fleet`): its vehicles, and their log.csv rows
   // (fleet/<id>.csv).
   std::optional<FleetSummary> fleet;

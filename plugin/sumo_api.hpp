@@ -50,6 +50,10 @@ class SumoError : public std::runtime_error {
 
 enum class Backend { libsumo, traci };
 
+// SUMO's defaults, restored when its driver takes a vehicle (back) from the controller.
+inline constexpr int kDefaultSpeedMode = 31;
+inline constexpr int kDefaultLaneChangeMode = 1621;
+
 class SumoApi {
  public:
   virtual ~SumoApi() = default;

@@ -190,6 +190,10 @@ std::vector<MetricSpec> build_schema() {
        "vehicles of SUMO's traffic the controller drove besides the ego (fleet.type, fleet.share); one row each in "
        "fleet.csv",
        shown(), no_row()},
+      {"controlled_vehicles", kInt, "", kCosim, nullptr,
+       "vehicles the controller drove: the ego (unless SUMO's driver had it: advroad run --ego-driver sumo, share 0 of "
+       "advroad compare --shares) and fleet_vehicles",
+       shown(), no_row()},
       {"fleet_skipped", kInt, "", kCosim, nullptr,
        "fleet vehicles SUMO kept driving: their route needs what the controller cannot drive (a lane change on an "
        "edge too short for it, a lane narrower than the car) or they were first seen inside a junction",
@@ -231,6 +235,10 @@ std::vector<MetricSpec> build_schema() {
       {"network_mean_time_loss_s", kNumber, "s", kCosim, nullptr,
        "mean time loss of the trips: the time lost to driving below the ideal speed (tripinfo.xml)",  //
        shown(), no_row()},
+      {"network_mean_speed_mps", kNumber, "m/s", kCosim, nullptr,
+       "mean over the trips of their average speed, routeLength / duration (tripinfo.xml; trips of no duration left "
+       "out)",  //
+       shown(), no_row()},
       {"network_halts", kInt, "", kCosim, nullptr,
        "halts (SUMO's waitingCount: speed below 0.1 m/s) summed over the trips (tripinfo.xml)",  //
        shown(), no_row()},
@@ -242,6 +250,12 @@ std::vector<MetricSpec> build_schema() {
        shown(), no_row()},
       {"network_others_mean_time_loss_s", kNumber, "s", kCosim, nullptr,
        "mean time loss of the trips of the vehicles neither ego nor fleet (absent: none)",  //
+       shown(), no_row()},
+      {"network_fleet_mean_speed_mps", kNumber, "m/s", kCosim, nullptr,
+       "mean average speed of the fleet's trips (absent: none)",  //
+       shown(), no_row()},
+      {"network_others_mean_speed_mps", kNumber, "m/s", kCosim, nullptr,
+       "mean average speed of the trips of the vehicles neither ego nor fleet (absent: none)",  //
        shown(), no_row()},
       {"sumo_steps", kInt, "", kCosim, nullptr, "SUMO simulation steps", none(), no_row()},
       {"wall_time_s", kNumber, "s", kCosim, nullptr, "wall-clock time of the co-simulation", none(), no_row()},

@@ -44,7 +44,7 @@ TEST(MetricSchema, ToJsonWritesTheClosedLoopsKeys) {
 // sample-run.json predating full_accel_steps).
 bool written_when_measured(const std::string& key) {
   namespace k = metric_key;
-  const bool fleet_run_only = key.rfind("fleet_", 0) == 0 || key.rfind("network_", 0) == 0;
+  const bool fleet_run_only = key.rfind("fleet_", 0) == 0 || key.rfind("network_", 0) == 0 || key == "controlled_vehicles";
   return key == k::message || key == k::ssm_min_ttc_s || key == k::ssm_max_drac_mps2 || key == k::ssm_min_pet_s ||
          fleet_run_only;
 }

@@ -5,8 +5,13 @@
 #include <cstdlib>
 
 #include "cli_common.hpp"
+#include <filesystem>
+#include <optional>
+#include <set>
+
 #include "cosim.hpp"
 #include "model/error.hpp"
+#include "plot/fleet_plots.hpp"
 #include "plot/run_plots.hpp"
 
 namespace advroad::cli {
@@ -21,6 +26,7 @@ struct RunOptions {
   bool gui = false;
   int seed = -1;
   int threads = 0;  // 0: one per core
+  std::string ego_driver = "controller";
   double fleet_share = std::nan("");  // NaN: the scenario's
   // Hidden, for tests only (tests/reliability): faults injected into the run.
   std::string test_fault;                      // FIRST,LAST[,MAX_ITER]
@@ -95,6 +101,26 @@ void print_fleet(const FleetSummary& fleet) {
                 n->others.mean_time_loss_s, n->all.halts);
 }
 
+// fleet_trips.png: the fleet's trips against those of the uncontrolled traffic
+// (tripinfo.xml; the ego in neither group, as in metrics.json's network_* keys).
+std::optional<std::string> write_fleet_trips_plot(const CoSimResult& result, const std::string& ego_id, const std::string& title) {
+  namespace fs = std::filesystem;
+  const fs::path tripinfo = fs::path(result.out_dir) / "tripinfo.xml";
+  if (!result.fleet || !fs::exists(tripinfo)) return std::nullopt;
+  std::set<std::string> fleet_ids;
+  for (const FleetRow& row : result.fleet->rows) fleet_ids.insert(row.id);
+  TripGroup fleet{"fleet", {}, {}}, others{"uncontrolled", {}, {}};
+  for (const Trip& trip : read_trips(tripinfo)) {
+    if (trip.id == ego_id) continue;
+    TripGroup& group = fleet_ids.count(trip.id) ? fleet : others;
+    group.mean_speed_mps.push_back(trip.mean_speed_mps());
+    group.time_loss_s.push_back(trip.time_loss_s);
+  }
+  const std::string path = (fs::path(result.out_dir) / "fleet_trips.png").string();
+  fleet_trips_figure({fleet, others}, title + ", trips of the fleet and of the uncontrolled traffic").save(path);
+  return path;
+}
+
 int run(const RunOptions& o) {
   Scenario scenario = load_scenario(o.scenario);
   if (!std::isnan(o.fleet_share)) {
@@ -117,16 +143,26 @@ int run(const RunOptions& o) {
   settings.out_dir = o.out;
   if (o.threads < 0) throw InputError("--threads " + std::to_string(o.threads) + " must be >= 1 (or 0: one per core)");
   settings.threads = o.threads;
+  if (o.ego_driver == "sumo") {
+    settings.ego_by_sumo = true;
+  } else if (o.ego_driver != "controller") {
+    throw InputError("--ego-driver '" + o.ego_driver + "' (valid: controller, sumo)");
+  }
+  if (settings.ego_by_sumo && (!o.test_fault.empty() || !std::isnan(o.test_remove_ego_at_s)))
+    throw InputError("--ego-driver sumo leaves no controller to inject faults into (--test-*)");
   settings.faults = test_faults(o);
   if (settings.faults.any()) std::fprintf(stderr, "advroad run: injected faults are active (--test-*)\n");
   const CoSimResult result = run_scenario(scenario, settings, progress_printer());
   if (stderr_is_terminal()) std::fprintf(stderr, "\n");
   const std::string title = scenario.name + ": " + result.terminal + " @ " + std::to_string(result.horizon_s).substr(0, 4) + " s";
-  const std::vector<std::string> plots =
-      write_run_plots(result.run.records, load_vehicle(scenario.ego.vehicle_file), result.out_dir, title);
+  std::vector<std::string> plots;
+  if (!result.run.records.empty())  // none when SUMO's driver had the ego
+    plots = write_run_plots(result.run.records, load_vehicle(scenario.ego.vehicle_file), result.out_dir, title);
+  if (const std::optional<std::string> trips = write_fleet_trips_plot(result, scenario.ego.id, title)) plots.push_back(*trips);
   const RunMetrics& m = result.run.metrics;
-  std::printf("%s %s @ %.1f s: %s%s%s\n", scenario.name.c_str(), result.terminal.c_str(), result.horizon_s,
-              outcome_name(result.outcome).c_str(), result.message.empty() ? "" : ": ", result.message.c_str());
+  std::printf("%s %s @ %.1f s%s: %s%s%s\n", scenario.name.c_str(), result.terminal.c_str(), result.horizon_s,
+              result.ego_by_sumo ? " (the ego driven by SUMO)" : "", outcome_name(result.outcome).c_str(),
+              result.message.empty() ? "" : ": ", result.message.c_str());
   std::printf("  %.0f m in %.1f s, v max %.2f m/s, max |d| %.3f m, min edge margin %.3f m, departures %d\n", m.distance_m,
               m.sim_time_s, m.v_max_mps, m.max_abs_d_m, m.min_edge_margin_m, m.road_departures);
   std::printf("  comb. acc mean %.3f m/s^2, solve mean %.2f ms (p95 %.2f), fallbacks %d, collisions %d, teleports %d, "
@@ -157,6 +193,10 @@ void add_run_command(CLI::App& app, Action& action) {
   cmd->add_flag("--gui", o->gui, "Show sumo-gui (with --sumo-mode traci)");
   cmd->add_option("--seed", o->seed, "SUMO's random seed (default: the scenario's)");
   cmd->add_option("--fleet-share", o->fleet_share, "The fleet's share of the departing passenger vehicles (overrides fleet.share)");
+  cmd->add_option("--ego-driver", o->ego_driver,
+                  "Who drives the ego: controller, or sumo (SUMO's own driver, as a vehicle of the traffic: a fleet "
+                  "study's baseline without any controlled vehicle; no log.csv rows)")
+      ->capture_default_str();
   cmd->add_option("--threads", o->threads, "Threads for the controllers' solves of a fleet (default 0: one per core)");
   // Not in --help (group ""): tests/reliability drives the fallback and ego-removal paths with them.
   cmd->add_option("--test-fault", o->test_fault, "Controller steps FIRST,LAST[,MAX_ITER] whose solves are made to fail")->group("");
