@@ -34,7 +34,7 @@ advroad_subcommand(plot LIBS advroad_plot nlohmann_json::nlohmann_json fmt::fmt)
 advroad_subcommand(run LIBS advroad_plugin advroad_plot)
 advroad_subcommand(stress SOURCES process_pool.cpp shard.cpp LIBS advroad_sim fmt::fmt)
 advroad_subcommand(falsify SOURCES process_pool.cpp shard.cpp LIBS advroad_sim advroad_plot nlohmann_json::nlohmann_json fmt::fmt)
-advroad_subcommand(compare SOURCES compare_table.cpp process_pool.cpp shard.cpp
+advroad_subcommand(compare SOURCES compare_table.cpp compare_shares.cpp share_table.cpp process_pool.cpp shard.cpp
                    LIBS advroad_plugin advroad_plot nlohmann_json::nlohmann_json fmt::fmt)
 advroad_subcommand(check SOURCES baseline.cpp compare_table.cpp LIBS advroad_sim nlohmann_json::nlohmann_json fmt::fmt)
 advroad_subcommand(schema LIBS advroad_sim)

@@ -3,6 +3,11 @@
 // time; then the paper's table (ours beside the paper's figures), lane-keeping rows
 // and overlay plots per road.
 //
+// With --shares (a scenario with a fleet), the variants are fleet shares instead:
+// one run per share, the same variant and seed, and the table of the network's and
+// the fleet's figures per share (share_table.hpp); share 0 runs with SUMO's driver on
+// the ego (advroad run --ego-driver sumo), so that no vehicle is controlled.
+//
 // A run that fails its task (leaves the road, say) is a result and goes into the
 // table; a run that produced no metrics (bad input, a crash) is an error of the
 // comparison: the table still gets written, and the exit code is 1.
@@ -30,6 +35,7 @@
 #include "plot/run_plots.hpp"
 #include "process_pool.hpp"
 #include "scenario.hpp"
+#include "compare_shares.hpp"
 #include "shard.hpp"
 #include "sim/metric_schema.hpp"
 #include "subcommand_program.hpp"
@@ -42,6 +48,9 @@ namespace fs = std::filesystem;
 struct CompareOptions {
   std::vector<std::string> scenarios;
   std::string variants = kDefaultVariants;
+  bool variants_given = false;  // --variants on the command line
+  std::string shares;           // --shares: the runs are these fleet shares
+  bool shares_given = false;
   int jobs = 2;
   std::string out;
   ShardOptions shard;
@@ -52,6 +61,7 @@ struct Job {
   std::size_t road = 0;
   std::string terminal;
   double horizon_s = 0.0;
+  std::optional<double> share;  // --shares: the fleet's share
   std::string label;  // "city dd-adaptive@2 (2 s)"
   fs::path dir;
   // After it ended:
@@ -62,7 +72,7 @@ struct Job {
 
 struct Road {
   Scenario scenario;
-  std::vector<std::size_t> job_of_variant;  // per --variants item
+  std::vector<std::size_t> job_of_variant;  // per --variants item (per --shares item)
 };
 
 // The same checks `advroad run` makes before it starts SUMO, so that a typo in the
@@ -81,6 +91,10 @@ void check_run_settings(const Scenario& sc, const std::string& terminal, double 
 int exec_run(const Job& job, const Scenario& sc, const fs::path& program) {
   std::vector<std::string> args = {"advroad",     "run", sc.file, "--terminal", job.terminal, "--horizon-s", format_seconds(job.horizon_s),
                                    "--out",       job.dir.string()};
+  if (job.share) {
+    args.insert(args.end(), {"--fleet-share", format_share(*job.share)});
+    if (*job.share == 0.0) args.insert(args.end(), {"--ego-driver", "sumo"});  // no controlled vehicle at all
+  }
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -161,6 +175,10 @@ std::string summary(const Job& job) {
   auto num = [&](const char* key) { return m.contains(key) && m[key].is_number() ? m[key].get<double>() : NAN; };
   namespace k = metric_key;
   const std::string outcome = m.value(k::outcome, std::string("?"));
+  if (job.share)
+    return fmt::format("{}, {:.0f} controlled vehicles, {:.0f} trips, mean time loss {:.2f} s, fleet collisions {:.0f} [{:.0f} s wall]",
+                       outcome, num("controlled_vehicles"), num("network_trips"), num("network_mean_time_loss_s"),
+                       num("fleet_collisions"), job.wall_s);
   return fmt::format("{}, {:.0f} m in {:.1f} s, v max {:.2f} m/s, max |d| {:.3f} m, mean solve {:.1f} ms, fallbacks {:.0f} [{:.0f} s wall]",
                      outcome, num(k::distance_m), num(k::sim_time_s), num(k::v_max_mps), num(k::max_abs_d_m),
                      1e3 * num(k::solve_time_mean_s), num(k::fallback_steps), job.wall_s);
@@ -236,10 +254,80 @@ std::string markdown_document(const CompareOptions& o, const std::vector<Variant
   return doc;
 }
 
+// --shares: a job per share of the scenario's fleet, with the variant given (or the
+// scenario's controller); InputError for a scenario whose fleet is not a share alone.
+void add_share_jobs(Road& road, std::size_t road_index, const std::vector<VariantSpec>& variants, const std::vector<double>& shares,
+                    const fs::path& out, std::vector<Job>& jobs) {
+  const Scenario& sc = road.scenario;
+  if (!sc.fleet.active())
+    throw InputError(sc.file + ": --shares needs a scenario with a fleet (the key fleet: with a share, as scenarios/city-fleet.yaml)");
+  if (!sc.fleet.type.empty())
+    throw InputError(sc.file + ": --shares: fleet.type '" + sc.fleet.type +
+                     "' would drive its vehicles at every share, share 0 included: give the fleet by fleet.share alone");
+  const VariantSpec v = variants.empty() ? parse_variants(sc.controller.terminal).front() : variants.front();
+  const double horizon = v.resolve(sc.controller.horizon_s, sc.controller.long_horizon_s);
+  check_run_settings(sc, v.terminal, horizon, v.text);
+  for (double share : shares) {
+    Job job;
+    job.road = road_index;
+    job.terminal = v.terminal;
+    job.horizon_s = horizon;
+    job.share = share;
+    job.label = sc.name + " share " + format_share(share) + " (" + v.terminal + " @ " + format_seconds(horizon) + " s)";
+    job.dir = out / sc.name / share_folder_name(share);
+    road.job_of_variant.push_back(jobs.size());
+    jobs.push_back(std::move(job));
+  }
+}
+
+// Lists the runs without metrics; the exit code of the comparison.
+int report_failures(const std::vector<Job>& jobs) {
+  std::size_t failed = 0;
+  for (const Job& job : jobs) failed += !job.metrics;
+  if (failed == 0) {
+    std::printf("all %zu runs produced metrics\n", jobs.size());
+    return kOk;
+  }
+  std::fprintf(stderr, "advroad compare: %zu of %zu runs produced no metrics:\n", failed, jobs.size());
+  for (const Job& job : jobs)
+    if (!job.metrics) std::fprintf(stderr, "  %s: %s\n", job.label.c_str(), job.error.c_str());
+  return kFailed;
+}
+
+// --shares: the study's table, plots and document.
+int finish_shares(const CompareOptions& o, const std::vector<Road>& roads, const std::vector<Job>& jobs, const fs::path& out) {
+  std::vector<ShareRun> runs;
+  std::vector<std::string> names;
+  for (const Road& road : roads) {
+    names.push_back(road.scenario.name);
+    for (std::size_t j : road.job_of_variant) runs.push_back({road.scenario.name, *jobs[j].share, jobs[j].metrics, jobs[j].error});
+  }
+  const Job& first = jobs.front();
+  std::string variant = o.variants;
+  if (!o.variants_given)
+    variant = roads.size() == 1 ? first.terminal + " @ " + format_seconds(first.horizon_s) + " s (the scenario's controller)"
+                                : "each scenario's controller";
+  const std::vector<std::string> plots = write_share_plots(runs, out);
+  const std::string table = share_markdown(runs);
+  write_file(out / "table.csv", share_csv(runs));
+  write_file(out / "table.md", share_document(names, variant, jobs.size(), o.jobs, table, plots, out));
+  std::printf("%s\n", table.c_str());
+  std::printf("table: %s, %s\n", (out / "table.md").c_str(), (out / "table.csv").c_str());
+  for (const std::string& p : plots) std::printf("plot: %s\n", p.c_str());
+  return report_failures(jobs);
+}
+
 int run(const CompareOptions& o) {
   if (o.out.empty()) throw InputError("advroad compare needs --out DIR");
   if (o.jobs < 1) throw InputError("--jobs must be at least 1");
-  const std::vector<VariantSpec> variants = parse_variants(o.variants);
+  const std::vector<double> shares = o.shares_given ? parse_shares(o.shares) : std::vector<double>{};
+  // With --shares: the one variant of every run (none given: each scenario's controller).
+  const std::vector<VariantSpec> variants =
+      o.shares_given && !o.variants_given ? std::vector<VariantSpec>{} : parse_variants(o.variants);
+  if (o.shares_given && variants.size() > 1)
+    throw InputError(fmt::format("--shares runs every share with one variant, --variants lists {} (give one, or leave "
+                                 "--variants out for the scenario's controller)",
+                                 variants.size()));
   const Shard shard = shard_of(o.shard);
 
   // Everything is checked before the first run starts.
@@ -254,6 +342,11 @@ int run(const CompareOptions& o) {
         throw InputError(file + ": scenario name '" + road.scenario.name + "' is also that of " + other.scenario.file +
                          " (the run folders are named after it)");
     const Scenario& sc = road.scenario;
+    if (o.shares_given) {
+      add_share_jobs(road, roads.size(), variants, shares, out, jobs);
+      roads.push_back(std::move(road));
+      continue;
+    }
     for (const VariantSpec& v : variants) {
       const double horizon = v.resolve(sc.controller.horizon_s, sc.controller.long_horizon_s);
       check_run_settings(sc, v.terminal, horizon, v.text);
@@ -284,8 +377,8 @@ int run(const CompareOptions& o) {
   if (!o.shard.merge.empty()) {
     for (std::size_t j = 0; j < jobs.size(); ++j) collect_from_shard(jobs[j], out, merged.folders[merged.owner[j]]);
   } else {
-    std::fprintf(stderr, "advroad compare: %zu runs (%zu scenarios x %zu variants), %d at a time, into %s\n", mine.size(), roads.size(),
-                 variants.size(), o.jobs, out.c_str());
+    std::fprintf(stderr, "advroad compare: %zu runs (%zu scenarios x %zu %s), %d at a time, into %s\n", mine.size(), roads.size(),
+                 o.shares_given ? shares.size() : variants.size(), o.shares_given ? "shares" : "variants", o.jobs, out.c_str());
     run_jobs(jobs, mine, roads, std::min<int>(o.jobs, static_cast<int>(mine.size())));
   }
   if (shard.on()) {
@@ -298,6 +391,7 @@ int run(const CompareOptions& o) {
     return failed == 0 ? kOk : kFailed;
   }
 
+  if (o.shares_given) return finish_shares(o, roads, jobs, out);
   std::vector<RoadRuns> table;
   for (const Road& road : roads) {
     RoadRuns r{road.scenario.name, road.scenario.controller.long_horizon_s, {}};
@@ -318,16 +412,7 @@ int run(const CompareOptions& o) {
   std::printf("%s\n", comparison_markdown(variants, table).c_str());
   std::printf("table: %s, %s\n", (out / "table.md").c_str(), (out / "table.csv").c_str());
   for (const std::string& p : plots) std::printf("plot: %s\n", p.c_str());
-  std::size_t failed = 0;
-  for (const Job& job : jobs) failed += !job.metrics;
-  if (failed == 0) {
-    std::printf("all %zu runs produced metrics\n", jobs.size());
-    return kOk;
-  }
-  std::fprintf(stderr, "advroad compare: %zu of %zu runs produced no metrics:\n", failed, jobs.size());
-  for (const Job& job : jobs)
-    if (!job.metrics) std::fprintf(stderr, "  %s: %s\n", job.label.c_str(), job.error.c_str());
-  return kFailed;
+  return report_failures(jobs);
 }
 
 }  // namespace
@@ -341,16 +426,25 @@ void add_compare_command(CLI::App& app, Action& action) {
                   "(the scenario's controller.long_horizon_s: dd-fixed@long), or left out with the '@' (the scenario's "
                   "controller.horizon_s). Terminals: none, zero-velocity, dd-fixed, dd-adaptive, nndk-adaptive")
       ->capture_default_str();
+  cmd->add_option("--shares", o->shares,
+                  "Comma-separated fleet shares in [0, 1] (e.g. 0,0.1,0.3,1), one run each instead of the variants, on "
+                  "scenarios with a fleet (fleet.share): the same seed, one variant (--variants with one item, or the "
+                  "scenario's controller); share 0 has no controlled vehicle (SUMO's driver has the ego too). Writes the "
+                  "table of the network's and the fleet's figures per share and <scenario>_shares.png");
   cmd->add_option("--jobs", o->jobs, "Runs at a time (each is one advroad run process)")->capture_default_str();
   cmd->add_option("--out", o->out,
                   "Output folder: table.md, table.csv, <scenario>_speed.png and _lateral.png overlays, and each run's folder "
-                  "<scenario>/<terminal>-<horizon>s/")
+                  "<scenario>/<terminal>-<horizon>s/ (with --shares: <scenario>_shares.png, <scenario>/share-<share>/)")
       ->required();
   add_shard_options(cmd, o->shard);
   cmd->footer(
       "Exit codes: 0 every run produced metrics (a run that failed its task, e.g. left the road, is a result in the "
       "table); 1 some run produced none (listed; the table is still written); 2 bad input (nothing run).");
-  cmd->callback([o, &action] { action = [o] { return run(*o); }; });
+  cmd->callback([o, cmd, &action] {
+    o->variants_given = cmd->count("--variants") > 0;
+    o->shares_given = cmd->count("--shares") > 0;
+    action = [o] { return run(*o); };
+  });
 }
 
 }  // namespace advroad::cli
