@@ -52,6 +52,7 @@ struct CompareOptions {
   std::string shares;           // --shares: the runs are these fleet shares
   bool shares_given = false;
   int jobs = 2;
+  int threads = 1;  // of each --shares run's solves (advroad run --threads)
   std::string out;
   ShardOptions shard;
 };
@@ -88,11 +89,11 @@ void check_run_settings(const Scenario& sc, const std::string& terminal, double 
 }
 
 // In the forked child: execs `advroad run` (its program, advroad-run), its output going to DIR/run.log.
-int exec_run(const Job& job, const Scenario& sc, const fs::path& program) {
+int exec_run(const Job& job, const Scenario& sc, const fs::path& program, int threads) {
   std::vector<std::string> args = {"advroad",     "run", sc.file, "--terminal", job.terminal, "--horizon-s", format_seconds(job.horizon_s),
                                    "--out",       job.dir.string()};
   if (job.share) {
-    args.insert(args.end(), {"--fleet-share", format_share(*job.share)});
+    args.insert(args.end(), {"--fleet-share", format_share(*job.share), "--threads", std::to_string(threads)});
     if (*job.share == 0.0) args.insert(args.end(), {"--ego-driver", "sumo"});  // no controlled vehicle at all
   }
   std::vector<char*> argv;
@@ -185,10 +186,11 @@ std::string summary(const Job& job) {
 }
 
 // Runs the jobs `mine`, at most `parallel` at a time, printing a line per finished run.
-void run_jobs(std::vector<Job>& jobs, const std::vector<std::size_t>& mine, const std::vector<Road>& roads, int parallel) {
+void run_jobs(std::vector<Job>& jobs, const std::vector<std::size_t>& mine, const std::vector<Road>& roads, int parallel, int threads) {
   const fs::path run_program = subcommand_program("run");
   run_in_processes(
-      mine.size(), parallel, [&](std::size_t i, int) { return exec_run(jobs[mine[i]], roads[jobs[mine[i]].road].scenario, run_program); },
+      mine.size(), parallel,
+      [&](std::size_t i, int) { return exec_run(jobs[mine[i]], roads[jobs[mine[i]].road].scenario, run_program, threads); },
       [&](const TaskEnd& end) {
         Job& job = jobs[mine[end.task]];
         job.wall_s = end.wall_s;
@@ -320,6 +322,7 @@ int finish_shares(const CompareOptions& o, const std::vector<Road>& roads, const
 int run(const CompareOptions& o) {
   if (o.out.empty()) throw InputError("advroad compare needs --out DIR");
   if (o.jobs < 1) throw InputError("--jobs must be at least 1");
+  if (o.threads < 0) throw InputError("--threads " + std::to_string(o.threads) + " must be >= 1 (or 0: one per core)");
   const std::vector<double> shares = o.shares_given ? parse_shares(o.shares) : std::vector<double>{};
   // With --shares: the one variant of every run (none given: each scenario's controller).
   const std::vector<VariantSpec> variants =
@@ -379,11 +382,11 @@ int run(const CompareOptions& o) {
   } else {
     std::fprintf(stderr, "advroad compare: %zu runs (%zu scenarios x %zu %s), %d at a time, into %s\n", mine.size(), roads.size(),
                  o.shares_given ? shares.size() : variants.size(), o.shares_given ? "shares" : "variants", o.jobs, out.c_str());
-    run_jobs(jobs, mine, roads, std::min<int>(o.jobs, static_cast<int>(mine.size())));
+    run_jobs(jobs, mine, roads, std::min<int>(o.jobs, static_cast<int>(mine.size())), o.threads);
   }
   if (shard.on()) {
     // A shard's runs are merged into the table by advroad merge.
-    write_shard_manifest(out, "compare", shard, nullptr, mine, jobs.size(), {"--jobs"});
+    write_shard_manifest(out, "compare", shard, nullptr, mine, jobs.size(), {"--jobs", "--threads"});
     std::size_t failed = 0;
     for (std::size_t j : mine) failed += !jobs[j].metrics;
     std::printf("shard %d/%d: %zu of %zu runs produced metrics, in %s\n", shard.index, shard.count, mine.size() - failed, mine.size(),
@@ -432,6 +435,10 @@ void add_compare_command(CLI::App& app, Action& action) {
                   "scenario's controller); share 0 has no controlled vehicle (SUMO's driver has the ego too). Writes the "
                   "table of the network's and the fleet's figures per share and <scenario>_shares.png");
   cmd->add_option("--jobs", o->jobs, "Runs at a time (each is one advroad run process)")->capture_default_str();
+  cmd->add_option("--threads", o->threads,
+                  "With --shares: threads of each run's solves (advroad run --threads; 0: one per core); the runs "
+                  "themselves run --jobs at a time")
+      ->capture_default_str();
   cmd->add_option("--out", o->out,
                   "Output folder: table.md, table.csv, <scenario>_speed.png and _lateral.png overlays, and each run's folder "
                   "<scenario>/<terminal>-<horizon>s/ (with --shares: <scenario>_shares.png, <scenario>/share-<share>/)")

@@ -64,7 +64,7 @@ void add_merge_command(CLI::App& app, Action& action) {
   cmd->add_option("dirs", o->dirs, "Shard folders (shard-<I>-of-<N>), or the --out folder holding them")->required();
   cmd->add_option("--out", o->out, "Output folder: what the command writes in a single run")->required();
   cmd->footer(
-      "The shards must be all N of one job: the same command line (but --shard, --out and, for compare and stress, --jobs), "
+      "The shards must be all N of one job: the same command line (but --shard, --out and, for compare and stress, --jobs; for compare, --threads), "
       "run in the same "
       "folder, with the same seed. Exit codes: those of the command; 2 when the shards are not one whole job.");
   cmd->callback([o, &action] { action = [o] { return run(*o); }; });
