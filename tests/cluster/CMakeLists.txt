@@ -29,6 +29,18 @@ if(DEFINED ADVROAD_SUMO_NET_DIR AND NOT "plugin" IN_LIST ADVROAD_SKIP)
                    --variants dd-adaptive@2,none@2 --jobs 2)
   set_tests_properties(cluster.shards.compare PROPERTIES LABELS "cluster;sumo;integration" PROCESSORS 2 TIMEOUT 600)
 
+  # compare --shares (a fleet study: shares 0 and 1 for 20 simulated seconds) in 2
+  # shards, and its table: a row per share, share 0 without a controlled vehicle.
+  add_test(NAME cluster.shards.compare_shares
+           COMMAND ${CHECK_SHARDS} ${CLUSTER}/shares 2 -- ${ADVROAD} compare
+                   ${PROJECT_SOURCE_DIR}/tests/plugin/fleet/city-fleet-brief.yaml --shares 0,1 --jobs 2)
+  set_tests_properties(cluster.shards.compare_shares PROPERTIES LABELS "cluster;sumo;integration;fleet" PROCESSORS 2
+                       TIMEOUT 900 FIXTURES_SETUP share_study)
+  add_test(NAME cluster.shards.compare_shares.table
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_share_table.py ${CLUSTER}/shares/single
+                   city-fleet-brief 0,1)
+  set_tests_properties(cluster.shards.compare_shares.table PROPERTIES LABELS "cluster;sumo;integration;fleet" FIXTURES_REQUIRED share_study)
+
   # A 4-task Slurm array of a 4-run compare and its dependent merge (tools/slurm/compare.sbatch)
   # on slurmctld + slurmd started here; skipped (77) where Slurm cannot start.
   add_test(NAME cluster.slurm.compare

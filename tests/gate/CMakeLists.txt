@@ -1,11 +1,11 @@
 # advroad check (the regression gate) and advroad compare.
 
-# Unit tests of the baseline rules, the comparison table, the metrics schema and the
+# Unit tests of the baseline rules, the comparison table, the share study's table, the metrics schema and the
 # process pool (the sources of the advroad program, compiled in).
 advroad_add_test(test_gate
-  SOURCES test_baseline.cpp test_compare_table.cpp test_metric_schema.cpp test_process_pool.cpp
+  SOURCES test_baseline.cpp test_compare_table.cpp test_metric_schema.cpp test_process_pool.cpp test_share_table.cpp
           ${PROJECT_SOURCE_DIR}/tools/advroad/baseline.cpp ${PROJECT_SOURCE_DIR}/tools/advroad/compare_table.cpp
-          ${PROJECT_SOURCE_DIR}/tools/advroad/process_pool.cpp
+          ${PROJECT_SOURCE_DIR}/tools/advroad/process_pool.cpp ${PROJECT_SOURCE_DIR}/tools/advroad/share_table.cpp
   LIBS advroad_sim nlohmann_json::nlohmann_json fmt::fmt
   LABELS gate)
 target_include_directories(test_gate PRIVATE ${PROJECT_SOURCE_DIR}/tools/advroad)
@@ -80,11 +80,34 @@ gate_case(compare.missing_scenario 2 "nope.yaml"
           ${ADVROAD} compare nope.yaml --variants dd-adaptive@2 --out never)
 gate_case(compare.needs_out 2 "--out"
           ${ADVROAD} compare ${SHORT} --variants dd-adaptive@2)
+# --shares (a fleet study; the runs are in tests/cluster: cluster.shards.compare_shares).
+set(BRIEF ${PROJECT_SOURCE_DIR}/tests/plugin/fleet/city-fleet-brief.yaml)
+file(WRITE ${COMPARE}/city-fleet-type.yaml
+"name: city-fleet-type
+sumo:
+  net: ${ADVROAD_SUMO_NET_DIR}/city-signal.net.xml
+  routes: [${PROJECT_SOURCE_DIR}/sumo_nets/city-signal.rou.xml]
+ego:
+  route: [k0, k1, k2]
+  vehicle: ${PROJECT_SOURCE_DIR}/config/vehicle.yaml
+fleet:
+  type: car
+")
+gate_case(compare.shares_out_of_range 2 "--shares item '1.5': a share must be a fraction in \\[0, 1\\]"
+          ${ADVROAD} compare ${BRIEF} --shares 0,1.5 --out never)
+gate_case(compare.shares_empty 2 "--shares lists no share" ${ADVROAD} compare ${BRIEF} --shares , --out never)
+gate_case(compare.shares_twice 2 "--shares lists share 0.3 twice" ${ADVROAD} compare ${BRIEF} --shares 0.3,0.30 --out never)
+gate_case(compare.shares_without_fleet 2 "city-short.yaml: --shares needs a scenario with a fleet"
+          ${ADVROAD} compare ${SHORT} --shares 0,1 --out never)
+gate_case(compare.shares_of_a_fleet_type 2 "city-fleet-type.yaml: --shares: fleet.type 'car' would drive its vehicles at every share"
+          ${ADVROAD} compare ${COMPARE}/city-fleet-type.yaml --shares 0,1 --out never)
+gate_case(compare.shares_with_two_variants 2 "--shares runs every share with one variant, --variants lists 2"
+          ${ADVROAD} compare ${BRIEF} --shares 0,1 --variants dd-envelope@2,none@2 --out never)
 # Bad input writes nothing.
 add_test(NAME gate.compare.bad_input_writes_nothing
          COMMAND sh -c "! test -e never" WORKING_DIRECTORY ${WORK})
 set_tests_properties(gate.compare.bad_input_writes_nothing PROPERTIES LABELS "gate;cli"
-  DEPENDS "gate.compare.unknown_terminal;gate.compare.bad_horizon;gate.compare.horizon_off_the_grid;gate.compare.nndk_needs_a_network;gate.compare.missing_scenario")
+  DEPENDS "gate.compare.unknown_terminal;gate.compare.bad_horizon;gate.compare.horizon_off_the_grid;gate.compare.nndk_needs_a_network;gate.compare.missing_scenario;gate.compare.shares_out_of_range;gate.compare.shares_empty;gate.compare.shares_twice;gate.compare.shares_without_fleet;gate.compare.shares_of_a_fleet_type;gate.compare.shares_with_two_variants")
 
 # --- The gate on the bundled scenarios (tests/baselines/) ---------------------------
 # dd-adaptive at 2 s runs in tests/plugin (run.<net>.dd_adaptive); nndk-adaptive here.

@@ -1,4 +1,4 @@
-advroad_add_test(test_plot SOURCES test_plot.cpp LIBS advroad_plot LABELS plot)
+advroad_add_test(test_plot SOURCES test_plot.cpp test_fleet_plots.cpp LIBS advroad_plot LABELS plot)
 
 # `advroad plot` as a user runs it: the files it writes, exit codes and one-line
 # errors. The inputs come from make_plot_fixtures (a setup fixture). Each case

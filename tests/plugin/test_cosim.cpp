@@ -1,7 +1,8 @@
 // run_scenario driven with the fake SUMO on a scripted straight road: the outcome,
 // the records, what reached SUMO, and the files of the output folder, for a
 // completed run, SUMO removing the ego, a collision and solver faults that force
-// the fallback chain; SUMO's error line and the pose conversions.
+// the fallback chain, SUMO's driver on the ego; SUMO's error line and the pose
+// conversions.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -164,6 +165,37 @@ TEST_F(CoSimTest, SolverFaultsAreDrivenThroughTheFallbackChain) {
   EXPECT_EQ(metrics().at("fallback_steps"), 40);
   EXPECT_EQ(metrics().at("failsafe_steps"), 10);
   EXPECT_EQ(metrics().at("plan_backup_steps"), 30);
+}
+
+// SUMO's driver on the ego (advroad run --ego-driver sumo): nothing is moved, no step
+// recorded; the run ends with the ego's arrival (the fake's driver takes a vehicle
+// handed to it to its arrival in one step) or where the scenario ends it.
+TEST_F(CoSimTest, SumoDriverHasTheEgoUntilItArrives) {
+  FakeSumo sumo = straight_network();
+  RunSettings settings;
+  settings.ego_by_sumo = true;
+  const CoSimResult result = run_scenario(straight_scenario(out_), settings, sumo);
+  EXPECT_EQ(result.outcome, RunOutcome::completed) << result.message;
+  EXPECT_TRUE(result.ego_by_sumo);
+  EXPECT_TRUE(result.run.records.empty());
+  EXPECT_EQ(sumo.moves, 0);
+  EXPECT_EQ(sumo.closes, 1);
+  expect_outputs(result);
+  EXPECT_EQ(metrics().at("completed"), true);
+}
+
+TEST_F(CoSimTest, SumoDriverHasTheEgoUntilTheScenariosEnd) {
+  FakeSumo sumo = straight_network();
+  Scenario sc = straight_scenario(out_);
+  sc.end.edge = "a";
+  sc.end.pos = 3.0;  // the ego's front bumper is inserted 5 m along a
+  RunSettings settings;
+  settings.ego_by_sumo = true;
+  const CoSimResult result = run_scenario(sc, settings, sumo);
+  EXPECT_EQ(result.outcome, RunOutcome::completed) << result.message;
+  EXPECT_TRUE(result.run.records.empty());
+  EXPECT_EQ(sumo.moves, 0);
+  EXPECT_TRUE(sumo.vehicles.count("ego"));  // ended before SUMO's next step
 }
 
 TEST_F(CoSimTest, BadInputWritesNothing) {

@@ -107,5 +107,11 @@ bad_input(option_wrong_type         2 "Could not convert: --roads = many"
           COMMAND ${ADVROAD} stress --roads many --out out)
 bad_input(malformed_test_fault      2 "--test-fault 'soon' must be FIRST,LAST"
           COMMAND ${ADVROAD} run ${CITY} --test-fault soon --out out)
+bad_input(unknown_ego_driver        2 "--ego-driver 'human' \\(valid: controller, sumo\\)"
+          COMMAND ${ADVROAD} run ${CITY} --ego-driver human --out out)
+bad_input(fault_without_controller  2 "--ego-driver sumo leaves no controller to inject faults into"
+          COMMAND ${ADVROAD} run ${CITY} --ego-driver sumo --test-fault 1,2 --out out)
+bad_input(compare_negative_threads  2 "--threads -1 must be >= 1"
+          COMMAND ${ADVROAD} compare ${PROJECT_SOURCE_DIR}/scenarios/city-fleet.yaml --shares 0,1 --threads=-1 --out out)
 set_tests_properties(bad_input.truncated_kernel bad_input.kernel_sidecar_mismatch bad_input.kernel_without_sidecar
                      bad_input.nn_wrong_layer_shapes_plot PROPERTIES FIXTURES_REQUIRED bad_kernels)
