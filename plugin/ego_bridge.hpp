@@ -8,6 +8,7 @@
 
 #include "ego_vehicle.hpp"
 #include "model/vehicle.hpp"
+#include "route_lanes.hpp"
 #include "road/pose.hpp"
 #include "scenario.hpp"
 #include "sim/plant.hpp"
@@ -37,13 +38,18 @@ class EgoBridge {
   // The ego's centre pose as SUMO has it.
   Pose2 centre_pose();
   // Moves the ego to the plant's pose (moveToXY, keepRoute = 1) with the plant's
-  // speed and acceleration; PlantDiverged for a non-finite pose (never sent).
-  void push(const Plant& plant);
+  // speed and acceleration, held back for one step on an internal lane where SUMO
+  // needs it (internal_lane_hold.hpp; `lanes`: the route's lanes read so far);
+  // PlantDiverged for a non-finite pose (never sent).
+  void push(const Plant& plant, const sumo::RouteLanes& lanes);
   std::string lane() { return api_.vehicle_lane(ego_.id); }
   void remove() { api_.remove_vehicle(ego_.id); }
   const std::string& id() const { return ego_.id; }
 
  private:
+  // Moves `front` back along the heading where internal_lane_pos_to_show says so.
+  void hold_on_internal_lane(SumoPlacement& placement, const sumo::RouteLanes& lanes);
+
   sumo::SumoApi& api_;
   const Scenario::Ego& ego_;
   EgoVehicle vehicle_;
