@@ -252,6 +252,41 @@ if(EXISTS "${SPREEWALD}")
   routing_bad(spreewald-passenger-routed "spreewald-passenger-routed\\.yaml: ego\\.from/ego\\.to in .*: SUMO's router finds no route for vehicle class 'passenger' from edge '165986119#0' to edge '165986119#3'")
 endif()
 
+# SUMO's Bologna "acosta" scenario (sumolib's RealWorld scenarios): a city network
+# with 16 signalised junctions, bus lanes and edges as short as 0.2 m, with its own
+# traffic (its routes and buses, the vTypes and signal programs of its additional
+# files, ~500 vehicles in the run). The ego, routed by SUMO for the passenger class
+# from edge 78[0] to 134b (1.8 km, dd-envelope at 2 s): three signalised junctions
+# (a red light at the first), four edges whose right lane is a bus lane beside the
+# ego's, and the 0.2 m edge 77cd before a junction where SUMO 1.15 failed an
+# assertion until the ego was held there (internal_lane_hold.hpp). No lane it drove
+# may be closed to passenger cars by the network's own permissions.
+set(ACOSTA "${ADVROAD_SUMO_HOME}/tools/sumolib/scenario/scenarios/RealWorld/acosta")
+if(EXISTS "${ACOSTA}/acosta_buslanes.net.xml")
+  file(WRITE ${RUNS}/acosta.yaml
+"name: acosta-bologna
+sumo:
+  net: ${ACOSTA}/acosta_buslanes.net.xml
+  additional: [${ACOSTA}/acosta_vtypes.add.xml, ${ACOSTA}/acosta_bus_stops.add.xml, ${ACOSTA}/acosta_tls.add.xml]
+  routes: [${ACOSTA}/acosta.rou.xml, ${ACOSTA}/acosta_busses.add.xml]
+ego:
+  from: \"78[0]\"
+  to: 134b
+controller:
+  terminal: dd-envelope
+  horizon_s: 2.0
+end:
+  time_limit_s: 260
+outputs:
+  fcd: false
+")
+  add_test(NAME run.foreign_net.acosta COMMAND $<TARGET_FILE:advroad> run ${RUNS}/acosta.yaml --out ${RUNS}/acosta)
+  add_test(NAME run.foreign_net.acosta.checks
+           COMMAND sh -c "${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${RUNS}/acosta/metrics.json completed == true road_departures == 0 collisions == 0 red_light_entries == 0 teleports == 0 distance_m > 1700 background_vehicles > 100 && ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_lane_classes.py ${ACOSTA}/acosta_buslanes.net.xml ${RUNS}/acosta/log.csv passenger --min-restricted-edges 4")
+  set_tests_properties(run.foreign_net.acosta PROPERTIES LABELS "sumo;integration;foreign_net" TIMEOUT 900)
+  set_tests_properties(run.foreign_net.acosta.checks PROPERTIES LABELS "sumo;integration;foreign_net" DEPENDS run.foreign_net.acosta)
+endif()
+
 # A road with a bus lane onto a busway (routing/buslane.*), built by netconvert here:
 # a bus departs on the bus lane and drives it; a passenger car is refused where its
 # route breaks.
