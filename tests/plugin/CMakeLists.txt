@@ -287,6 +287,45 @@ outputs:
   set_tests_properties(run.foreign_net.acosta.checks PROPERTIES LABELS "sumo;integration;foreign_net" DEPENDS run.foreign_net.acosta)
 endif()
 
+# SUMO's DRT game network (tools/game/DRT: an OpenStreetMap import of a city, with
+# sidewalks, bike and bus lanes beside the roads), with background traffic from
+# randomTrips.py (seed 42, a passenger car every 0.6 s for 150 s, routed by
+# duarouter) written into the build tree. The ego, routed by SUMO from the second
+# lane of a four-lane road (its first is a sidewalk) 1 km to edge 670062912#1
+# through four signalised junctions (dd-envelope at 2 s): completed, no departure,
+# collision or red-light entry, and no lane driven that the network closes to cars.
+set(DRT "${ADVROAD_SUMO_HOME}/tools/game/DRT/osm.net.xml")
+set(RANDOM_TRIPS "${ADVROAD_SUMO_HOME}/tools/randomTrips.py")
+if(EXISTS "${DRT}" AND EXISTS "${RANDOM_TRIPS}")
+  add_test(NAME foreign_net.drt_random_trips
+           COMMAND ${CMAKE_COMMAND} -E env SUMO_HOME=${ADVROAD_SUMO_HOME} ${Python3_EXECUTABLE} ${RANDOM_TRIPS} -n ${DRT}
+                   --seed 42 --begin 0 --end 150 --period 0.6 --vehicle-class passenger --validate --fringe-factor 5
+                   --min-distance 300 -o ${RUNS}/drt.trips.xml -r ${RUNS}/drt.rou.xml)
+  set_tests_properties(foreign_net.drt_random_trips PROPERTIES LABELS "sumo;foreign_net" FIXTURES_SETUP drt_trips)
+  file(WRITE ${RUNS}/drt.yaml
+"name: drt-osm-city
+sumo:
+  net: ${DRT}
+  routes: [${RUNS}/drt.rou.xml]
+ego:
+  from: \"153021549\"
+  to: \"670062912#1\"
+  lane: 1
+controller:
+  terminal: dd-envelope
+  horizon_s: 2.0
+end:
+  time_limit_s: 150
+outputs:
+  fcd: false
+")
+  add_test(NAME run.foreign_net.drt COMMAND $<TARGET_FILE:advroad> run ${RUNS}/drt.yaml --out ${RUNS}/drt)
+  add_test(NAME run.foreign_net.drt.checks
+           COMMAND sh -c "${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${RUNS}/drt/metrics.json completed == true road_departures == 0 collisions == 0 red_light_entries == 0 teleports == 0 distance_m > 900 background_vehicles > 100 && ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_lane_classes.py ${DRT} ${RUNS}/drt/log.csv passenger --min-restricted-edges 5")
+  set_tests_properties(run.foreign_net.drt PROPERTIES LABELS "sumo;integration;foreign_net" TIMEOUT 900 FIXTURES_REQUIRED drt_trips)
+  set_tests_properties(run.foreign_net.drt.checks PROPERTIES LABELS "sumo;integration;foreign_net" DEPENDS run.foreign_net.drt)
+endif()
+
 # A road with a bus lane onto a busway (routing/buslane.*), built by netconvert here:
 # a bus departs on the bus lane and drives it; a passenger car is refused where its
 # route breaks.
