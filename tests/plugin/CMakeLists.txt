@@ -1,5 +1,5 @@
 advroad_add_test(test_plugin SOURCES test_route_lanes.cpp test_lane_change.cpp test_scenario.cpp test_cosim.cpp test_traffic.cpp test_yield.cpp
-                 test_ego_vehicle.cpp test_ssm_summary.cpp test_fleet.cpp LIBS advroad_plugin)
+                 test_ego_vehicle.cpp test_internal_lane_hold.cpp test_ssm_summary.cpp test_fleet.cpp LIBS advroad_plugin)
 target_include_directories(test_plugin PRIVATE ${PROJECT_SOURCE_DIR}/plugin)
 
 # Integration: both scenarios headless with dd-adaptive at 2 s, through live SUMO
@@ -250,6 +250,80 @@ if(EXISTS "${SPREEWALD}")
   routing_bad(spreewald-passenger "spreewald-passenger\\.yaml: ego\\.route in .*spreewaldring\\.net\\.xml: the ego's lane '165986119#0_0' \\(edge '165986119#0', ego\\.lane 0\\) does not allow vehicle class 'passenger', it allows only vip; no lane of edge '165986119#0' does")
   routing_scenario(spreewald-passenger-routed ${SPREEWALD} "from: 165986119#0" "to: 165986119#3")
   routing_bad(spreewald-passenger-routed "spreewald-passenger-routed\\.yaml: ego\\.from/ego\\.to in .*: SUMO's router finds no route for vehicle class 'passenger' from edge '165986119#0' to edge '165986119#3'")
+endif()
+
+# SUMO's Bologna "acosta" scenario (sumolib's RealWorld scenarios): a city network
+# with 16 signalised junctions, bus lanes and edges as short as 0.2 m, with its own
+# traffic (its routes and buses, the vTypes and signal programs of its additional
+# files, ~500 vehicles in the run). The ego, routed by SUMO for the passenger class
+# from edge 78[0] to 134b (1.8 km, dd-envelope at 2 s): three signalised junctions
+# (a red light at the first), four edges whose right lane is a bus lane beside the
+# ego's, and the 0.2 m edge 77cd before a junction where SUMO 1.15 failed an
+# assertion until the ego was held there (internal_lane_hold.hpp). No lane it drove
+# may be closed to passenger cars by the network's own permissions.
+set(ACOSTA "${ADVROAD_SUMO_HOME}/tools/sumolib/scenario/scenarios/RealWorld/acosta")
+if(EXISTS "${ACOSTA}/acosta_buslanes.net.xml")
+  file(WRITE ${RUNS}/acosta.yaml
+"name: acosta-bologna
+sumo:
+  net: ${ACOSTA}/acosta_buslanes.net.xml
+  additional: [${ACOSTA}/acosta_vtypes.add.xml, ${ACOSTA}/acosta_bus_stops.add.xml, ${ACOSTA}/acosta_tls.add.xml]
+  routes: [${ACOSTA}/acosta.rou.xml, ${ACOSTA}/acosta_busses.add.xml]
+ego:
+  from: \"78[0]\"
+  to: 134b
+controller:
+  terminal: dd-envelope
+  horizon_s: 2.0
+end:
+  time_limit_s: 260
+outputs:
+  fcd: false
+")
+  add_test(NAME run.foreign_net.acosta COMMAND $<TARGET_FILE:advroad> run ${RUNS}/acosta.yaml --out ${RUNS}/acosta)
+  add_test(NAME run.foreign_net.acosta.checks
+           COMMAND sh -c "${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${RUNS}/acosta/metrics.json completed == true road_departures == 0 collisions == 0 red_light_entries == 0 teleports == 0 distance_m > 1700 background_vehicles > 100 && ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_lane_classes.py ${ACOSTA}/acosta_buslanes.net.xml ${RUNS}/acosta/log.csv passenger --min-restricted-edges 4")
+  set_tests_properties(run.foreign_net.acosta PROPERTIES LABELS "sumo;integration;foreign_net" TIMEOUT 900)
+  set_tests_properties(run.foreign_net.acosta.checks PROPERTIES LABELS "sumo;integration;foreign_net" DEPENDS run.foreign_net.acosta)
+endif()
+
+# SUMO's DRT game network (tools/game/DRT: an OpenStreetMap import of a city, with
+# sidewalks, bike and bus lanes beside the roads), with background traffic from
+# randomTrips.py (seed 42, a passenger car every 0.6 s for 150 s, routed by
+# duarouter) written into the build tree. The ego, routed by SUMO from the second
+# lane of a four-lane road (its first is a sidewalk) 1 km to edge 670062912#1
+# through four signalised junctions (dd-envelope at 2 s): completed, no departure,
+# collision or red-light entry, and no lane driven that the network closes to cars.
+set(DRT "${ADVROAD_SUMO_HOME}/tools/game/DRT/osm.net.xml")
+set(RANDOM_TRIPS "${ADVROAD_SUMO_HOME}/tools/randomTrips.py")
+if(EXISTS "${DRT}" AND EXISTS "${RANDOM_TRIPS}")
+  add_test(NAME foreign_net.drt_random_trips
+           COMMAND ${CMAKE_COMMAND} -E env SUMO_HOME=${ADVROAD_SUMO_HOME} ${Python3_EXECUTABLE} ${RANDOM_TRIPS} -n ${DRT}
+                   --seed 42 --begin 0 --end 150 --period 0.6 --vehicle-class passenger --validate --fringe-factor 5
+                   --min-distance 300 -o ${RUNS}/drt.trips.xml -r ${RUNS}/drt.rou.xml)
+  set_tests_properties(foreign_net.drt_random_trips PROPERTIES LABELS "sumo;foreign_net" FIXTURES_SETUP drt_trips)
+  file(WRITE ${RUNS}/drt.yaml
+"name: drt-osm-city
+sumo:
+  net: ${DRT}
+  routes: [${RUNS}/drt.rou.xml]
+ego:
+  from: \"153021549\"
+  to: \"670062912#1\"
+  lane: 1
+controller:
+  terminal: dd-envelope
+  horizon_s: 2.0
+end:
+  time_limit_s: 150
+outputs:
+  fcd: false
+")
+  add_test(NAME run.foreign_net.drt COMMAND $<TARGET_FILE:advroad> run ${RUNS}/drt.yaml --out ${RUNS}/drt)
+  add_test(NAME run.foreign_net.drt.checks
+           COMMAND sh -c "${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${RUNS}/drt/metrics.json completed == true road_departures == 0 collisions == 0 red_light_entries == 0 teleports == 0 distance_m > 900 background_vehicles > 100 && ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_lane_classes.py ${DRT} ${RUNS}/drt/log.csv passenger --min-restricted-edges 5")
+  set_tests_properties(run.foreign_net.drt PROPERTIES LABELS "sumo;integration;foreign_net" TIMEOUT 900 FIXTURES_REQUIRED drt_trips)
+  set_tests_properties(run.foreign_net.drt.checks PROPERTIES LABELS "sumo;integration;foreign_net" DEPENDS run.foreign_net.drt)
 endif()
 
 # A road with a bus lane onto a busway (routing/buslane.*), built by netconvert here:
