@@ -43,7 +43,7 @@ outputs:
 ")
 endfunction()
 
-foreach(area model road safeset mpc sim plot learn nndk plugin cli gate reliability install cluster fuzz)
+foreach(area model road safeset mpc sim plot learn nndk plugin cli gate reliability install cluster fuzz docs)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt" AND NOT area IN_LIST ADVROAD_SKIP)
     add_subdirectory(${area})
   endif()

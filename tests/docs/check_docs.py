@@ -1,0 +1,303 @@
+#!/usr/bin/env python3
+"""The docs' generators and links, as a user and the demo use them.
+
+    check_docs.py results|figures|links SOURCE_DIR WORK_DIR
+
+- results: tools/results on a small folder shaped like tools/demo's output rewrites the
+  README's block (and nothing around it), writes results.md and the speed plot, gives
+  the same text twice; a README without the markers or a folder without table.csv:
+  exit 2, one error line, nothing written.
+- figures: tools/figures write, for each NAME, from a small folder shaped like the
+  runs' outputs, rewrites the block of a copy of NAME's real page (so its markers
+  must be there) and nothing around it, twice the same; a missing input file or
+  markers: exit 2, one line naming it, the page unchanged.
+- links: every relative link and image of README.md and docs/ names a file that
+  exists, and every #anchor a heading of its page.
+Exit 0 when all hold; 1 with the list of what did not.
+"""
+
+import csv
+import importlib.machinery
+import importlib.util
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+
+sys.dont_write_bytecode = True
+
+
+def run(argv):
+    p = subprocess.run(argv, capture_output=True, text=True)
+    return p.returncode, p.stdout, p.stderr
+
+
+def write(path, text):
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w") as f:
+        f.write(text)
+
+
+def read(path):
+    with open(path) as f:
+        return f.read()
+
+
+def outside(text, name):
+    """The page without its block NAME (the text a generator must leave alone)."""
+    begin, end = text.find(f"<!-- BEGIN {name}:"), text.find(f"<!-- END {name} -->")
+    return text[:begin] + text[end:] if begin >= 0 and end > begin else None
+
+
+def block(text, name):
+    begin, end = text.find(f"<!-- BEGIN {name}:"), text.find(f"<!-- END {name} -->")
+    return text[begin:end] if begin >= 0 and end > begin else ""
+
+
+def expect_one_line_error(code, err, needle, what, problems):
+    lines = err.strip().splitlines()
+    if code != 2 or len(lines) != 1 or needle not in lines[0]:
+        problems.append(f"{what}: expected exit 2 and one line naming '{needle}', got {code}: {err.strip()!r}")
+
+
+# --- tools/results -------------------------------------------------------------------
+
+def demo_fixture(demo):
+    """Two runs of the city road, as advroad compare writes them."""
+    variants = ["none@2", "dd-adaptive@2"]
+    write(os.path.join(demo, "compare", "table.csv"),
+          "road,long_horizon_s,metric," + ",".join(variants) + "\n"
+          "city,9,horizon_s,2,2\ncity,9,solve_time_mean_s,0.0128,0.0025\n")
+    write(os.path.join(demo, "compare", "table.md"),
+          "| road | metric | none@2 | dd-adaptive@2 |\n|---|---|---|---|\n"
+          "| city (long horizon 9 s) | mean solve time [s] | 0.0128 | 0.0025 (paper 0.0368) |\n"
+          "| city | completed | no (road_departure) | yes |\n"
+          "| city | distance [m] | 153 | 777 |\n"
+          "| city | fallback steps | 34 | 0 |\n")
+    runs = {"none-2s": {"completed": False, "outcome": "road_departure", "distance_m": 153.25, "road_departures": 1,
+                        "min_edge_margin_m": -0.038, "v_max_mps": 13.9, "fallback_steps": 34, "failsafe_steps": 2,
+                        "solve_time_mean_s": 0.0128, "comb_acc_mean": 1.03, "iterations_mean": 9.5},
+            "dd-adaptive-2s": {"completed": True, "outcome": "completed", "distance_m": 776.5, "road_departures": 0,
+                               "min_edge_margin_m": 0.475, "v_max_mps": 13.8889, "fallback_steps": 0,
+                               "failsafe_steps": 0, "terminal_relaxed_steps": 351, "solve_time_mean_s": 0.0025,
+                               "comb_acc_mean": 0.7317, "iterations_mean": 3.426}}
+    for folder, metrics in runs.items():
+        write(os.path.join(demo, "compare", "city", folder, "metrics.json"), json.dumps(metrics))
+        end = metrics["distance_m"]
+        write(os.path.join(demo, "compare", "city", folder, "log.csv"),
+              "t,s,v\n" + "".join(f"{0.05 * i},{end * i / 20:.3f},{10 + i % 3}\n" for i in range(21)))
+
+
+def check_results(source, work, problems):
+    tool = os.path.join(source, "tools", "results")
+    demo = os.path.join(work, "demo")
+    demo_fixture(demo)
+    readme = os.path.join(work, "README.md")
+    shutil.copy(os.path.join(source, "README.md"), readme)
+    original = read(readme)
+    if outside(original, "results") is None:
+        problems.append("README.md: no results markers")
+        return
+    out = os.path.join(work, "docs", "results.md")
+    code, _, err = run([tool, demo, "--out", out, "--readme", readme])
+    if code != 0:
+        problems.append(f"tools/results: exit {code}: {err.strip()}")
+        return
+    text = read(readme)
+    if outside(text, "results") != outside(original, "results"):
+        problems.append("tools/results changed the README outside its block")
+    b = block(text, "results")
+    for needle in ['"distance_m": 776.5', "| city | completed | no (road_departure) | yes |", "(paper 0.0368)"]:
+        if needle not in b:
+            problems.append(f"the README's block lacks {needle!r}")
+    if "| city | distance [m] |" in b:
+        problems.append("the README's block has a row it leaves to results.md (distance)")
+    if "| 0.475 |" not in read(out) or not os.path.isfile(os.path.join(work, "docs", "img", "city_speed.svg")):
+        problems.append("tools/results: results.md or img/city_speed.svg not written from the fixture")
+    code, _, _ = run([tool, demo, "--out", out, "--readme", readme])
+    if code != 0 or read(readme) != text:
+        problems.append("tools/results: a second run changed the README")
+
+    bare = os.path.join(work, "bare.md")
+    write(bare, "# no markers\n")
+    fresh = os.path.join(work, "fresh", "results.md")
+    code, _, err = run([tool, demo, "--out", fresh, "--readme", bare])
+    expect_one_line_error(code, err, "no 'results' markers", "tools/results, README without markers", problems)
+    if os.path.exists(fresh) or read(bare) != "# no markers\n":
+        problems.append("tools/results wrote a file although the README had no markers")
+    empty = os.path.join(work, "empty-demo")
+    os.makedirs(empty, exist_ok=True)
+    code, _, err = run([tool, empty, "--out", fresh, "--readme", "none"])
+    expect_one_line_error(code, err, "table.csv: file not found", "tools/results, no table.csv", problems)
+
+
+# --- tools/figures -------------------------------------------------------------------
+
+def load_tool(path):
+    loader = importlib.machinery.SourceFileLoader("figures", path)
+    spec = importlib.util.spec_from_loader("figures", loader)
+    module = importlib.util.module_from_spec(spec)
+    loader.exec_module(module)
+    return module
+
+
+def outcome(**counts):
+    o = {"end": "completed", "completed": True, "start_feasible": True, "min_edge_margin_m": 0.3,
+         "road_margin_m": 0.3, "road_departures": 0, "fallback_steps": 0, "failsafe_steps": 0,
+         "terminal_relaxed_steps": 0, "candidate_infeasible_steps": 0, "solver_failure_steps": 0,
+         "distance_m": 100.0, "sim_time_s": 10.0, "max_speed_mps": 12.0, "min_gap_m": 0.0, "collisions": 0}
+    o.update(counts)
+    return o
+
+
+def product(name, case):
+    """What the case's command writes: {file: text}."""
+    if name == "fleet":
+        rows = [{"controlled_vehicles": 1, "threads": 1, "real_time_factor": 8.125, "solve_time_mean_s": 0.005,
+                 "fleet_vehicles": 0},
+                {"controlled_vehicles": 5, "threads": 2, "real_time_factor": 1.5, "solve_time_mean_s": 0.0095,
+                 "fleet_vehicles": 4}]
+        return {"bench_fleet.json": json.dumps({"counts": [1, 5], "threads": [1, 2], "sim_s": 10.0,
+                                                "terminal": "dd-envelope", "horizon_s": 2.0, "rows": rows})}
+    if name == "leader-stress":
+        runs = [{"road": 0, "variant": "dd-envelope", "min_gap_m": 3.25}, {"road": 1, "variant": "dd-envelope",
+                                                                          "min_gap_m": 7.5}]
+        summary = {"roads": 2, "seed": 2, "kappa_max": 0.05, "length_m": 120.0, "run_up_m": 10.0, "half_width": 1.5,
+                   "speed_limit": 22.2, "horizon_s": 2.0, "variants": ["dd-envelope"], "runs": runs, "errors": [],
+                   "leader": {"worst_decel_mps2": 9.0, "standstill_gap_m": 3.0, "brakings_max": 3}}
+        header = ("variant,roads,completed,roads_with_departures,road_departures,fallback_steps,failsafe_steps,"
+                  "min_edge_margin_m,mean_speed_mps,solve_time_mean_s,terminal_relaxed_steps,max_kmax_gap,"
+                  "candidate_infeasible_steps,solver_failure_steps,start_infeasible,collisions,min_gap_m\n")
+        return {"stress.json": json.dumps(summary),
+                "stress.csv": header + "dd-envelope,2,2,0,0,7,0,0.4041,8.1,0.0798,0,0,11,5,0,0,3.25\n"}
+    space, variant = case.split("-", 1)
+    evaluations = [{"restart": 0, "index": 0, "objective": 0.123, "valid": True,
+                    "outcome": outcome(fallback_steps=2, candidate_infeasible_steps=5, min_gap_m=4.5)},
+                   {"restart": 1, "index": 0, "objective": 10.0, "valid": False,
+                    "outcome": outcome(start_feasible=False, failsafe_steps=17, road_departures=1)}]
+    worst = dict(evaluations[0], margin_m=0.123, replay_margin_m=0.123, replay_exact=True, case_file="worst_case.json")
+    return {"falsify.json": json.dumps({"space": space, "variant": variant, "horizon_s": 2.0, "budget": 40, "seed": 1,
+                                        "jobs": 2, "restarts": 2, "dimension": 24, "evaluations": 2,
+                                        "departures": 0, "collisions": 0, "start_infeasible": 1,
+                                        "failed_evaluations": 0, "worst": worst, "runs": evaluations,
+                                        "errors": []})}
+
+
+def figures_fixture(figures, runs):
+    for name, cases in figures.CASES.items():
+        for case, args in cases.items():
+            folder = os.path.join(runs, name, case)
+            command = [a.replace("{out}", f"out/figures/{name}/{case}") for a in args]
+            write(os.path.join(folder, "run.json"),
+                  json.dumps({"command": command, "source": "abc1234", "cores": 2, "load_average_start": [1, 2, 3],
+                              "wall_time_s": 60.5, "cpu_time_s": 100.0, "exit_code": 0}))
+            for file, text in product(name, case).items():
+                write(os.path.join(folder, file), text)
+
+
+EXPECTED = {"fleet": ["| 1 | 1 | 8.12 | 5.00 |", "| 5 | 2 | 1.50 | 9.50 | 0.133 |", "tools/bench_fleet --sim-s 10"],
+            "leader-stress": ["| dd-envelope | 2 | 2 | 0 | 0 | 3.250 | 7 | 0 | 11 | 5 | 0.404 | 79.8 |",
+                              "Smallest gap to the leader over all 2 runs: 3.250 m", "CPU per road: 50.0 s",
+                              "advroad stress --leader"],
+            "falsify": ["| road | dd-adaptive | 24 | 2 | 0 | 0 | 1 | 0.123 | completed, exact | 2 / 0 / 0 / 5 | "
+                        "2 / 0 / 0 / 5 | n/a |", "| leader | dd-envelope | 24 |", "| 4.500 |",
+                        "had 17 fail-safe steps per run", "advroad falsify --space reactive", "Source tree: `abc1234`"]}
+
+
+def check_figures(source, work, problems):
+    tool = os.path.join(source, "tools", "figures")
+    figures = load_tool(tool)
+    runs = os.path.join(work, "runs")
+    figures_fixture(figures, runs)
+    for name, page in figures.PAGES.items():
+        copy = os.path.join(work, name + ".md")
+        shutil.copy(os.path.join(source, page), copy)
+        original = read(copy)
+        if outside(original, f"figures:{name}") is None:
+            problems.append(f"{page}: no figures:{name} markers")
+            continue
+        code, _, err = run([tool, "write", name, "--runs", runs, "--doc", copy])
+        if code != 0:
+            problems.append(f"tools/figures write {name}: exit {code}: {err.strip()}")
+            continue
+        text = read(copy)
+        if outside(text, f"figures:{name}") != outside(original, f"figures:{name}"):
+            problems.append(f"tools/figures write {name} changed {page} outside its block")
+        for needle in EXPECTED[name]:
+            if needle not in block(text, f"figures:{name}"):
+                problems.append(f"tools/figures write {name}: the block lacks {needle!r}")
+        code, _, _ = run([tool, "write", name, "--runs", runs, "--doc", copy])
+        if code != 0 or read(copy) != text:
+            problems.append(f"tools/figures write {name}: a second run changed the page")
+
+    copy = os.path.join(work, "falsify.md")
+    before = read(copy)
+    case = next(iter(figures.CASES["falsify"]))
+    missing = os.path.join(runs, "falsify", case, "falsify.json")
+    os.remove(missing)
+    code, _, err = run([tool, "write", "falsify", "--runs", runs, "--doc", copy])
+    expect_one_line_error(code, err, f"{missing}: file not found", "tools/figures, a missing falsify.json", problems)
+    if read(copy) != before:
+        problems.append("tools/figures changed the page although an input file was missing")
+    bare = os.path.join(work, "bare.md")
+    write(bare, "# no markers\n")
+    code, _, err = run([tool, "write", "fleet", "--runs", runs, "--doc", bare])
+    expect_one_line_error(code, err, "no 'figures:fleet' markers", "tools/figures, a page without markers", problems)
+    code, _, err = run([tool, "write", "weather", "--runs", runs])
+    expect_one_line_error(code, err, "unknown figure 'weather'", "tools/figures, an unknown NAME", problems)
+
+
+# --- links ---------------------------------------------------------------------------
+
+def slug(heading):
+    """GitHub's anchor of a heading: lower case, punctuation dropped, spaces to hyphens."""
+    text = re.sub(r"[`*_\[\]()]|\]\([^)]*\)", "", heading.strip().lower())
+    return re.sub(r"[^\w\- ]", "", text).replace(" ", "-")
+
+
+def anchors(path):
+    text = re.sub(r"```.*?```", "", read(path), flags=re.S)
+    return {slug(m) for m in re.findall(r"^#{1,6} +(.+?) *#*$", text, flags=re.M)}
+
+
+def check_links(source, problems):
+    pages = [os.path.join(source, "README.md")]
+    for folder, _, files in os.walk(os.path.join(source, "docs")):
+        pages += [os.path.join(folder, f) for f in files if f.endswith(".md")]
+    for page in sorted(pages):
+        text = re.sub(r"```.*?```", "", read(page), flags=re.S)
+        text = re.sub(r"`[^`\n]*`", "", text)
+        for target in re.findall(r"\]\(([^)\s]+)\)", text):
+            if re.match(r"[a-z]+:", target):
+                continue
+            file, _, anchor = target.partition("#")
+            full = os.path.normpath(os.path.join(os.path.dirname(page), file)) if file else page
+            shown = f"{os.path.relpath(page, source)}: ({target})"
+            if not os.path.exists(full):
+                problems.append(f"{shown}: no file {os.path.relpath(full, source)}")
+            elif anchor and full.endswith(".md") and anchor not in anchors(full):
+                problems.append(f"{shown}: no heading #{anchor} in {os.path.relpath(full, source)}")
+
+
+def main(argv):
+    if len(argv) != 3 or argv[0] not in ("results", "figures", "links"):
+        print(__doc__.strip(), file=sys.stderr)
+        return 2
+    what, source, work = argv
+    if os.path.isdir(work):
+        shutil.rmtree(work)
+    os.makedirs(work)
+    problems = []
+    {"results": lambda: check_results(source, work, problems),
+     "figures": lambda: check_figures(source, work, problems),
+     "links": lambda: check_links(source, problems)}[what]()
+    for p in problems:
+        print(f"FAIL {p}")
+    print(f"{what}: {'ok' if not problems else f'{len(problems)} problem(s)'}")
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
