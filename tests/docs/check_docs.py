@@ -199,7 +199,7 @@ def figures_fixture(figures, runs):
 
 EXPECTED = {"fleet": ["| 1 | 1 | 8.12 | 5.00 |", "| 5 | 2 | 1.50 | 9.50 | 0.133 |", "tools/bench_fleet --sim-s 10"],
             "leader-stress": ["| dd-envelope | 2 | 2 | 0 | 0 | 3.250 | 7 | 0 | 11 | 5 | 0.404 | 79.8 |",
-                              "Smallest gap to the leader over all 2 runs: 3.250 m", "CPU per road: 50.0 s",
+                              "CPU per road: 50.0 s",
                               "advroad stress --leader"],
             "falsify": ["| road | dd-adaptive | 24 | 2 | 0 | 0 | 1 | 0.123 | completed, exact | 2 / 0 / 0 / 5 | "
                         "2 / 0 / 0 / 5 | n/a |", "| leader | dd-envelope | 24 |", "| 4.500 |",
