@@ -16,8 +16,9 @@ import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-# What the generators write: a change there is the generator's own, not the source's.
-GENERATED_PATHS = ["docs", "README.md"]
+# The docs generators and what they write: a change there changes no run's result, so
+# it does not make the source tree of a run "-dirty".
+GENERATED_PATHS = ["docs", "README.md", "tools/docblock.py", "tools/results", "tools/figures", "tests/docs"]
 
 
 class InputError(Exception):
@@ -35,8 +36,7 @@ def read_json(path):
 
 
 def source_tree():
-    """The checkout's revision, with -dirty only for changes outside what the docs
-    generators write (a page rewritten by its generator does not make the runs dirty)."""
+    """The checkout's revision, with -dirty only for changes outside GENERATED_PATHS."""
     def git(*args):
         return subprocess.run(["git", "-C", ROOT, *args], capture_output=True, text=True, check=True).stdout.strip()
     try:

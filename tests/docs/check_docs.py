@@ -203,7 +203,7 @@ EXPECTED = {"fleet": ["| 1 | 1 | 8.12 | 5.00 |", "| 5 | 2 | 1.50 | 9.50 | 0.133 
                               "advroad stress --leader"],
             "falsify": ["| road | dd-adaptive | 24 | 2 | 0 | 0 | 1 | 0.123 | completed, exact | 2 / 0 / 0 / 5 | "
                         "2 / 0 / 0 / 5 | n/a |", "| leader | dd-envelope | 24 |", "| 4.500 |",
-                        "had 17 fail-safe steps per run", "advroad falsify --space reactive", "Source tree: `abc1234`"]}
+                        "had 17 fail-safe steps per run", "advroad falsify --space reactive", "| `abc1234` | 60.5 | 100.0 | 2 | 1.0 / 2.0 / 3.0 | 0 |"]}
 
 
 def check_figures(source, work, problems):
