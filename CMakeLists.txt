@@ -13,7 +13,7 @@ endif()
 # no FMA contraction anywhere (the successor is computed with plain IEEE operations).
 add_compile_options(-Wall -Wextra -ffp-contract=off -fno-fast-math)
 
-# tools/test builds with CMAKE_UNITY_BUILD=ON (a clean build in about half the time):
+# tools/test builds with CMAKE_UNITY_BUILD=ON (a clean build in about a third less CPU time):
 # each batch of a target's sources is one compiler run. So two sources of one
 # target must not define the same name in an anonymous namespace.
 set(CMAKE_UNITY_BUILD_BATCH_SIZE 16 CACHE STRING "Sources per unity batch")
