@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -33,6 +34,11 @@ StressOutcome run_stress_case(const StressSetup& setup, const StressCase& c) {
     options.leader = &*leader;
   }
   const RunResult run = run_closed_loop(road, mpc, plant, setup.car, options);
+  if (!setup.log_dir.empty()) {
+    const std::filesystem::path dir = std::filesystem::path(setup.log_dir) / fmt::format("{}-road-{}", c.variant, c.road);
+    std::filesystem::create_directories(dir);
+    write_log_csv((dir / "log.csv").string(), run.records);
+  }
   StressOutcome o;
   o.road = c.road;
   o.variant = c.variant;

@@ -62,6 +62,9 @@ struct StressSetup {
   RandomLeaderSpec leader_spec;
   // The nndk-adaptive network, loaded once (unused by the other variants).
   std::shared_ptr<const SmoothTerminalFunction> network;
+  // Non-empty: each case writes its per-step log to <log_dir>/<variant>-road-<road>/log.csv
+  // (the folder is created; `advroad plot run` reads it).
+  std::string log_dir;
 };
 
 StressOutcome run_stress_case(const StressSetup& setup, const StressCase& c);

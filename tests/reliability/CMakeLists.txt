@@ -39,8 +39,8 @@ stress_case(no_terminal_set 20 none --fails none)
 # departures. Longer roads than above (the leader's stop and stand take their time).
 add_test(NAME stress.leader
          COMMAND ${ADVROAD} stress --roads 6 --variants dd-envelope --leader --length 120 --run-up 10 --horizon-s 2 --seed 1
-                 --jobs 2 --out ${REL}/stress/leader)
-add_test(NAME stress.leader.check COMMAND ${CHECK_STRESS} ${REL}/stress/leader/stress.json --safe dd-envelope)
+                 --jobs 2 --logs --out ${REL}/stress/leader)
+add_test(NAME stress.leader.check COMMAND ${CHECK_STRESS} ${REL}/stress/leader/stress.json --safe dd-envelope --logs)
 set_tests_properties(stress.leader PROPERTIES LABELS "stress;slow" PROCESSORS 2 TIMEOUT 2400 FIXTURES_SETUP stress_leader)
 set_tests_properties(stress.leader.check PROPERTIES LABELS "stress;slow" FIXTURES_REQUIRED stress_leader)
 

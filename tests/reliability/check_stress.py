@@ -6,12 +6,17 @@
       0 fail-safe steps (steps where no fallback plan was left) and, with a leader
       (stress --leader), 0 collisions; every road of the file ran for each of them,
       without errors.
+  check_stress.py STRESS_JSON --safe ... --logs
+      also: each of those runs wrote its per-step log (stress --logs) with one row per
+      step of its run.
   check_stress.py STRESS_JSON --fails VARIANT
       the variant (no terminal set at a short horizon) leaves the road or runs out of
       fallback plans on at least one road.
 """
 import argparse
+import csv
 import json
+import os
 import sys
 
 
@@ -20,6 +25,7 @@ def main():
     parser.add_argument("stress_json")
     parser.add_argument("--safe", default="", help="comma-separated variants that must be safe on every road")
     parser.add_argument("--fails", default="", help="comma-separated variants that must fail on some road")
+    parser.add_argument("--logs", action="store_true", help="the --safe runs' logs/<variant>-road-<road>/log.csv exist")
     args = parser.parse_args()
     with open(args.stress_json) as f:
         data = json.load(f)
@@ -42,6 +48,17 @@ def main():
                 bad.append(f"a collision with the leader (min gap {r['min_gap_m']:.3f} m)")
             if not r["completed"]:
                 bad.append(f"did not complete ({r['end']})")
+            if args.logs:
+                log = os.path.join(os.path.dirname(args.stress_json), "logs", f"{variant}-road-{r['road']}", "log.csv")
+                try:
+                    with open(log) as f:
+                        rows = list(csv.DictReader(f))
+                    if not rows or any("fallback" not in row for row in rows):
+                        bad.append(f"{log} has no steps")
+                    elif sum(row["fallback"] != "none" for row in rows) != r["fallback_steps"]:
+                        bad.append(f"{log}: its fallback steps differ from stress.json's {r['fallback_steps']}")
+                except OSError as e:
+                    bad.append(f"no log: {e}")
             if bad:
                 problems.append(f"{variant} road {r['road']}: " + ", ".join(bad) +
                                 f" (min edge margin {r['min_edge_margin_m']:.3f} m, fallback steps {r['fallback_steps']})")

@@ -49,6 +49,7 @@ struct StressOptions {
   bool no_rate_bound = false;
   bool leader = false;
   RandomLeaderSpec leader_spec;
+  bool logs = false;
   ShardOptions shard;
 };
 
@@ -151,6 +152,7 @@ int run(const StressOptions& o) {
   setup.start_v = o.start_v;
   setup.leader = o.leader;
   setup.leader_spec = o.leader_spec;
+  if (o.logs) setup.log_dir = (shard_output_folder(o.out, shard) / "logs").string();
   try {
     check_dd_parameters(o.kappa_max, setup.car, {o.half_width, o.half_width});
   } catch (const InputError& e) {
@@ -269,6 +271,7 @@ void add_stress_command(CLI::App& app, Action& action) {
   cmd->add_option("--leader-brakings", o->leader_spec.brakings_max, "--leader: at most this many brakings per road")
       ->capture_default_str();
   cmd->add_option("--standstill-gap", o->leader_spec.standstill_gap_m, "--leader: standstill gap g_0 [m]")->capture_default_str();
+  cmd->add_flag("--logs", o->logs, "Write each case's per-step log to <--out>/logs/<variant>-road-<road>/log.csv");
   cmd->add_option("--replay", o->replay, "Run one case file of advroad falsify (worst_case.json) instead of random roads");
   add_shard_options(cmd, o->shard);
   cmd->callback([o, &action] { action = [o] { return run(*o); }; });
