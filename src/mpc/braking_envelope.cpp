@@ -122,6 +122,12 @@ BrakingEnvelope BrakingEnvelope::compute(const EnvelopeInput& in) {
     for (int p = std::max(0, m - 3); p <= std::min(padded - 1, m + 1); ++p) lowest = std::min(lowest, padded_value(p));
     env.control_[m] = lowest;
   }
+  // The spline's interval q blends control points q..q+3: it is 0 from the first
+  // interval whose control points and all later ones are 0.
+  int zero_from = static_cast<int>(env.control_.size());
+  while (zero_from > 0 && env.control_[zero_from - 1] <= 0.0) --zero_from;
+  if (zero_from < static_cast<int>(env.control_.size()))
+    env.rest_from_ = (env.first_ - kPad + zero_from) * h;
   return env;
 }
 

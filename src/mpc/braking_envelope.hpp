@@ -61,6 +61,11 @@ class BrakingEnvelope {
   // plan from passing the point and stopping behind it: the terminal node's s is
   // bounded by it as well.)
   double stop_by() const { return stop_by_; }
+  // Where the smooth envelope has fallen to 0 for good (the spline's last control
+  // points are the stop's V = 0; min over their supports spreads the zero about two
+  // spacings back): from here on a terminal state must be at rest. Infinite when the
+  // envelope does not end in a stop.
+  double rest_from() const { return rest_from_; }
   double spacing() const { return h_; }
   // Grid point i: s = (first_ + i) h, value V_i.
   int grid_points() const { return static_cast<int>(values_.size()); }
@@ -111,6 +116,7 @@ class BrakingEnvelope {
   static constexpr int kPad = 3;
   double h_ = 1.0;
   double stop_by_ = std::numeric_limits<double>::infinity();
+  double rest_from_ = std::numeric_limits<double>::infinity();
   long first_ = 0;                // grid index of the first point
   std::vector<double> values_;    // V_i
   std::vector<double> brake_;     // b_i of interval [s_i, s_{i+1}] at V_i (stop_position)

@@ -60,6 +60,11 @@ void tune_malloc(int top_pad_mb) {
 // the solve repeated, at most kMaxScreeningRepeats times.
 constexpr double kScreenedRowMargin = 0.01;
 constexpr int kMaxScreeningRepeats = 3;
+// hold_at_rest: [m/s] up to this measured speed the car can stop within one step
+// (braking at 0.2 m/s^2), [m] the room ahead below which standing still is the plan
+// (the NLP's best plan would creep at most that far).
+constexpr double kHoldSpeed = 0.01;
+constexpr double kHoldRoomM = 0.05;
 
 struct MpcController::Impl {
   MpcConfig config;
@@ -74,6 +79,7 @@ struct MpcController::Impl {
   std::optional<mpc::IpoptSession> ipopt;
   mpc::Plan plan;
   mpc::PrimalDual retry_start;  // the warm start, kept for the retries of a failed solve
+  mpc::PrimalDual hold_point;   // hold_at_rest's plan
   MpcCounters counters;
   FaultInjection fault;
   std::string_view last_form = "none";
@@ -119,6 +125,7 @@ struct MpcController::Impl {
       result.kmax_gap = std::max(0.0, terminal.kmax_ahead - terminal.kmax_used);
     check_candidate(measured, last_applied, road, terminal, result);
     result.terminal_fallback_reason = terminal.network_fallback;
+    if (hold_at_rest(measured, last_applied, road, terminal, result)) return result;
 
     const std::vector<mpc::SolveAttempt> attempts = solve_attempts(terminal, start, measured, road, step_index);
     std::chrono::steady_clock::time_point t0;
@@ -140,6 +147,39 @@ struct MpcController::Impl {
     fallback->apply(plan, measured, road, result);
     if (result.fallback == Fallback::failsafe) ++counters.failsafe;
     return result;
+  }
+
+  // At (or within a braking step of) rest, with no more than kHoldRoomM left before
+  // the point the car must stop by or the traffic's limit of the first node: the plan
+  // that stays put (stop within the first step, then every node there, a = 0, the
+  // steering held) is this step's plan when it is feasible for the NLP, without a
+  // solve. There the NLP's feasible set has shrunk to about that one plan (every
+  // v_k >= 0 and s_{N+1} <= a limit within a hair of s_0): an interior point method has
+  // no interior to work in, and Ipopt stalls (measured behind a standing leader: 38 to
+  // 115 iterations per solve, every other one a fallback).
+  bool hold_at_rest(const PathState<double>& measured, const Input<double>& last_applied, const RoadView& road,
+                    const TerminalChoice& terminal, MpcStepResult& result) {
+    if (!(measured.v <= kHoldSpeed)) return false;
+    const Input<double> first = project_to_admissible({last_applied.delta, -measured.v / config.ts}, measured.v, car);
+    PathState<double> rest = mpc::trapezoid_step(measured, first, road, car.wheelbase, config.ts);
+    rest.v = 0.0;
+    hold_point.x.assign(layout.num_vars(), 0.0);
+    hold_point.has_duals = false;
+    for (int k = 0; k <= N() + 1; ++k) {
+      const PathState<double>& x = k == 0 ? measured : rest;
+      const int b = layout.var(k, 0);
+      hold_point.x[b + kS] = x.s, hold_point.x[b + mpc::kD] = x.d, hold_point.x[b + mpc::kMu] = x.mu;
+      hold_point.x[b + kV] = x.v;
+      if (k <= N()) hold_point.x[b + kDelta] = first.delta, hold_point.x[b + kA] = k == 0 ? first.a : 0.0;
+    }
+    fill_solve_data(measured, last_applied, road, terminal, false, &hold_point.x);
+    const mpc::SolveData& data = nlp->data();
+    const double limit = std::min(data.terminal_upper[kS], data.path_limit.at(config.ts));
+    if (!(limit - rest.s <= kHoldRoomM) || !(nlp->violation(hold_point.x.data()) <= config.feasibility_tol)) return false;
+    result.status = result.ipopt_status = "Hold_At_Rest";
+    ++counters.holds;
+    accept(hold_point, terminal, measured, result);
+    return true;
   }
 
   // The previous plan's candidate against this step's NLP with the terminal set chosen

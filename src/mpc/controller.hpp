@@ -66,6 +66,7 @@ struct MpcCounters {
   int screening_repeats = 0;  // solves repeated because a screened-out road row was hit
   int terminal_retries = 0;   // nndk solves that failed and were repeated with Z_DD
   int full_accel_retries = 0; // failed solves repeated with the full a_max (recovered or not)
+  int holds = 0;              // solved steps whose plan was to stay at rest, without a solve
   // Fallback steps within N steps of the last accepted plan: every step that is not
   // solved is a fallback, counted as failsafe or as this.
   int plan_backup() const { return steps - solved - failsafe; }

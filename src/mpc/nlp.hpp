@@ -75,9 +75,10 @@ class PathFollowingNlp final : public Ipopt::TNLP {
   int activate_violated_road_rows(const double* x, double min_margin);
   int active_road_nodes() const;
   // Path-limit screening (the traffic's rows, path_limit_piece.hpp): keeps the rows of
-  // the nodes whose limit lies within reach from data().x0 (reachable_s); exact, as a
-  // row out of reach cannot be active. Without a limit no row is in the NLP. Returns
-  // whether the set changed.
+  // the nodes whose limit lies within reach from data().x0 (reachable_s) and below the
+  // terminal bound on s; exact, as a row out of reach cannot be active and one beyond
+  // the terminal bound is implied by it (s does not decrease along a plan). Without a
+  // limit no row is in the NLP. Returns whether the set changed.
   bool screen_path_limit_rows();
   int active_path_limit_nodes() const;
   // Smallest distance of a car corner to the lane edge at node (> 0: inside).

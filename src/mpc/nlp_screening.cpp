@@ -63,13 +63,23 @@ int PathFollowingNlp::active_road_nodes() const {
   return 0;
 }
 
+// A row is left out where it cannot be active, and also where the terminal bound on s
+// implies it: s does not decrease along a plan (v_k >= 0 and ds/dt = v cos(mu) /
+// (1 - d kappa)), so s_{k+1} <= s_{N+1} <= terminal bound <= limit. That is every node
+// after the worst-case leader has come to rest (the limit is then its stopping point,
+// dd-envelope's stop_by). At a stop those rows would all be active together with the
+// terminal bound, at every resting node; Ipopt stalled there (leader stress, seed 2,
+// 3 roads: the change took the fallbacks from 84 to 32, with the rest form of
+// dd-envelope). The acceptance check still evaluates every row.
 bool PathFollowingNlp::screen_path_limit_rows() {
   const PathLimit& limit = data_.path_limit;
   const bool any = limit.active();
   const double a = accel_limit();
+  const double terminal_s = data_.terminal_upper[kS];
   return set_group(kPathLimitGroup, [&](int k, char) {
     const double t = (k + 1) * ts_;
-    return any && limit.at(t) < reachable_s(data_.x0.s, data_.x0.v, a, t);
+    const double at = limit.at(t);
+    return any && at < reachable_s(data_.x0.s, data_.x0.v, a, t) && at < terminal_s;
   });
 }
 

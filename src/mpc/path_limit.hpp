@@ -20,9 +20,14 @@ struct PathLimit {
   bool active() const { return std::isfinite(leader_s) || std::isfinite(stop_s); }
   // Where the leader's worst case comes to rest.
   double leader_stop_s() const { return leader_s + leader_v * leader_v / (2.0 * leader_b); }
+  // Once the worst case has stopped, exactly leader_stop_s(): the same number as the
+  // envelope's obstacle, so that the NLP can tell a row at that value from a tighter one
+  // (PathFollowingNlp::screen_path_limit_rows).
   double at(double t) const {
     if (!std::isfinite(leader_s)) return stop_s;
-    const double tt = std::clamp(t, 0.0, leader_v / leader_b);
+    const double t_stop = leader_v / leader_b;
+    if (t >= t_stop) return std::min(stop_s, leader_stop_s());
+    const double tt = std::max(t, 0.0);
     return std::min(stop_s, leader_s + leader_v * tt - 0.5 * leader_b * tt * tt);
   }
 };

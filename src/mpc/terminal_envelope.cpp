@@ -7,6 +7,7 @@
 // solution is a solver failure or a model mismatch. No retry rule.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "model/error.hpp"
 #include "mpc/adaptive_kmax.hpp"
@@ -52,6 +53,15 @@ constexpr double kExtentMarginM = 50.0;
 class EnvelopeTerminal final : public TerminalSet {
  public:
   static constexpr std::string_view kForm = "envelope";
+  // x_{N+1} at rest (v_{N+1} = 0, s_{N+1} <= stop_by, d in the band; mu free, the
+  // envelope row off): the car stays where it stopped, which is invariant whatever its
+  // heading (SPEC 8.1's backup from rest). At rest mu cannot change, and asking
+  // mu_{N+1} = 0 of a plan that starts at rest with the plant's small heading error
+  // makes it creep forward to turn (measured: 45 to 133 Ipopt iterations per solve
+  // behind a standing leader, and a fallback every few steps).
+  static constexpr std::string_view kRestForm = "envelope-rest";
+  // [m/s] a plan's terminal speed at or below this counts as rest.
+  static constexpr double kRestSpeed = 1e-6;
 
   explicit EnvelopeTerminal(const TerminalSetup& setup) : setup_(setup) {
     const EnvelopeConfig& env = setup.config->envelope;
@@ -96,20 +106,41 @@ class EnvelopeTerminal final : public TerminalSet {
     in.spacing = config.envelope.grid_spacing_m;
     in.brake_fraction = config.feasibility_brake_fraction;
     envelope_ = BrakingEnvelope::compute(in);
-
+    // The previous plan ends at rest, where the envelope is 0 (its end then must be at
+    // rest) or up to one grid spacing short of it: the rest set, which holds its
+    // candidate (the backup holds it at rest; mu is frozen there, at whatever the plant
+    // left it, and the moving set's mu_{N+1} = 0 may not hold). Further short of it
+    // (the stop has moved on): the moving set first, the rest set as the retry.
+    const bool plan_rests = ctx.has_plan && (ctx.plan_v <= kRestSpeed || ctx.plan_s >= envelope_.rest_from());
+    const bool near_rest = ctx.plan_s >= envelope_.rest_from() - config.envelope.grid_spacing_m;
+    retry_at_rest_ = plan_rests && !near_rest;
     TerminalChoice c;
-    c.form = kForm;
+    c.form = plan_rests && near_rest ? kRestForm : kForm;
     c.kmax_ahead = road.max_abs_curvature(window.begin, window.end);
     c.v_bar = envelope_.smooth(window.begin);
     return c;
   }
 
-  void apply(const TerminalChoice&, SolveData& data) const override {
-    data.envelope = &envelope_;
-    data.terminal_lower[kMu] = data.terminal_upper[kMu] = 0.0;
+  void apply(const TerminalChoice& choice, SolveData& data) const override {
+    const bool at_rest = choice.form == kRestForm;
+    data.envelope = at_rest ? nullptr : &envelope_;
+    if (at_rest) {
+      data.terminal_lower[kV] = data.terminal_upper[kV] = 0.0;
+    } else {
+      data.terminal_lower[kMu] = data.terminal_upper[kMu] = 0.0;
+    }
     data.terminal_lower[kD] = std::min(0.0, band_.lower);
     data.terminal_upper[kD] = std::max(0.0, band_.upper);
     data.terminal_upper[kS] = std::min(data.terminal_upper[kS], envelope_.stop_by());
+  }
+
+  // Stopped short of the envelope's 0 (the limit has moved on): the moving set first,
+  // then the rest set, which holds the previous plan's candidate.
+  std::optional<TerminalChoice> retry(const TerminalChoice& failed) const override {
+    if (!retry_at_rest_ || failed.form != kForm) return std::nullopt;
+    TerminalChoice rest = failed;
+    rest.form = kRestForm;
+    return rest;
   }
 
   double speed_bound(const TerminalChoice& choice, double, const LaneWidths&) const override { return choice.v_bar; }
@@ -120,6 +151,7 @@ class EnvelopeTerminal final : public TerminalSet {
  private:
   TerminalSetup setup_;
   BrakingEnvelope envelope_;
+  bool retry_at_rest_ = false;
   OffsetBand band_;  // Z_DD's band of the narrowest lane in the window ahead of the plan's end
 };
 

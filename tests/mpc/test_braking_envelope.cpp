@@ -87,6 +87,25 @@ TEST(BrakingEnvelope, AnObstacleZeroesItAndBoundsTheStop) {
   EXPECT_GT(env.smooth(100.0), 10.0);
 }
 
+// The smooth envelope falls to 0 for good at rest_from, a little before the stop (the
+// minimum over the spline's supports spreads the stop's V = 0 back): a terminal state
+// beyond it must be at rest.
+TEST(BrakingEnvelope, RestFromIsWhereTheSmoothEnvelopeStaysZero) {
+  const SegmentRoad road({{500.0, 0.0}}, 10.0, 30.0);
+  EnvelopeInput in = input_on(road, 400.0);
+  const std::vector<double> obstacles{150.5};
+  in.obstacles_s = obstacles;
+  const BrakingEnvelope env = BrakingEnvelope::compute(in);
+  EXPECT_LE(env.rest_from(), env.stop_by());
+  EXPECT_GT(env.rest_from(), env.stop_by() - 3.0 * in.spacing);
+  for (double ds = 0.0; ds <= 10.0; ds += 0.25) EXPECT_EQ(env.smooth_sq(env.rest_from() + ds), 0.0) << ds;
+  EXPECT_GT(env.smooth_sq(env.rest_from() - 0.05), 0.0);
+
+  in.obstacles_s = {};
+  in.beyond = BeyondKnown::adversarial_road;
+  EXPECT_TRUE(std::isinf(BrakingEnvelope::compute(in).rest_from()));
+}
+
 TEST(BrakingEnvelope, AdversarialRoadBeyondEndsAtTheZddSpeedOfKmaxUnknown) {
   const SegmentRoad road({{500.0, 0.0}}, 10.0, 30.0);
   EnvelopeInput in = input_on(road, 200.0);
@@ -347,7 +366,8 @@ StopRun drive_to_obstacle(const RoadView& road, PathState<double> x, double s_ob
     run.solve_time_s += r.solve_time_s;
     EXPECT_FALSE(r.terminal_relaxed);
     if (r.solved) {
-      EXPECT_EQ(r.plan_states.back().mu, 0.0);
+      // mu_{N+1} = 0, except in the rest set (v_{N+1} = 0: the heading is frozen).
+      if (r.plan_states.back().v > 0.0) EXPECT_EQ(r.plan_states.back().mu, 0.0);
       for (const PathState<double>& p : r.plan_states) run.plan_s_max = std::max(run.plan_s_max, p.s);
     }
     last = r.input;
@@ -399,6 +419,49 @@ TEST(EnvelopeTerminal, StopsFromSpeedAtAFixedObstacleWithoutFallbacks) {
     EXPECT_GT(run.s_max, obstacle - 5.0);
     EXPECT_LT(run.v_final, 1e-3);
   }
+}
+
+// Standing at a stop (SPEC 8.2: "held behind an obstacle for 30 s, then released"):
+// once at rest at the stop, every step's plan is to stay put, taken without a solve;
+// when the obstacle moves on, the car drives up to the new one, every step solved.
+TEST(EnvelopeTerminal, HoldsAtRestBehindAnObstacleWithoutSolvesThenDrivesOn) {
+  const SegmentRoad road({{600.0, 0.0}}, 10.0, 15.0);
+  MpcConfig config;
+  config.terminal = parse_terminal("dd-envelope");
+  const VehicleParams car;
+  MpcController controller(config, car);
+  PathState<double> x{0.0, 0.1, 0.0, 8.0};
+  Input<double> last{0.0, 0.0};
+  int fallbacks = 0, holds = 0, held_iterations = 0;
+  auto drive = [&](double obstacle, int steps) {
+    controller.set_obstacles({obstacle});
+    for (int i = 0; i < steps; ++i) {
+      const MpcStepResult r = controller.step(x, last, road);
+      fallbacks += r.fallback != Fallback::none;
+      if (r.status == "Hold_At_Rest") {
+        ++holds;
+        held_iterations += r.iterations;
+        EXPECT_TRUE(r.solved);
+        EXPECT_EQ(r.plan_states.back().v, 0.0);
+        EXPECT_LE(r.plan_states.back().s, obstacle + 1e-9);
+      }
+      last = r.input;
+      x = mpc_test::kinematic_plant(x, r.input, road, car.wheelbase, config.ts);
+      EXPECT_LE(x.s, obstacle + 1e-4);
+    }
+  };
+  drive(80.0, 400 + 600);  // up to it and 30 s at rest there
+  std::printf("held: %d steps, at s %.4f m (obstacle 80), v %.5f m/s, fallbacks %d\n", holds, x.s, x.v, fallbacks);
+  EXPECT_GT(holds, 600);
+  EXPECT_EQ(held_iterations, 0);
+  EXPECT_GT(x.s, 80.0 - 0.06);
+  const int held = holds;
+  drive(160.0, 600);  // released
+  std::printf("released: s %.2f m (obstacle 160), v %.5f m/s, fallbacks %d\n", x.s, x.v, fallbacks);
+  EXPECT_EQ(fallbacks, 0);
+  EXPECT_GT(x.s, 150.0);
+  EXPECT_GT(holds, held);  // at rest at the new stop again
+  EXPECT_EQ(controller.counters().holds, holds);
 }
 
 // Leaving a mild bend near its lateral limit while braking for a tight one, in closed

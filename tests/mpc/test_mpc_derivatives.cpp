@@ -211,6 +211,17 @@ TEST_P(NlpDerivatives, PathLimitRowsBoundTheNodesWithinReach) {
     bounded += nlp_->row_active(row);
   }
   EXPECT_EQ(bounded, nlp_->active_path_limit_nodes());
+  // A terminal bound on s at or below the limit implies the rows: s does not decrease
+  // along a plan: only the rows whose limit lies below it stay.
+  ASSERT_EQ(bounded, N_ + 1);
+  auto& data = nlp_->data();
+  const double terminal_s = data.terminal_upper[mpc::kS];
+  data.terminal_upper[mpc::kS] = limit.at(0.15);
+  nlp_->screen_path_limit_rows();
+  EXPECT_EQ(nlp_->active_path_limit_nodes(), 2);  // t = 0.05, 0.1 s
+  data.terminal_upper[mpc::kS] = terminal_s;
+  nlp_->screen_path_limit_rows();
+  EXPECT_EQ(nlp_->active_path_limit_nodes(), bounded);
   nlp_->data().path_limit = {};
   EXPECT_TRUE(nlp_->screen_path_limit_rows());
   EXPECT_EQ(nlp_->active_path_limit_nodes(), 0);
