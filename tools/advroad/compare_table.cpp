@@ -11,13 +11,21 @@
 #include "sim/metric_schema.hpp"
 
 namespace advroad::cli {
-namespace {
 
 std::string trim(const std::string& text) {
   const auto begin = text.find_first_not_of(" \t");
   if (begin == std::string::npos) return "";
   return text.substr(begin, text.find_last_not_of(" \t") - begin + 1);
 }
+
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+namespace {
 
 double parse_seconds(const std::string& item, std::string text) {
   if (!text.empty() && text.back() == 's') text.pop_back();  // "2s" reads as "2"
@@ -84,13 +92,6 @@ std::string markdown_cell(const RoadRuns& road, const RunCell& cell, const Metri
 }
 
 std::string csv_number(std::optional<double> v) { return v ? fmt::format("{:.6g}", *v) : ""; }
-
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string out = "\"";
-  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
 
 std::string csv_cell(const RunCell& cell, const std::string& key) {
   const nlohmann::json* v = metric(cell, key);

@@ -69,4 +69,10 @@ std::string comparison_markdown(const std::vector<VariantSpec>& variants, const 
 // Same rows and columns, raw numbers; the paper's figures as rows "<key>_paper".
 std::string comparison_csv(const std::vector<VariantSpec>& variants, const std::vector<RoadRuns>& roads);
 
+// A list item without its surrounding blanks and tabs.
+std::string trim(const std::string& text);
+
+// A CSV field, quoted (RFC 4180) when it holds a comma, a quote or a line break.
+std::string csv_field(const std::string& text);
+
 }  // namespace advroad::cli

@@ -5,16 +5,11 @@
 #include <cmath>
 #include <sstream>
 
+#include "compare_table.hpp"
 #include "model/error.hpp"
 
 namespace advroad::cli {
 namespace {
-
-std::string trim(const std::string& text) {
-  const auto begin = text.find_first_not_of(" \t");
-  if (begin == std::string::npos) return "";
-  return text.substr(begin, text.find_last_not_of(" \t") - begin + 1);
-}
 
 double parse_share(const std::string& item) {
   std::size_t used = 0;
@@ -38,13 +33,6 @@ const nlohmann::json* value_of(const ShareRun& run, const char* key) {
 std::string outcome_of(const ShareRun& run) {
   if (!run.metrics) return "no metrics";
   return run.metrics->value("outcome", std::string("?"));
-}
-
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string out = "\"";
-  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
 }
 
 }  // namespace
