@@ -252,6 +252,20 @@ if(EXISTS "${SPREEWALD}")
   routing_bad(spreewald-passenger-routed "spreewald-passenger-routed\\.yaml: ego\\.from/ego\\.to in .*: SUMO's router finds no route for vehicle class 'passenger' from edge '165986119#0' to edge '165986119#3'")
 endif()
 
+# run.foreign_net.NAME: the scenario ${RUNS}/NAME.yaml run through SUMO, and its
+# .checks: metrics.json (completed, no departure, collision, red-light entry or
+# teleport, and the EXTRA conditions), then every lane of log.csv open to passenger
+# cars in NET, with at least MIN_RESTRICTED edges passed that close a lane to them.
+function(advroad_foreign_net_run name net min_restricted extra)
+  set(out ${RUNS}/${name})
+  add_test(NAME run.foreign_net.${name} COMMAND $<TARGET_FILE:advroad> run ${RUNS}/${name}.yaml --out ${out})
+  add_test(NAME run.foreign_net.${name}.checks
+           COMMAND sh -c "${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${out}/metrics.json completed == true road_departures == 0 collisions == 0 red_light_entries == 0 teleports == 0 ${extra} && ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_lane_classes.py ${net} ${out}/log.csv passenger --min-restricted-edges ${min_restricted}")
+  set_tests_properties(run.foreign_net.${name} PROPERTIES LABELS "sumo;integration;foreign_net" TIMEOUT 900)
+  set_tests_properties(run.foreign_net.${name}.checks PROPERTIES LABELS "sumo;integration;foreign_net"
+                       DEPENDS run.foreign_net.${name})
+endfunction()
+
 # SUMO's Bologna "acosta" scenario (sumolib's RealWorld scenarios): a city network
 # with 16 signalised junctions, bus lanes and edges as short as 0.2 m, with its own
 # traffic (its routes and buses, the vTypes and signal programs of its additional
@@ -280,11 +294,7 @@ end:
 outputs:
   fcd: false
 ")
-  add_test(NAME run.foreign_net.acosta COMMAND $<TARGET_FILE:advroad> run ${RUNS}/acosta.yaml --out ${RUNS}/acosta)
-  add_test(NAME run.foreign_net.acosta.checks
-           COMMAND sh -c "${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${RUNS}/acosta/metrics.json completed == true road_departures == 0 collisions == 0 red_light_entries == 0 teleports == 0 distance_m > 1700 background_vehicles > 100 && ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_lane_classes.py ${ACOSTA}/acosta_buslanes.net.xml ${RUNS}/acosta/log.csv passenger --min-restricted-edges 4")
-  set_tests_properties(run.foreign_net.acosta PROPERTIES LABELS "sumo;integration;foreign_net" TIMEOUT 900)
-  set_tests_properties(run.foreign_net.acosta.checks PROPERTIES LABELS "sumo;integration;foreign_net" DEPENDS run.foreign_net.acosta)
+  advroad_foreign_net_run(acosta ${ACOSTA}/acosta_buslanes.net.xml 4 "distance_m > 1700 background_vehicles > 100")
 endif()
 
 # SUMO's DRT game network (tools/game/DRT: an OpenStreetMap import of a city, with
@@ -319,11 +329,8 @@ end:
 outputs:
   fcd: false
 ")
-  add_test(NAME run.foreign_net.drt COMMAND $<TARGET_FILE:advroad> run ${RUNS}/drt.yaml --out ${RUNS}/drt)
-  add_test(NAME run.foreign_net.drt.checks
-           COMMAND sh -c "${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${RUNS}/drt/metrics.json completed == true road_departures == 0 collisions == 0 red_light_entries == 0 teleports == 0 distance_m > 900 background_vehicles > 100 && ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_lane_classes.py ${DRT} ${RUNS}/drt/log.csv passenger --min-restricted-edges 5")
-  set_tests_properties(run.foreign_net.drt PROPERTIES LABELS "sumo;integration;foreign_net" TIMEOUT 900 FIXTURES_REQUIRED drt_trips)
-  set_tests_properties(run.foreign_net.drt.checks PROPERTIES LABELS "sumo;integration;foreign_net" DEPENDS run.foreign_net.drt)
+  advroad_foreign_net_run(drt ${DRT} 5 "distance_m > 900 background_vehicles > 100")
+  set_tests_properties(run.foreign_net.drt PROPERTIES FIXTURES_REQUIRED drt_trips)
 endif()
 
 # A road with a bus lane onto a busway (routing/buslane.*), built by netconvert here:
