@@ -6,17 +6,13 @@
 
 #include "compare_table.hpp"
 #include "model/error.hpp"
+#include "table_text.hpp"
 #include "sim/metric_schema.hpp"
 
 namespace advroad::cli {
 namespace {
 
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
-}
+using advroad::testing::split_lines;
 
 std::vector<std::string> fields(const std::string& line, char sep) {
   std::vector<std::string> out;
@@ -84,7 +80,7 @@ TEST(Table, RowsColumnsAndThePaperBeside) {
                         ""});
   city.cells.push_back({"none", 2.0, std::nullopt, "exit 2: bad input"});
   const std::string md = comparison_markdown(variants, {city});
-  const auto md_lines = lines(md);
+  const auto md_lines = split_lines(md);
   const auto rows = table_metrics();
   ASSERT_EQ(rows.size(), 22u);
   ASSERT_GE(md_lines.size(), 2 + rows.size());
@@ -99,7 +95,7 @@ TEST(Table, RowsColumnsAndThePaperBeside) {
   EXPECT_NE(md_lines[2].find("no metrics"), std::string::npos);
   EXPECT_NE(md.find("city none@2: exit 2: bad input"), std::string::npos) << md;
 
-  const auto csv = lines(comparison_csv(variants, {city}));
+  const auto csv = split_lines(comparison_csv(variants, {city}));
   EXPECT_EQ(csv[0], "road,long_horizon_s,metric,dd-adaptive@2,none@2");
   bool paper_row = false;
   for (const std::string& line : csv) {

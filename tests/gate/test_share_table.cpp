@@ -6,17 +6,13 @@
 #include <sstream>
 
 #include "model/error.hpp"
+#include "table_text.hpp"
 #include "share_table.hpp"
 
 namespace advroad::cli {
 namespace {
 
-std::vector<std::string> table_lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
-}
+using advroad::testing::split_lines;
 
 std::vector<std::string> fields(const std::string& line) {
   std::vector<std::string> out;
@@ -63,7 +59,7 @@ TEST(ShareTable, ARowPerShareWithTheNetworkAndFleetColumns) {
                    {"network_mean_time_loss_s", 3.25}, {"fleet_min_gap_m", 4.5}, {"fleet_solve_time_mean_s", 0.004}}),
       {"city-fleet", 1.0, std::nullopt, "exit 3"},
   };
-  const std::vector<std::string> csv = table_lines(share_csv(runs));
+  const std::vector<std::string> csv = split_lines(share_csv(runs));
   ASSERT_EQ(csv.size(), 4u);  // header and a row per share
   const std::vector<std::string> header = fields(csv[0]);
   ASSERT_EQ(header.size(), share_columns().size() + 3);
@@ -85,7 +81,7 @@ TEST(ShareTable, ARowPerShareWithTheNetworkAndFleetColumns) {
   EXPECT_EQ(cell(2, "network_mean_time_loss_s"), "3.25");
   EXPECT_EQ(cell(3, "outcome"), "no metrics");
 
-  const std::vector<std::string> md = table_lines(share_markdown(runs));
+  const std::vector<std::string> md = split_lines(share_markdown(runs));
   ASSERT_GE(md.size(), 5u);
   EXPECT_NE(md[0].find("| scenario | share | controlled vehicles |"), std::string::npos);
   EXPECT_NE(md[3].find("| city-fleet | 0.3 | 4 |"), std::string::npos);
