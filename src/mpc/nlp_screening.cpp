@@ -68,9 +68,8 @@ int PathFollowingNlp::active_road_nodes() const {
 // (1 - d kappa)), so s_{k+1} <= s_{N+1} <= terminal bound <= limit. That is every node
 // after the worst-case leader has come to rest (the limit is then its stopping point,
 // dd-envelope's stop_by). At a stop those rows would all be active together with the
-// terminal bound, at every resting node; Ipopt stalled there (leader stress, seed 2,
-// 3 roads: the change took the fallbacks from 84 to 32, with the rest form of
-// dd-envelope). The acceptance check still evaluates every row.
+// terminal bound, at every resting node, and Ipopt stalls on such nearly parallel
+// active rows (docs/design/guarantee.md). The acceptance check still evaluates every row.
 bool PathFollowingNlp::screen_path_limit_rows() {
   const PathLimit& limit = data_.path_limit;
   const bool any = limit.active();
