@@ -41,6 +41,19 @@ struct Case {
   double accel_limit = 0.0;  // 0: the car's a_max; else the planning margin's
 };
 
+std::string case_name(const Case& c) {
+  const bool zdd_of_nndk = c.variant == TerminalVariant::nndk_adaptive && !c.network;
+  std::string name = terminal_name(c.variant) + (zdd_of_nndk ? "_zdd" : "") + (c.accel_limit > 0 ? "_margin" : "");
+  for (char& ch : name)
+    if (ch == '-') ch = '_';
+  return name;
+}
+
+// gtest prints a parameter it cannot print as its bytes, padding included, and the
+// test names CTest discovers carry that text: without this they would change from
+// one build to the next.
+void PrintTo(const Case& c, std::ostream* os) { *os << case_name(c); }
+
 class NlpDerivatives : public ::testing::TestWithParam<Case> {
  protected:
   void SetUp() override {
@@ -310,14 +323,7 @@ INSTANTIATE_TEST_SUITE_P(Variants, NlpDerivatives,
                                            Case{TerminalVariant::dd_adaptive, false, 1.3},
                                            Case{TerminalVariant::nndk_adaptive, true, 1.3},
                                            Case{TerminalVariant{"dd-envelope"}}),
-                         [](const ::testing::TestParamInfo<Case>& info) {
-                           const bool zdd_of_nndk = info.param.variant == TerminalVariant::nndk_adaptive && !info.param.network;
-                           std::string name = terminal_name(info.param.variant) + (zdd_of_nndk ? "_zdd" : "") +
-                                              (info.param.accel_limit > 0 ? "_margin" : "");
-                           for (char& c : name)
-                             if (c == '-') c = '_';
-                           return name;
-                         });
+                         [](const ::testing::TestParamInfo<Case>& info) { return case_name(info.param); });
 
 TEST(IpoptDerivativeChecker, ReportsNoErrors) {
   for (TerminalVariant variant : {TerminalVariant::dd_adaptive, TerminalVariant::nndk_adaptive}) {
