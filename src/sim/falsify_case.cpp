@@ -199,6 +199,7 @@ FalsifyContext load_falsify_context(const FalsifyCase& c) {
     const std::string file = c.network_file.empty() ? context.mpc.nndk.network_file : c.network_file;
     if (file.empty()) throw InputError("nndk-adaptive needs a network file (or mpc.nndk.network_file in " + c.mpc_file + ")");
     context.network = load_nndk_terminal(file);
+    context.network_file = file;
   }
   return context;
 }

@@ -111,6 +111,7 @@ struct FalsifyContext {
   PlantParams plant;
   MpcConfig mpc;  // horizon and terminal set set per case
   std::shared_ptr<const SmoothTerminalFunction> network;
+  std::string network_file;  // the file `network` was loaded from; empty without one
 };
 // Loads the case's configuration files (InputError naming the file).
 FalsifyContext load_falsify_context(const FalsifyCase& c);

@@ -74,6 +74,8 @@ cluster_bad(merge_other_command "falsify/shard-1-of-2 is a shard of advroad fals
             ${ADVROAD} merge ${BAD}/seed1/shard-0-of-2 ${BAD}/falsify/shard-1-of-2 --out out)
 cluster_bad(merge_other_split "three/shard-1-of-3 is shard 1/3, .*shard-0-of-2 shard 0/2: not one split"
             ${ADVROAD} merge ${BAD}/seed1/shard-0-of-2 ${BAD}/three/shard-1-of-3 --out out)
+cluster_bad(merge_other_source "other-source/shard-1-of-2 was built from source 5d6e7f8-dirty, .*seed1/shard-0-of-2 from 1a2b3c4: not one program"
+            ${ADVROAD} merge ${BAD}/seed1/shard-0-of-2 ${BAD}/other-source/shard-1-of-2 --out out)
 cluster_bad(merge_missing_shard "shard 1/2 of advroad stress is missing"
             ${ADVROAD} merge ${BAD}/seed1/shard-0-of-2 --out out)
 cluster_bad(merge_shard_twice "shard-1-of-2 and .*shard-1-of-2 are both shard 1/2"

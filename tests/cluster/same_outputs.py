@@ -3,7 +3,9 @@
 shards) hold the same files with the same contents, but for wall-clock figures.
 
 Compared: every file's presence (but the shards' own shard.json and restarts/); JSON
-files key by key without the timing keys; CSV files cell by cell without the timing
+files key by key without the timing keys and "provenance" (what made the file: the
+single run's command line in A, the merge's in B; checked on its own: the same source
+revision and configuration files, B's command an advroad merge); CSV files cell by cell without the timing
 columns and rows; Markdown and text line by line without the lines and table columns that report times.
 PNG plots are only checked for presence (a plot of solve times differs)."""
 import csv
@@ -16,6 +18,8 @@ TIMING = re.compile(r"solve_time|wall_time|wall_s|real_time_factor")
 TIMING_LINE = re.compile(r"solve time|wall|took", re.IGNORECASE)  # a row or sentence that reports times
 TIMING_COLUMN = re.compile(r"solve|wall", re.IGNORECASE)  # a Markdown column of times
 SKIP = {"shard.json", "run.log"}
+PROVENANCE = "provenance"
+WITH_PROVENANCE = {"stress.json", "falsify.json"}  # the files that must carry it
 
 
 def without_timing(value):
@@ -24,6 +28,25 @@ def without_timing(value):
     if isinstance(value, list):
         return [without_timing(v) for v in value]
     return value
+
+
+def provenance_problems(rel, ja, jb):
+    """What is wrong with B's provenance against A's (tools/advroad/provenance.hpp)."""
+    pa = ja.pop(PROVENANCE, None) if isinstance(ja, dict) else None
+    pb = jb.pop(PROVENANCE, None) if isinstance(jb, dict) else None
+    if pa is None and pb is None:
+        return [f"{rel}: no provenance"] if rel.name in WITH_PROVENANCE else []
+    if pa is None or pb is None:
+        return [f"{rel}: provenance in one folder only"]
+    problems = [f"{rel}: provenance {key} {pa.get(key)!r} against {pb.get(key)!r}"
+                for key in ("source", "config_files") if pa.get(key) != pb.get(key)]
+    if not pa.get("source") or not pa.get("config_files", {}).get("mpc"):
+        problems.append(f"{rel}: the single run's provenance names no source revision or no mpc file: {pa}")
+    for folder, p, merged in (("single", pa, False), ("merged", pb, True)):
+        command = p.get("command", [])
+        if len(command) < 2 or (command[1] == "merge") != merged:
+            problems.append(f"{rel}: the {folder} provenance's command is {command}")
+    return problems
 
 
 def csv_rows(path):
@@ -61,7 +84,9 @@ def main():
     for rel in sorted(fa & fb):
         pa, pb = a / rel, b / rel
         if rel.suffix == ".json":
-            same = without_timing(json.loads(pa.read_text())) == without_timing(json.loads(pb.read_text()))
+            ja, jb = json.loads(pa.read_text()), json.loads(pb.read_text())
+            problems += provenance_problems(rel, ja, jb)
+            same = without_timing(ja) == without_timing(jb)
         elif rel.suffix == ".csv":
             same = csv_rows(pa) == csv_rows(pb)
         elif rel.suffix in (".md", ".xml", ".txt"):

@@ -29,10 +29,24 @@ function(advroad_subcommand name)
   set_property(GLOBAL APPEND PROPERTY ADVROAD_SUBCOMMANDS ${name})
 endfunction()
 
-# Sources several subcommands share, compiled once: the job slicing and the worker
-# processes (compare, stress, falsify, merge), the comparison and share tables and
+# Sources several subcommands share, compiled once: the job slicing, the worker
+# processes and the outputs' provenance (compare, stress, falsify, merge), the comparison and share tables and
 # the baseline rules (compare, check; test_gate).
-add_library(advroad_cli_jobs STATIC shard.cpp process_pool.cpp)
+# The source revision the outputs record (provenance.hpp): asked at every build by
+# tools/docblock.py's rule; source_revision.cpp is rewritten only when it changed.
+find_package(Python3 COMPONENTS Interpreter)
+set(advroad_source_revision ${CMAKE_CURRENT_BINARY_DIR}/source_revision.cpp)
+set(advroad_source_revision_command ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE}
+    -DDOCBLOCK=${PROJECT_SOURCE_DIR}/tools/docblock.py -DOUT=${advroad_source_revision}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/source_revision.cmake)
+execute_process(COMMAND ${advroad_source_revision_command})
+add_custom_target(advroad_source_revision
+  COMMAND ${advroad_source_revision_command}
+  BYPRODUCTS ${advroad_source_revision}
+  COMMENT "advroad: the source revision"
+  VERBATIM)
+add_library(advroad_cli_jobs STATIC shard.cpp process_pool.cpp provenance.cpp ${advroad_source_revision})
+add_dependencies(advroad_cli_jobs advroad_source_revision)
 target_link_libraries(advroad_cli_jobs PUBLIC advroad_cli_common nlohmann_json::nlohmann_json fmt::fmt)
 add_library(advroad_cli_tables STATIC compare_table.cpp share_table.cpp baseline.cpp)
 target_include_directories(advroad_cli_tables PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

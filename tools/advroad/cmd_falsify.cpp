@@ -233,6 +233,9 @@ int run(FalsifyOptions o) {
   const int restarts = std::min(o.jobs, o.budget);
   const std::vector<std::size_t> mine = shard_jobs(static_cast<std::size_t>(restarts), shard);
   const ShardSet merged = o.shard.merge.empty() ? ShardSet{} : merge_sources(o.shard.merge, "falsify", static_cast<std::size_t>(restarts));
+  const Provenance provenance = output_provenance(
+      o.shard, merged,
+      {{"mpc", base.mpc_file}, {"vehicle", base.vehicle_file}, {"plant", base.plant_file}, {"network", context.network_file}});
   const std::filesystem::path dir = shard_output_folder(o.out, shard);
   prepare_output_folder(dir);
 
@@ -349,7 +352,8 @@ int run(FalsifyOptions o) {
       {"worst", worst_json},
       {"best_so_far", best_so_far},
       {"runs", evaluations},
-      {"errors", errors}};
+      {"errors", errors},
+      {"provenance", to_json(provenance)}};
   std::ofstream(dir / "falsify.json") << summary.dump(1) << '\n';
   fmt::print("falsify {} {} {:.1f} s: {} evaluations, {} departures, {} collisions, {} infeasible starts; worst margin {:.4f} m ({}), "
              "fallback {}, fail-safe {}, relaxed {}, candidate-infeasible {}\n",

@@ -2,7 +2,8 @@
 // --shard I/N` job put back together (shard.hpp). The manifests are checked here, then
 // the command itself runs in the folder the shards ran in, with their command line,
 // --out OUT and --merge DIR for each shard: it reads its jobs' results from the shards
-// instead of running them and writes the tables, JSON and plots a single run writes.
+// instead of running them and writes the tables, JSON and plots a single run writes,
+// recording this merge's command line as what made them (--merge-record, provenance.hpp).
 #include <unistd.h>
 
 #include <cerrno>
@@ -42,6 +43,7 @@ int run(const MergeOptions& o) {
   args.insert(args.end(), set.arguments.begin(), set.arguments.end());
   args.push_back("--out=" + out);
   for (const fs::path& f : set.folders) args.push_back("--merge=" + absolute_path(f));
+  args.push_back("--merge-record=" + merge_record(fs::current_path().string()));
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -66,7 +68,7 @@ void add_merge_command(CLI::App& app, Action& action) {
   cmd->footer(
       "The shards must be all N of one job: the same command line (but --shard, --out and, for compare and stress, --jobs; for compare, --threads), "
       "run in the same "
-      "folder, with the same seed. Exit codes: those of the command; 2 when the shards are not one whole job.");
+      "folder, with the same seed, by programs built from the same source revision. Exit codes: those of the command; 2 when the shards are not one whole job.");
   cmd->callback([o, &action] { action = [o] { return run(*o); }; });
 }
 

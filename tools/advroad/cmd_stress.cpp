@@ -170,13 +170,16 @@ int run(const StressOptions& o) {
       }
       cases.push_back({road, v});
     }
+  std::string network_file;  // the network loaded, if any
   if (std::find(variants.begin(), variants.end(), terminal_name(TerminalVariant::nndk_adaptive)) != variants.end()) {
-    const std::string file = o.network.empty() ? setup.mpc.nndk.network_file : o.network;
-    if (file.empty()) throw InputError("nndk-adaptive needs --network FILE (or mpc.nndk.network_file in --config)");
-    setup.network = load_nndk_terminal(file);  // InputError naming the file; loaded once for every worker
+    network_file = o.network.empty() ? setup.mpc.nndk.network_file : o.network;
+    if (network_file.empty()) throw InputError("nndk-adaptive needs --network FILE (or mpc.nndk.network_file in --config)");
+    setup.network = load_nndk_terminal(network_file);  // InputError naming the file; loaded once for every worker
   }
   const std::vector<std::size_t> mine = shard_jobs(cases.size(), shard);
   const ShardSet merged = o.shard.merge.empty() ? ShardSet{} : merge_sources(o.shard.merge, "stress", cases.size());
+  const Provenance provenance =
+      output_provenance(o.shard, merged, {{"mpc", o.config}, {"vehicle", o.vehicle}, {"plant", o.plant}, {"network", network_file}});
   const std::filesystem::path dir = shard_output_folder(o.out, shard);
   prepare_output_folder(dir);
 
@@ -229,7 +232,8 @@ int run(const StressOptions& o) {
                             {"length_m", o.length_m},   {"run_up_m", o.run_up_m},   {"half_width", o.half_width},
                             {"speed_limit", o.speed_limit}, {"horizon_s", o.horizon_s}, {"steering_rate", o.steering_rate},
                             {"variants", variants},     {"runs", all},              {"errors", errors},
-                            {"start_speed", o.start_v}, {"rate_bound", !o.no_rate_bound}};
+                            {"start_speed", o.start_v}, {"rate_bound", !o.no_rate_bound},
+                            {"provenance", to_json(provenance)}};
   if (o.leader)
     summary["leader"] = {{"worst_decel_mps2", o.leader_spec.worst_decel_mps2},
                          {"standstill_gap_m", o.leader_spec.standstill_gap_m},

@@ -43,15 +43,6 @@ long slurm_variable(const char* name, bool required, long fallback) {
   return *n;
 }
 
-// The command line this process was started with (argv), as the kernel holds it: the
-// manifest records it so that `advroad merge` reruns the same command.
-std::vector<std::string> own_command_line() {
-  std::ifstream in("/proc/self/cmdline", std::ios::binary);
-  std::vector<std::string> args;
-  for (std::string arg; std::getline(in, arg, '\0');) args.push_back(arg);
-  return args;
-}
-
 // `args` without the options named in `drop` (as "--opt VALUE" or "--opt=VALUE").
 std::vector<std::string> without(const std::vector<std::string>& args, const std::vector<std::string>& drop) {
   std::vector<std::string> kept;
@@ -86,6 +77,7 @@ Manifest read_manifest(const fs::path& folder) {
     m.j.at("command").get<std::string>();
     m.j.at("arguments").get<std::vector<std::string>>();
     m.j.at("cwd").get<std::string>();
+    m.j.at("source").get<std::string>();
     m.j.at("total_jobs").get<std::size_t>();
     m.j.at("jobs").get<std::vector<std::size_t>>();
   } catch (const nlohmann::json::exception& e) {
@@ -121,6 +113,8 @@ void add_shard_options(CLI::App* cmd, ShardOptions& o) {
                   "'slurm': I and N of this Slurm array task. Put the shards together with advroad merge");
   // From advroad merge only: not listed in --help.
   cmd->add_option("--merge", o.merge, "Shard folders to read instead of running the jobs")->group("");
+  cmd->add_option("--merge-record", o.merge_record, "The merge's command line and folder (JSON), for the outputs' provenance")
+      ->group("");
 }
 
 Shard parse_shard(const std::string& text) {
@@ -158,6 +152,7 @@ fs::path shard_output_folder(const std::string& out, const Shard& shard) {
 
 void write_shard_manifest(const fs::path& dir, const std::string& command, const Shard& shard, const nlohmann::json& seed,
                           const std::vector<std::size_t>& jobs, std::size_t total, const std::vector<std::string>& fixed_options) {
+  // The command line is recorded so that `advroad merge` reruns the same command.
   std::vector<std::string> args = own_command_line();
   // argv: advroad <command> ARGS...
   args.erase(args.begin(), args.begin() + std::min<std::ptrdiff_t>(2, std::ssize(args)));
@@ -167,6 +162,7 @@ void write_shard_manifest(const fs::path& dir, const std::string& command, const
                                    {"arguments", without(args, drop)},
                                    {"cwd", fs::current_path().string()},
                                    {"seed", seed},
+                                   {"source", source_revision()},
                                    {"shard", {{"index", shard.index}, {"count", shard.count}}},
                                    {"total_jobs", total},
                                    {"jobs", jobs}};
@@ -186,6 +182,7 @@ ShardSet read_shard_set(const std::vector<std::string>& dirs) {
   set.command = first.j.at("command");
   set.arguments = first.j.at("arguments").get<std::vector<std::string>>();
   set.cwd = first.j.at("cwd");
+  set.source = first.j.at("source");
   set.total = first.j.at("total_jobs");
   set.folders.resize(static_cast<std::size_t>(first.count));
   for (const Manifest& m : manifests) {
@@ -198,6 +195,9 @@ ShardSet read_shard_set(const std::vector<std::string>& dirs) {
                                    seed_text(first.j.at("seed"))));
     if (m.j.at("arguments") != first.j.at("arguments") || m.j.at("cwd") != first.j.at("cwd") || m.j.at("total_jobs") != set.total)
       throw InputError(fmt::format("{} is a shard of another job than {} (its command line or folder differs)", name, name0));
+    if (m.j.at("source") != set.source)
+      throw InputError(fmt::format("{} was built from source {}, {} from {}: not one program", name, m.j.at("source").get<std::string>(),
+                                   name0, set.source));
     if (m.count != first.count)
       throw InputError(fmt::format("{} is shard {}/{}, {} shard {}/{}: not one split", name, m.index, m.count, name0, first.index, first.count));
     fs::path& slot = set.folders[static_cast<std::size_t>(m.index)];
@@ -227,5 +227,24 @@ ShardSet merge_sources(const std::vector<std::string>& dirs, const std::string& 
     throw InputError(fmt::format("{}: the shards ran {} jobs, this command lists {}", set.folders.front().string(), set.total, total));
   return set;
 }
+
+Provenance output_provenance(const ShardOptions& o, const ShardSet& merged, ConfigFiles files) {
+  Provenance p = own_provenance(std::move(files));
+  if (o.merge.empty()) return p;
+  p.source = merged.source;
+  if (p.source != source_revision())
+    fmt::print(stderr, "warning: the shards were built from source {}, this program from {}\n", merged.source, source_revision());
+  if (o.merge_record.empty()) return p;  // --merge given by hand: this command line
+  try {
+    const nlohmann::json record = nlohmann::json::parse(o.merge_record);
+    p.command = record.at("command").get<std::vector<std::string>>();
+    p.cwd = record.at("cwd").get<std::string>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError("--merge-record '" + o.merge_record + "' is not advroad merge's record: " + e.what());
+  }
+  return p;
+}
+
+std::string merge_record(const std::string& cwd) { return nlohmann::json{{"command", own_command_line()}, {"cwd", cwd}}.dump(); }
 
 }  // namespace advroad::cli

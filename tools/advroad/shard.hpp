@@ -7,11 +7,11 @@
 // belongs to shard j mod N (round robin, so that long and short jobs spread over the
 // shards). A shard writes into <--out>/shard-<I>-of-<N>/ what its jobs produced and
 // shard.json, its manifest: the command line (without --shard, --out and the options
-// that do not change results), the folder it ran in, the seed, I/N and the ids of
-// the jobs it ran.
+// that do not change results), the folder it ran in, the seed, the source revision
+// the program was built from (provenance.hpp), I/N and the ids of the jobs it ran.
 //
 // `advroad merge DIR... --out OUT` checks that the manifests are N shards of one job
-// (same command line, folder and seed; every shard once) and then runs the command
+// (same command line, folder, seed and revision; every shard once) and then runs the command
 // itself with --merge: instead of running its jobs the command reads them from the
 // shards and writes its tables, JSON and plots as a single run would. The tables are
 // therefore written by the same code in both cases.
@@ -23,12 +23,15 @@
 #include <string>
 #include <vector>
 
+#include "provenance.hpp"
+
 namespace advroad::cli {
 
 // The shard options of a command.
 struct ShardOptions {
   std::string shard;               // --shard I/N or slurm; empty: every job
   std::vector<std::string> merge;  // --merge DIR (hidden, from advroad merge): read the jobs from these shards
+  std::string merge_record;        // --merge-record (hidden, from advroad merge): its command line and folder, JSON
 };
 void add_shard_options(CLI::App* cmd, ShardOptions& o);
 
@@ -61,6 +64,7 @@ struct ShardSet {
   std::string command;
   std::vector<std::string> arguments;  // the recorded command line after the command's name
   std::string cwd;
+  std::string source;  // the revision the shards were built from
   std::size_t total = 0;
   std::vector<std::filesystem::path> folders;  // by shard index
   std::vector<std::size_t> owner;              // by job: the shard that ran it
@@ -69,12 +73,20 @@ struct ShardSet {
 // Reads the manifests of `dirs` (each a shard folder, or a folder holding
 // shard-*-of-* folders). InputError (one line, naming the folder) when one is not a
 // shard, when they are of different commands, command lines or seeds, when a shard is
-// given twice or one is missing.
+// given twice or one is missing, when they were built from different revisions.
 ShardSet read_shard_set(const std::vector<std::string>& dirs);
 
 // For a command run with --merge: the set, checked against the command's own job
 // list (`command`, `total` jobs). InputError when it is another command's or another
 // job list's.
 ShardSet merge_sources(const std::vector<std::string>& dirs, const std::string& command, std::size_t total);
+
+// What made the command's output (provenance.hpp): this process's, or, with --merge,
+// the merge's command line and folder (--merge-record) and the shards' revision.
+// Call it before writing anything: InputError when --merge-record is not JSON.
+Provenance output_provenance(const ShardOptions& o, const ShardSet& merged, ConfigFiles files);
+
+// The --merge-record value advroad merge passes: its own command line and `cwd`.
+std::string merge_record(const std::string& cwd);
 
 }  // namespace advroad::cli
