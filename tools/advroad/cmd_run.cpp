@@ -169,11 +169,13 @@ int run(const RunOptions& o) {
               "background vehicles %d, %.1fx real time\n",
               m.comb_acc_mean, 1e3 * m.solve_time_mean_s, 1e3 * m.solve_time_p95_s, m.fallback_steps, result.collisions,
               result.teleports, result.background_vehicles, result.real_time_factor);
-  if (result.min_gap_m || result.red_light_entries || result.yellow_entries || result.other_collisions)
-    std::printf("  traffic: min gap %.2f m, cut-ins %d, red-light entries %d, yellow entries %d, other collisions %d, "
-                "SSM conflicts %d\n",
-                result.min_gap_m.value_or(NAN), result.cut_ins, result.red_light_entries, result.yellow_entries,
-                result.other_collisions, result.ssm ? result.ssm->conflicts : 0);
+  if (result.min_gap_m || result.red_light_entries || result.yellow_entries || result.other_collisions) {
+    char gap[48] = "no vehicle ahead";
+    if (result.min_gap_m) std::snprintf(gap, sizeof gap, "min gap %.2f m", *result.min_gap_m);
+    std::printf("  traffic: %s, cut-ins %d, red-light entries %d, yellow entries %d, other collisions %d, SSM conflicts %d\n", gap,
+                result.cut_ins, result.red_light_entries, result.yellow_entries, result.other_collisions,
+                result.ssm ? result.ssm->conflicts : 0);
+  }
   if (result.fleet) print_fleet(*result.fleet);
   std::printf("  outputs in %s: log.csv, metrics.json%s%s%s, %zu plots\n", result.out_dir.c_str(), scenario.outputs.fcd ? ", fcd.xml" : "",
               result.ssm ? ", ssm.xml" : "", result.fleet ? ", fleet.csv, fleet/, tripinfo.xml, summary.xml" : "", plots.size());
