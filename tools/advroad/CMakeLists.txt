@@ -46,6 +46,8 @@ add_custom_target(advroad_source_revision
   COMMENT "advroad: the source revision"
   VERBATIM)
 add_library(advroad_cli_jobs STATIC shard.cpp process_pool.cpp provenance.cpp ${advroad_source_revision})
+# Compiled alone, so that a new revision recompiles this one line, not a unity batch.
+set_source_files_properties(${advroad_source_revision} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 add_dependencies(advroad_cli_jobs advroad_source_revision)
 target_link_libraries(advroad_cli_jobs PUBLIC advroad_cli_common nlohmann_json::nlohmann_json fmt::fmt)
 add_library(advroad_cli_tables STATIC compare_table.cpp share_table.cpp baseline.cpp)
