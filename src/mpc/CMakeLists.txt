@@ -17,6 +17,7 @@ add_library(advroad_mpc
   backup_tracker.cpp
   candidate_check.cpp
   ipopt_session.cpp
+  ipopt_tags.cpp
   controller.cpp
   adaptive_kmax.cpp
   lookahead.cpp

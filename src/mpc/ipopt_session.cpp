@@ -58,6 +58,7 @@ IpoptSession::IpoptSession(std::vector<std::pair<std::string, std::string>> opti
 }
 
 void IpoptSession::make_application() {
+  const IpoptTagScope tags(tags_);
   app_ = IpoptApplicationFactory();
   for (const auto& [name, value] : options_) {
     apply_option(*app_, name, value);
@@ -76,6 +77,7 @@ Ipopt::ApplicationReturnStatus IpoptSession::solve(const Ipopt::SmartPtr<Ipopt::
   // Ipopt reports most failures by status, but some (e.g. INVALID_WARMSTART) escape
   // as exceptions: every one of them is a failed solve, never a crash.
   try {
+    const IpoptTagScope tags(tags_);
     if (!optimized_once_) {
       optimized_once_ = true;
       return app_->OptimizeTNLP(nlp);

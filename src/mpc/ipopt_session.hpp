@@ -2,9 +2,11 @@
 // One Ipopt application solving one TNLP again and again (the MPC's solves): options
 // from the configuration, OptimizeTNLP the first time and ReOptimizeTNLP after, the
 // per-solve options (iteration cap, warm start, same structure), exceptions turned into
-// a failed status, the iteration count and the status names.
+// a failed status, the iteration count and the status names. Its Ipopt calls may come
+// from any thread, one at a time: its tags come from its own counter (ipopt_tags.hpp).
 #include <coin/IpIpoptApplication.hpp>
 
+#include "mpc/ipopt_tags.hpp"
 #include "mpc/mpc_config.hpp"
 
 #include <string>
@@ -40,6 +42,7 @@ class IpoptSession {
 
   std::vector<std::pair<std::string, std::string>> options_;
   LinearSolver linear_solver_;
+  IpoptTagCounter tags_;  // before app_: its objects' tags come from it
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
   int configured_max_iter_ = 3000;
   bool optimized_once_ = false;
