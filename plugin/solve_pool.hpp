@@ -2,8 +2,9 @@
 // The controllers' solves of one co-simulation step, in parallel: a fixed set of
 // worker threads that each take the next vehicle until all are solved. SUMO is never
 // called from them (controlled_vehicle.hpp). The vehicles' results do not depend on
-// the number of threads: each solve uses its own controller (its own Ipopt
-// application and linear-solver state) and its own plant only.
+// the number of threads nor on which thread takes which vehicle: each solve uses its
+// own controller (its own Ipopt application, tag counter and linear-solver state:
+// mpc/ipopt_tags.hpp) and its own plant only.
 #include <condition_variable>
 #include <mutex>
 #include <thread>

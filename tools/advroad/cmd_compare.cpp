@@ -52,7 +52,9 @@ struct CompareOptions {
   std::string shares;           // --shares: the runs are these fleet shares
   bool shares_given = false;
   int jobs = 2;
-  int threads = 1;  // of each --shares run's solves (advroad run --threads)
+  // Of each --shares run's solves (advroad run --threads). Not one per core: --jobs runs
+  // at a time share the cores already (the results do not depend on it).
+  int threads = 1;
   std::string out;
   ShardOptions shard;
 };
