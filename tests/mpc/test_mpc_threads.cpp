@@ -25,10 +25,10 @@ using mpc_test::kinematic_plant;
 using mpc_test::SegmentRoad;
 
 // A thread that runs one task at a time, as long as it lives.
-class Worker {
+class SolveThread {
  public:
-  Worker() : thread_([this] { loop(); }) {}
-  ~Worker() {
+  SolveThread() : thread_([this] { loop(); }) {}
+  ~SolveThread() {
     {
       std::lock_guard lock(mutex_);
       stopping_ = true;
@@ -36,7 +36,7 @@ class Worker {
     wake_.notify_all();
     thread_.join();
   }
-  // Runs `task` on this worker and waits for it.
+  // Runs `task` on this thread and waits for it.
   void run(const std::function<void()>& task) {
     std::unique_lock lock(mutex_);
     task_ = &task;
@@ -62,14 +62,14 @@ class Worker {
   std::thread thread_;
 };
 
-struct Vehicle {
+struct ThreadedVehicle {
   MpcController controller;
   PathState<double> x;
   Input<double> last{0.0, 0.0};
   std::vector<MpcStepResult> results;
 };
 
-MpcConfig config() {
+MpcConfig bend_config() {
   MpcConfig c;
   c.horizon_s = 2.0;
   c.terminal = TerminalVariant::dd_adaptive;
@@ -77,17 +77,18 @@ MpcConfig config() {
 }
 
 // `vehicles` closed loops on a bend, stepped together; step k of vehicle i is solved on
-// worker thread_of(k, i), or on a new thread where that is < 0.
-std::vector<std::vector<MpcStepResult>> run_fleet(int vehicles, int steps, std::vector<Worker>& workers,
+// thread thread_of(k, i), or on a new thread where that is < 0.
+std::vector<std::vector<MpcStepResult>> run_fleet(int vehicles, int steps, std::vector<SolveThread>& workers,
                                                   const std::function<int(int, int)>& thread_of) {
   const SegmentRoad road({{30.0, 0.0}, {40.0, 0.05}, {30.0, -0.04}, {200.0, 0.0}}, 10.0, 12.0);
   const VehicleParams car;
-  std::vector<std::unique_ptr<Vehicle>> fleet;
+  std::vector<std::unique_ptr<ThreadedVehicle>> fleet;
   for (int i = 0; i < vehicles; ++i)
-    fleet.push_back(std::make_unique<Vehicle>(Vehicle{MpcController(config(), car), {2.0 * i, 0.0, 0.0, 1.0 + i}, {0.0, 0.0}, {}}));
+    fleet.push_back(std::make_unique<ThreadedVehicle>(
+        ThreadedVehicle{MpcController(bend_config(), car), {2.0 * i, 0.0, 0.0, 1.0 + i}, {0.0, 0.0}, {}}));
   for (int k = 0; k < steps; ++k) {
     for (int i = 0; i < vehicles; ++i) {
-      Vehicle& v = *fleet[i];
+      ThreadedVehicle& v = *fleet[i];
       const int t = thread_of(k, i);
       const auto solve = [&] { v.results.push_back(v.controller.step(v.x, v.last, road)); };
       if (t < 0) std::thread(solve).join();  // a new thread, its tag counter at its start
@@ -127,7 +128,7 @@ void expect_same(const std::vector<std::vector<MpcStepResult>>& reference,
 // the 11th digit, and every later step in the last digits).
 TEST(MpcThreads, ResultsAreTheSameOnWhicheverThreadEachStepIsSolved) {
   constexpr int kVehicles = 3, kSteps = 80;
-  std::vector<Worker> workers(3);
+  std::vector<SolveThread> workers(3);
   const auto reference = run_fleet(kVehicles, kSteps, workers, [](int, int) { return 0; });
   expect_same(reference, run_fleet(kVehicles, kSteps, workers, [](int, int) { return -1; }), "a new thread per step");
   std::mt19937 rng(7);
@@ -143,7 +144,7 @@ TEST(MpcThreads, AnIpoptTagScopeTagsFromItsOwnCounter) {
   Ipopt::SmartPtr<Ipopt::DenseVectorSpace> space = new Ipopt::DenseVectorSpace(2);
   mpc::IpoptTagCounter counter;
   std::vector<unsigned> tags;
-  std::vector<Worker> workers(2);
+  std::vector<SolveThread> workers(2);
   for (int round = 0; round < 4; ++round) {
     workers[round % 2].run([&] {
       const mpc::IpoptTagScope scope(counter);
