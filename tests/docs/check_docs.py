@@ -197,7 +197,8 @@ def figures_fixture(figures, runs):
                 write(os.path.join(folder, file), text)
 
 
-EXPECTED = {"fleet": ["| 1 | 1 | 8.12 | 5.00 |", "| 5 | 2 | 1.50 | 9.50 | 0.133 |", "tools/bench_fleet --sim-s 10"],
+EXPECTED = {"fleet": ["| 1 | 1 | 8.12 | 5.00 |", "| 5 | 2 | 1.50 | 9.50 | 0.133 |",
+                      "tools/bench_fleet --counts 1,5,20,50 --sim-s 10"],
             "leader-stress": ["| dd-envelope | 2 | 2 | 0 | 0 | 3.250 | 7 | 0 | 11 | 5 | 0.404 | 79.8 |",
                               "CPU per road: 50.0 s",
                               "advroad stress --leader"],
