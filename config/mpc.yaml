@@ -153,6 +153,12 @@ mpc:
     kmax_unknown: 0.2     # [1/m] adversarial-road's curvature bound (<= the steering
                           # limit's tan(delta_max) / (L + d_max tan(delta_max)) ~ 0.23)
     grid_spacing_m: 1.0   # [m] grid of V(s)'s backward pass, in (0, 1]
+    # Every inner node of a plan within braking at feasibility_brake_fraction * a_plan
+    # of the road's end or an obstacle (src/mpc/envelope_stop_piece.hpp), not only the
+    # terminal node within V: a tightening that keeps the car inside the envelope at a
+    # long horizon. Off: country road, dd-envelope at 9 s, 164 -> 513 fallback steps
+    # (Ipopt's iteration limit with a feasible candidate; docs/design/guarantee.md).
+    inner_stop_line: false
 
   # Ipopt 3.11.9 options, applied in this order (any Ipopt option may be added here).
   ipopt:

@@ -4,6 +4,7 @@ add_library(advroad_mpc
   nlp_screening.cpp
   stage_pieces.cpp
   path_limit_piece.cpp
+  envelope_stop_piece.cpp
   terminal_pieces.cpp
   terminal_set.cpp
   terminal_basic.cpp

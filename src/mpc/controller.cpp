@@ -251,6 +251,7 @@ struct MpcController::Impl {
     // structure.
     bool rows_changed = nlp->screen_road_rows(start.x.data(), config.road_screening_margin);
     if (nlp->screen_path_limit_rows()) rows_changed = true;
+    if (nlp->screen_envelope_stop_rows()) rows_changed = true;
     const bool same_structure = attempt.may_reuse_structure && attempt.terminal.form == last_form && !rows_changed;
     if (first) {
       t0 = std::chrono::steady_clock::now();

@@ -265,6 +265,7 @@ MpcConfig load_mpc_config(const std::string& path) {
       .text("beyond_known", beyond)
       .number("kmax_unknown", c.envelope.kmax_unknown)
       .number("grid_spacing_m", c.envelope.grid_spacing_m)
+      .boolean("inner_stop_line", c.envelope.inner_stop_line)
       .reject_unknown();
   FieldReader(mpc["backup"], path + ": mpc.backup")
       .number("natural_frequency", c.backup.natural_frequency)

@@ -49,6 +49,7 @@ PathFollowingNlp::PathFollowingNlp(int N, double ts, const VehicleParams& car, c
   build_constant_hessian();
   update_active_rows();
   screen_path_limit_rows();
+  screen_envelope_stop_rows();
 }
 
 // ---------------------------------------------------------------------------------

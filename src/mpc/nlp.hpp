@@ -80,6 +80,10 @@ class PathFollowingNlp final : public Ipopt::TNLP {
   // the terminal bound is implied by it (s does not decrease along a plan). Without a
   // limit no row is in the NLP. Returns whether the set changed.
   bool screen_path_limit_rows();
+  // dd-envelope's stop-line rows (envelope_stop_piece.hpp) in the NLP only where the
+  // node's speed bound at the horizon's reach could meet the line; whether the rows
+  // changed. Exact: a row left out is implied by the bounds.
+  bool screen_envelope_stop_rows();
   int active_path_limit_nodes() const;
   // Smallest distance of a car corner to the lane edge at node (> 0: inside).
   double road_margin(const double* x, int node) const;

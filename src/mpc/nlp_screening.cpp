@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "model/road_constraint.hpp"
+#include "mpc/envelope_stop_piece.hpp"
 #include "mpc/path_limit_piece.hpp"
 #include "mpc/stage_pieces.hpp"
 
@@ -79,6 +80,21 @@ bool PathFollowingNlp::screen_path_limit_rows() {
     const double t = (k + 1) * ts_;
     const double at = limit.at(t);
     return any && at < reachable_s(data_.x0.s, data_.x0.v, a, t) && at < terminal_s;
+  });
+}
+
+// Row k constrains node k + 1, whose v is at most its speed bound and whose s is at
+// most the horizon's reach: where v_max^2 - 2 b (stop_by - s_max) <= e_0 the row holds
+// for every point within the bounds.
+bool PathFollowingNlp::screen_envelope_stop_rows() {
+  const SolveData& d = data_;
+  const double excess = envelope_stop_excess(d);
+  const double a = accel_limit();
+  return set_group(kEnvelopeStopGroup, [&](int k, char) {
+    if (!(excess < kInfBound) || k + 1 > layout_.N) return false;
+    const double s_max = reachable_s(d.x0.s, d.x0.v, a, (k + 1) * ts_);
+    const double v_max = d.speed_limit[k + 1];
+    return v_max * v_max - 2.0 * d.stop_line_brake * (d.stop_line_s - s_max) > excess;
   });
 }
 

@@ -27,6 +27,10 @@ struct SolveData {
   double nn_cutoff = 0.25;
   // dd-envelope's V(s) (braking_envelope.hpp; null: its row is inactive).
   const BrakingEnvelope* envelope = nullptr;
+  // dd-envelope's stop line at the inner nodes (envelope_stop_piece.hpp): where the car
+  // must have stopped and the braking b it is measured with (0: the rows are off).
+  double stop_line_s = 0.0;
+  double stop_line_brake = 0.0;
   std::array<double, 4> terminal_lower{-2e19, -2e19, -2e19, -2e19};
   std::array<double, 4> terminal_upper{2e19, 2e19, 2e19, 2e19};
   // Radius of U(v) and a_max of Z_DD's speed rows in this solve [m/s^2]; 0: the car's
@@ -43,6 +47,7 @@ struct SolveData {
     network_on = false;
     network_kmax = 0.0;
     envelope = nullptr;
+    stop_line_s = stop_line_brake = 0.0;
     terminal_lower.fill(-2e19);
     terminal_upper.fill(2e19);
   }

@@ -12,6 +12,7 @@
 #include "model/error.hpp"
 #include "mpc/adaptive_kmax.hpp"
 #include "mpc/braking_envelope.hpp"
+#include "mpc/envelope_stop_piece.hpp"
 #include "mpc/terminal_set.hpp"
 #include "safeset/discriminating_domain.hpp"
 
@@ -73,6 +74,7 @@ class EnvelopeTerminal final : public TerminalSet {
 
   std::vector<std::unique_ptr<OcpPiece>> constraint_pieces() const override {
     std::vector<std::unique_ptr<OcpPiece>> pieces;
+    pieces.push_back(make_envelope_stop_piece());
     pieces.push_back(std::make_unique<EnvelopeRow>());
     return pieces;
   }
@@ -106,6 +108,11 @@ class EnvelopeTerminal final : public TerminalSet {
     in.spacing = config.envelope.grid_spacing_m;
     in.brake_fraction = config.feasibility_brake_fraction;
     envelope_ = BrakingEnvelope::compute(in);
+    // The stop line of the inner nodes only for a stop that is one: an obstacle, or the
+    // end of a road that is known to its end. Not for the end of the stretch loaded so
+    // far or of the extent, which recede with the car (the look-ahead is measured with
+    // a_plan, the line with b < a_plan: it would bind at the top speed for nothing).
+    stop_line_ = config.envelope.inner_stop_line && (envelope_.stop_by() < in.s_known || in.s_known >= road.length());
     // The previous plan ends at rest, where the envelope is 0 (its end then must be at
     // rest) or up to one grid spacing short of it: the rest set, which holds its
     // candidate (the backup holds it at rest; mu is frozen there, at whatever the plant
@@ -132,6 +139,10 @@ class EnvelopeTerminal final : public TerminalSet {
     data.terminal_lower[kD] = std::min(0.0, band_.lower);
     data.terminal_upper[kD] = std::max(0.0, band_.upper);
     data.terminal_upper[kS] = std::min(data.terminal_upper[kS], envelope_.stop_by());
+    if (!at_rest && stop_line_ && std::isfinite(envelope_.stop_by())) {
+      data.stop_line_s = envelope_.stop_by();
+      data.stop_line_brake = envelope_backup_brake(0.0, setup_.plan_car.a_comb_max, setup_.config->feasibility_brake_fraction);
+    }
   }
 
   // Stopped short of the envelope's 0 (the limit has moved on): the moving set first,
@@ -152,6 +163,7 @@ class EnvelopeTerminal final : public TerminalSet {
   TerminalSetup setup_;
   BrakingEnvelope envelope_;
   bool retry_at_rest_ = false;
+  bool stop_line_ = false;  // the inner nodes' stop line is on (envelope_stop_piece.hpp)
   OffsetBand band_;  // Z_DD's band of the narrowest lane in the window ahead of the plan's end
 };
 

@@ -7,8 +7,10 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <random>
 #include <sstream>
+#include <string_view>
 
 #include "model/error.hpp"
 #include "mpc/backup_tracker.hpp"
@@ -328,6 +330,112 @@ TEST(EnvelopeTerminal, RowDerivativesMatchCentralDifferencesThroughTheAssembler)
   }
 }
 
+// The stop line of the inner nodes, v_{k+1}^2 - 2 b (stop_by - s_{k+1}) <= e_0
+// (envelope_stop_piece.hpp), through the assembler near a road's end, where the
+// screening keeps its rows: its Jacobian and Hessian against central differences, its
+// bound e_0 for a measured state above the line, and its rows left out far from a stop.
+TEST(EnvelopeTerminal, StopLineRowsMatchCentralDifferencesThroughTheAssembler) {
+  constexpr int N = 10;
+  MpcConfig config;
+  config.envelope.inner_stop_line = true;
+  const VehicleParams car;
+  const VehicleParams plan_car = planning_car(car, config);
+  const auto set = mpc::make_terminal_set("dd-envelope", {&config, car, plan_car, nullptr});
+  Ipopt::SmartPtr<mpc::PathFollowingNlp> nlp =
+      new mpc::PathFollowingNlp(N, 0.05, car, config.weights, set->constraint_pieces(), nullptr);
+  const SegmentRoad road({{60.0, 0.0}}, 10.0, 12.0);
+  auto& data = nlp->data();
+  data.road = &road;
+  for (auto& lane : data.lanes) lane = {1.6, 1.7};
+  mpc::TerminalContext ctx;
+  ctx.measured = {30.0, 0.0, 0.0, 8.0};
+  ctx.road = &road;
+  set->apply(set->choose(ctx), data);
+  data.x0 = ctx.measured;
+  const double b = config.feasibility_brake_fraction * plan_car.a_comb_max;
+  EXPECT_DOUBLE_EQ(data.stop_line_s, 60.0);
+  EXPECT_DOUBLE_EQ(data.stop_line_brake, b);
+  nlp->screen_envelope_stop_rows();
+  Ipopt::Index n, m, nj, nh;
+  Ipopt::TNLP::IndexStyleEnum style;
+  nlp->get_nlp_info(n, m, nj, nh, style);
+  // The stop rows Ipopt sees, by their index among the active rows, and their nodes.
+  const auto& L = nlp->layout();
+  std::vector<std::pair<int, int>> rows;  // (active row, node)
+  for (int full = 0, active = 0; full < L.num_rows(); ++full) {
+    if (!nlp->row_active(full)) continue;
+    const auto owner = nlp->row_owner(full);
+    if (std::string_view(nlp->piece(owner.piece).name()) == "envelope-stop") rows.push_back({active, owner.instance + 1});
+    ++active;
+  }
+  ASSERT_EQ(static_cast<int>(rows.size()), N);  // nodes 1..N, not N+1
+
+  std::vector<Ipopt::Index> jr(nj), jc(nj), hr(nh), hc(nh);
+  nlp->eval_jac_g(n, nullptr, false, m, nj, jr.data(), jc.data(), nullptr);
+  nlp->eval_h(n, nullptr, false, 1.0, m, nullptr, false, nh, hr.data(), hc.data(), nullptr);
+  std::vector<double> g_lower(m), g_upper(m), x_lower(n), x_upper(n);
+  nlp->get_bounds_info(n, x_lower.data(), x_upper.data(), m, g_lower.data(), g_upper.data());
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> x(n);
+  for (int k = 0; k <= N + 1; ++k) {
+    x[L.var(k, mpc::kS)] = 30.0 + 0.45 * k + 0.1 * u(rng);
+    x[L.var(k, mpc::kD)] = 0.3 * u(rng);
+    x[L.var(k, mpc::kMu)] = 0.1 * u(rng);
+    x[L.var(k, mpc::kV)] = 9.0 + u(rng);
+    if (k <= N) x[L.var(k, mpc::kDelta)] = 0.1 * u(rng), x[L.var(k, mpc::kA)] = u(rng);
+  }
+  auto g_of = [&](const std::vector<double>& at) {
+    std::vector<double> g(m);
+    nlp->eval_g(n, at.data(), true, m, g.data());
+    return g;
+  };
+  auto jacobian_of = [&](const std::vector<double>& at, int row) {
+    std::vector<double> values(nj), out(n, 0.0);
+    nlp->eval_jac_g(n, at.data(), true, m, nj, nullptr, nullptr, values.data());
+    for (int e = 0; e < nj; ++e)
+      if (jr[e] == row) out[jc[e]] += values[e];
+    return out;
+  };
+  const std::vector<double> g = g_of(x);
+  for (const auto& [row, node] : rows) {
+    const int s_col = L.var(node, mpc::kS), v_col = L.var(node, mpc::kV);
+    EXPECT_NEAR(g[row], x[v_col] * x[v_col] - 2.0 * b * (60.0 - x[s_col]), 1e-9) << "node " << node;
+    EXPECT_EQ(g_upper[row], 0.0) << "node " << node;  // v_0^2 = 64 < 2 b 30: below the line
+    const std::vector<double> jac = jacobian_of(x, row);
+    for (int col : {s_col, v_col}) {
+      std::vector<double> xp = x, xm = x;
+      xp[col] += 1e-6;
+      xm[col] -= 1e-6;
+      EXPECT_NEAR(jac[col], (g_of(xp)[row] - g_of(xm)[row]) / 2e-6, 1e-6) << "node " << node << " col " << col;
+      // The Hessian of lambda * row against differences of its Jacobian.
+      std::vector<double> lambda(m, 0.0), hv(nh);
+      lambda[row] = 0.6;
+      nlp->eval_h(n, x.data(), true, 0.0, m, lambda.data(), true, nh, nullptr, nullptr, hv.data());
+      for (int other : {s_col, v_col}) {
+        double h = 0.0;
+        for (int e = 0; e < nh; ++e)
+          if ((hr[e] == std::max(col, other) && hc[e] == std::min(col, other))) h += hv[e];
+        const double diff = 0.6 * (jacobian_of(xp, row)[other] - jacobian_of(xm, row)[other]) / 2e-6;
+        EXPECT_NEAR(h, diff, 1e-5) << "node " << node << " (" << col << ", " << other << ")";
+      }
+    }
+    EXPECT_NEAR(jac[s_col], 2.0 * b, 1e-12);
+    EXPECT_NEAR(jac[v_col], 2.0 * x[v_col], 1e-12);
+  }
+
+  // Above the line (the plant's mismatch): the bound is the measured excess.
+  data.x0 = {40.0, 0.0, 0.0, 9.0};
+  nlp->get_bounds_info(n, x_lower.data(), x_upper.data(), m, g_lower.data(), g_upper.data());
+  EXPECT_NEAR(g_upper[rows.front().first], 81.0 - 2.0 * b * 20.0, 1e-9);
+  // Far from the stop every row is implied by the speed bound: none left in the NLP.
+  data.x0 = {-2000.0, 0.0, 0.0, 9.0};
+  nlp->screen_envelope_stop_rows();
+  for (int full = 0; full < L.num_rows(); ++full)
+    if (std::string_view(nlp->piece(nlp->row_owner(full).piece).name()) == "envelope-stop")
+      EXPECT_FALSE(nlp->row_active(full));
+}
+
 TEST(EnvelopeTerminal, IpoptDerivativeCheckerReportsNoErrors) {
   const std::string report = mpc_test::ipopt_derivative_report(
       parse_terminal("dd-envelope"), mpc_test::straight_then_bend(10.0, 10.0, 1.2, 100.0, 12.0));
@@ -341,13 +449,20 @@ struct StopRun {
   // Steps whose candidate (the previous plan shifted, plus one backup step) violates
   // this step's NLP: with the model as the plant, none (recursive feasibility).
   int candidate_infeasible = 0;
+  int iterations = 0;
   double solve_time_s = 0.0;
 };
 
 // The kinematic plant from `x` with a fixed obstacle at s_obstacle.
-StopRun drive_to_obstacle(const RoadView& road, PathState<double> x, double s_obstacle, int steps) {
+// `horizon_s`: the MPC's; `observe`: called with every measured state and its step.
+StopRun drive_to_obstacle(const RoadView& road, PathState<double> x, double s_obstacle, int steps,
+                          double horizon_s = 2.0,
+                          const std::function<void(const PathState<double>&, const MpcStepResult&)>& observe = {},
+                          bool inner_stop_line = false) {
   MpcConfig config;
   config.terminal = parse_terminal("dd-envelope");
+  config.horizon_s = horizon_s;
+  config.envelope.inner_stop_line = inner_stop_line;
   const VehicleParams car;
   MpcController controller(config, car);
   controller.set_obstacles({s_obstacle});
@@ -364,6 +479,8 @@ StopRun drive_to_obstacle(const RoadView& road, PathState<double> x, double s_ob
                     << r.candidate_violated << " by " << r.candidate_violation;
     }
     run.solve_time_s += r.solve_time_s;
+    run.iterations += r.iterations;
+    if (observe) observe(x, r);
     EXPECT_FALSE(r.terminal_relaxed);
     if (r.solved) {
       // mu_{N+1} = 0, except in the rest set (v_{N+1} = 0: the heading is frozen).
@@ -485,6 +602,42 @@ TEST(EnvelopeTerminal, DrivesABendWithoutFallbacks) {
               1e3 * run.solve_time_s / run.steps);
   EXPECT_EQ(run.fallbacks, 0);
   EXPECT_GT(run.s_max, 200.0);
+}
+
+// A road's end (the route's end in SUMO) at a long horizon (here 6 s), the model as the
+// plant. By default only x_{N+1} is bound by V: the optimum cruises and then brakes for
+// the stop at U(v)'s full planning a_max over the horizon, so the measured state runs
+// above the envelope (which brakes at f a_plan), and a fallback's braking could not
+// take over there (the country road's fallbacks at 9 s before the route's end,
+// docs/design/guarantee.md). With mpc.envelope.inner_stop_line every node stays within
+// braking at f a_plan of the end, and so does the car at every step whose plan is still
+// moving (a plan that ends at rest, the rest set, is its own backup: the rows are off).
+TEST(EnvelopeTerminal, InnerStopLineKeepsTheCarInsideTheEnvelopeBeforeTheRoadsEnd) {
+  const double end = 330.0;
+  const SegmentRoad road({{end, 0.0}}, 10.0, 22.22);
+  const double b = MpcConfig{}.feasibility_brake_fraction * kAPlan;
+  for (bool line : {false, true}) {
+    double worst_excess = -1e9;  // max over the moving steps of v^2 - 2 b (end - s)
+    const StopRun run = drive_to_obstacle(
+        road, {0.0, 0.1, 0.0, 22.0}, 1e9, 700, 6.0,
+        [&](const PathState<double>& x, const MpcStepResult& r) {
+          if (r.plan_states.back().v > 0.0) worst_excess = std::max(worst_excess, x.v * x.v - 2.0 * b * (end - x.s));
+        },
+        line);
+    std::printf("road end at 6 s, inner stop line %s: s_max %.2f m (end %.0f), v_final %.4f m/s, solved %d/%d, "
+                "largest v^2 - 2 b (end - s) %.4f m^2/s^2, Ipopt iterations per step %.2f, mean solve %.2f ms\n",
+                line ? "on" : "off", run.s_max, end, run.v_final, run.solved, run.steps, worst_excess,
+                double(run.iterations) / run.steps, 1e3 * run.solve_time_s / run.steps);
+    EXPECT_EQ(run.fallbacks, 0);
+    EXPECT_EQ(run.solved, run.steps);
+    EXPECT_LE(run.s_max, end + 1e-4);
+    EXPECT_GT(run.s_max, end - 1.0);
+    EXPECT_LT(run.v_final, 1e-3);
+    if (line)
+      EXPECT_LE(worst_excess, 1e-3);
+    else
+      EXPECT_GT(worst_excess, 10.0);  // braking at 1.44 instead of 1.152 m/s^2 for seconds
+  }
 }
 
 TEST(EnvelopeTerminal, RefusesAKmaxUnknownAboveTheCarsSteeringBound) {
