@@ -94,8 +94,9 @@ struct EnvelopeConfig {
   double kmax_unknown = 0.2;
   double grid_spacing_m = 1.0;  // [m] grid of the backward pass, in (0, 1]
   // Every inner node within braking at f a_plan of the road's end or an obstacle, not
-  // only x_{N+1} within V (mpc/envelope_stop_piece.hpp). Off: measured on the country
-  // road at 9 s it keeps the car inside the envelope but Ipopt fails more often.
+  // only x_{N+1} within V (mpc/envelope_stop_piece.hpp). Off: on the country road at
+  // 9 s it kept the car inside the envelope but Ipopt failed more often
+  // (docs/design/guarantee.md).
   bool inner_stop_line = false;
 };
 
