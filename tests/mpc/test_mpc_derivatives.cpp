@@ -266,17 +266,24 @@ TEST_P(NlpDerivatives, ScreenedProblemIsTheFullProblemWithoutTheOmittedRows) {
   const Matrix J_full = jacobian(x);
   const std::vector<double> g_full = constraints(x);
 
+  // The rows in the problem before the road screening (the fixture's m_ rows; rows of
+  // other groups may be out already, as dd-envelope's inner stop line is by default).
+  std::vector<char> was_active(layout.num_rows());
+  for (int row = 0; row < layout.num_rows(); ++row) was_active[row] = nlp_->row_active(row);
   nlp_->screen_road_rows(x.data(), 0.5);  // keeps the nodes that are closer than 0.5 m to an edge
   ASSERT_GT(nlp_->active_road_nodes(), 0);
   ASSERT_LT(nlp_->active_road_nodes(), N_ + 1);
   Ipopt::Index n, m, nj, nh;
   nlp_->get_nlp_info(n, m, nj, nh, style_);
-  // The kept full rows, in order: every row but the omitted nodes' road rows.
+  // The kept rows, in order, as indices among the m_ rows before: every row but the
+  // omitted nodes' road rows.
   std::vector<int> kept;
-  for (int row = 0; row < m_; ++row) {
+  for (int row = 0, index = 0; row < layout.num_rows(); ++row) {
+    if (!was_active[row]) continue;
     const auto owner = nlp_->row_owner(row);
     const bool road = std::string(nlp_->piece(owner.piece).row_group()) == mpc::kRoadGroup;
-    if (!road || nlp_->road_margin(x.data(), owner.instance + 1) < 0.5) kept.push_back(row);
+    if (!road || nlp_->road_margin(x.data(), owner.instance + 1) < 0.5) kept.push_back(index);
+    ++index;
   }
   ASSERT_EQ(static_cast<int>(kept.size()), m);
   std::vector<double> g(m), lam(m), jv(nj);
