@@ -157,8 +157,7 @@ mpc:
     # of the road's end or an obstacle (src/mpc/envelope_stop_piece.hpp), not only the
     # terminal node within V: a tightening that keeps the car inside the envelope at a
     # long horizon. Off: country road, dd-envelope at 9 s, 164 -> 513 fallback steps
-    # with the line also at the loaded road's receding end and at leaders (Ipopt's
-    # iteration limit with a feasible candidate; docs/design/guarantee.md).
+    # (Ipopt's iteration limit with a feasible candidate; docs/design/guarantee.md).
     inner_stop_line: false
 
   # Ipopt 3.11.9 options, applied in this order (any Ipopt option may be added here).
