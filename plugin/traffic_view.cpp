@@ -33,7 +33,11 @@ double time_to_cover(double distance, double speed) {
 TrafficView::TrafficView(sumo::SumoApi& api, const sumo::RouteLanes& lanes, std::string ego_id)
     : api_(api), lanes_(lanes), ego_(std::move(ego_id)) {
   double s = 0.0;
+  std::string approach;
   for (const sumo::LaneSpan& span : lanes_.lanes()) {
+    junction_lanes_.push_back(span.edge.empty() ? junction_neighbour_lanes(api_, lanes_, approach, span.lane)
+                                                : std::vector<std::string>{});
+    if (!span.edge.empty()) approach = span.lane;
     lane_start_.push_back(s);
     const double length = api_.lane_length(span.lane), shape = sumo::polyline_length(api_.lane_shape(span.lane));
     lane_scale_.push_back(length > 0 ? shape / length : 1.0);
@@ -120,9 +124,38 @@ std::optional<LeaderView> TrafficView::find_leader(const Road& road, double fron
       best = LeaderView{id, *rear, api_.vehicle_speed(id), length, 0.0, 0.0};
     }
   }
+  const double until = std::min(front_s + range, best ? best->rear_s : std::numeric_limits<double>::infinity());
+  if (std::optional<LeaderView> blocker = junction_blocker(road, front_s, until)) best = std::move(blocker);
   if (best) {
     best->decel = api_.vehicle_decel(best->id);
     best->emergency_decel = api_.vehicle_emergency_decel(best->id);
+  }
+  return best;
+}
+
+// The nearest vehicle on the junction lanes beside the route's internal lanes whose
+// footprint stands in the path ahead of the front bumper and before `until_s`, as a
+// leader at the near end of the part in the path, moving at its speed along it.
+std::optional<LeaderView> TrafficView::junction_blocker(const Road& road, double front_s, double until_s) {
+  const std::vector<sumo::LaneSpan>& spans = lanes_.lanes();
+  std::optional<LeaderView> best;
+  for (std::size_t i = 0; i < spans.size(); ++i) {
+    if (junction_lanes_[i].empty() || lane_start_[i + 1] < front_s - 10.0) continue;
+    if (lane_start_[i] > until_s) break;
+    const double hint = lane_start_[i] + 0.5 * spans[i].length;
+    if (hint < road.start() || hint > road.length()) continue;
+    for (const std::string& lane : junction_lanes_[i])
+      for (const std::string& id : api_.lane_vehicle_ids(lane)) {
+        if (id == ego_) continue;
+        if (band_half_width_ < 0) band_half_width_ = 0.5 * api_.type_width(api_.vehicle_type(ego_)) + kJunctionBandMarginM;
+        const Footprint footprint{api_.vehicle_front(id), (90.0 - api_.vehicle_angle_deg(id)) * std::numbers::pi / 180.0,
+                                  api_.vehicle_length(id), api_.type_width(api_.vehicle_type(id))};
+        const std::optional<PathBlock> block = footprint_on_path(road, footprint, band_half_width_, hint);
+        if (!block || block->begin_s <= front_s || block->begin_s > until_s) continue;
+        if (best && block->begin_s >= best->rear_s) continue;
+        const double speed = std::max(0.0, api_.vehicle_speed(id) * block->heading_cos);
+        best = LeaderView{id, block->begin_s, speed, block->end_s - block->begin_s, 0.0, 0.0};
+      }
   }
   return best;
 }

@@ -1,14 +1,16 @@
 #pragma once
 // What the ego sees of the traffic each step (SPEC 8.2), in the plugin's path
 // coordinate s (the Road fed from the ego's route lanes, road_feed.hpp): the nearest
-// vehicle ahead on the ego's lane sequence (internal junction lanes included), the
-// next traffic light on the path, and the state of the ego's next junction link.
+// vehicle ahead on the ego's lane sequence (internal junction lanes included) or
+// standing in its path inside a junction on another connection's internal lane
+// (junction_obstacle.hpp), the next traffic light on the path, and the state of the ego's next junction link.
 // Everything is read through SumoApi, so the fake in tests/plugin can script it.
 #include <limits>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "junction_obstacle.hpp"
 #include "road/road.hpp"
 #include "route_lanes.hpp"
 #include "sumo_api.hpp"
@@ -71,6 +73,7 @@ class TrafficView {
 
  private:
   std::optional<LeaderView> find_leader(const Road& road, double front_s, double range);
+  std::optional<LeaderView> junction_blocker(const Road& road, double front_s, double until_s);
   std::optional<SignalView> next_signal(double front_s);
   struct NextLink {
     std::size_t from = 0, to = 0;  // route lane indices: the approach lane, the next edge lane
@@ -86,6 +89,10 @@ class TrafficView {
   std::string ego_;
   std::vector<double> lane_start_;  // size lanes + 1 (the last: the route's end)
   std::vector<double> lane_scale_;  // shape length / SUMO lane length
+  // Per route lane: for an internal lane, the junction's lanes whose vehicles may
+  // stand in its path (junction_neighbour_lanes); empty for an edge lane.
+  std::vector<std::vector<std::string>> junction_lanes_;
+  double band_half_width_ = -1.0;  // the ego's half width plus kJunctionBandMarginM, once read
 };
 
 }  // namespace advroad

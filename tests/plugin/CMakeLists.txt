@@ -1,4 +1,4 @@
-advroad_add_test(test_plugin SOURCES test_route_lanes.cpp test_lane_change.cpp test_scenario.cpp test_cosim.cpp test_traffic.cpp test_yield.cpp
+advroad_add_test(test_plugin SOURCES test_route_lanes.cpp test_lane_change.cpp test_scenario.cpp test_cosim.cpp test_traffic.cpp test_junction_obstacle.cpp test_yield.cpp
                  test_ego_vehicle.cpp test_internal_lane_hold.cpp test_ssm_summary.cpp test_fleet.cpp LIBS advroad_plugin)
 target_include_directories(test_plugin PRIVATE ${PROJECT_SOURCE_DIR}/plugin)
 
@@ -145,6 +145,42 @@ outputs:
   set_tests_properties(run.foreign_net.cross.traci PROPERTIES LABELS "sumo;integration;traci" TIMEOUT 600)
   set_tests_properties(run.foreign_net.cross PROPERTIES LABELS "sumo;integration" TIMEOUT 600)
   set_tests_properties(run.foreign_net.cross.metrics PROPERTIES LABELS "sumo;integration" DEPENDS run.foreign_net.cross)
+endif()
+
+# SUMO's "square" game network with its own traffic (tools/game/square, its
+# square.rou.xml: flows with random turns and emergency vehicles). The ego from A0B0
+# through B0 (a left turn) and straight through B1 to 30 m into B1top1 (228 m,
+# dd-envelope at 2 s). At B1 a car from the ego's lane waits inside the junction to
+# turn left (on :B1_10_0, then :B1_20_0), its rear over the ego's straight internal
+# lane :B1_9_0: no route lane of the ego's holds it, and the ego ran into it until
+# such cars were obstacles (junction_obstacle.hpp).
+set(SQUARE "${ADVROAD_SUMO_HOME}/tools/game/square")
+if(EXISTS "${SQUARE}/square.net.xml" AND EXISTS "${SQUARE}/square.rou.xml")
+  file(WRITE ${RUNS}/square-junction.yaml
+"name: sumo-game-square
+sumo:
+  net: ${SQUARE}/square.net.xml
+  routes: [${SQUARE}/square.rou.xml]
+ego:
+  from: A0B0
+  to: B1top1
+controller:
+  terminal: dd-envelope
+  horizon_s: 2.0
+end:
+  edge: B1top1
+  pos: 30
+  time_limit_s: 150
+outputs:
+  fcd: false
+")
+  add_test(NAME run.traffic.square_junction COMMAND $<TARGET_FILE:advroad> run ${RUNS}/square-junction.yaml --out ${RUNS}/square-junction)
+  add_test(NAME run.traffic.square_junction.metrics
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${RUNS}/square-junction/metrics.json
+                   completed == true collisions == 0 road_departures == 0 teleports == 0 red_light_entries == 0 distance_m > 220)
+  set_tests_properties(run.traffic.square_junction PROPERTIES LABELS "sumo;integration;traffic" TIMEOUT 600)
+  set_tests_properties(run.traffic.square_junction.metrics PROPERTIES LABELS "sumo;integration;traffic"
+                       DEPENDS run.traffic.square_junction)
 endif()
 
 # The ego's vehicle class, vType and routing (issue #18).
