@@ -14,7 +14,7 @@ constexpr double kOutlineStepM = 0.5;
 // branch of the road.
 constexpr double kFootWindowM = 30.0;
 
-bool contains(const std::vector<std::string>& list, const std::string& item) {
+bool lane_listed(const std::vector<std::string>& list, const std::string& item) {
   return std::find(list.begin(), list.end(), item) != list.end();
 }
 
@@ -77,7 +77,7 @@ std::vector<std::string> junction_neighbour_lanes(sumo::SumoApi& api, const sumo
   for (const sumo::LaneSpan& span : lanes.lanes()) route.push_back(span.lane);
   std::vector<std::string> out;
   const auto add = [&](const std::string& lane) {
-    if (!lane.empty() && !contains(route, lane) && !contains(out, lane)) out.push_back(lane);
+    if (!lane.empty() && !lane_listed(route, lane) && !lane_listed(out, lane)) out.push_back(lane);
   };
   if (!approach_lane.empty())
     for (const sumo::LaneLink& link : api.lane_links(approach_lane)) {

@@ -19,7 +19,7 @@ namespace {
 // Along x: edge a (60 m), the straight internal lane :j_0_0 (10 m), edge b. From a
 // also a left turn: :j_1_0 (bending off to y = 2 at its end, where a turning car
 // waits), continued by :j_2_0 to edge c; and :k_0_0, another approach's lane across.
-FakeSumo junction_network() {
+FakeSumo turning_network() {
   FakeSumo sumo;
   sumo.add_lane("a", 0, {{0, 0}, {30, 0}, {60, 0}});
   sumo.add_lane(":j_0", 0, {{60, 0}, {70, 0}});
@@ -38,14 +38,14 @@ FakeSumo junction_network() {
 }
 
 TEST(JunctionObstacle, LooksAtTheOtherConnectionsFromTheApproachLaneAndTheCrossingLanes) {
-  FakeSumo sumo = junction_network();
+  FakeSumo sumo = turning_network();
   sumo::RouteLanes lanes(sumo, {"a", "b"}, 0);
   EXPECT_EQ(junction_neighbour_lanes(sumo, lanes, "a_0", ":j_0_0"),
             (std::vector<std::string>{":j_1_0", ":j_2_0", ":k_0_0"}));
 }
 
 TEST(JunctionObstacle, AFootprintBlocksThePathWhereItComesWithinTheBand) {
-  FakeSumo sumo = junction_network();
+  FakeSumo sumo = turning_network();
   sumo::RouteLanes lanes(sumo, {"a", "b"}, 0);
   const Road road = road_of(lanes);
   const double band = 0.9 + kJunctionBandMarginM;
@@ -67,7 +67,7 @@ TEST(JunctionObstacle, AFootprintBlocksThePathWhereItComesWithinTheBand) {
 }
 
 TEST(JunctionObstacle, ACarWaitingToTurnInsideTheJunctionIsTheLeader) {
-  FakeSumo sumo = junction_network();
+  FakeSumo sumo = turning_network();
   sumo::RouteLanes lanes(sumo, {"a", "b"}, 0);
   const Road road = road_of(lanes);
   sumo.place("ego", "a_0", 40.0, 8.0);
