@@ -10,6 +10,7 @@
 
 #include "controlled_vehicle.hpp"
 #include "fleet.hpp"
+#include "id_list.hpp"
 #include "model/error.hpp"
 #include "mpc/ipopt_interposition.hpp"
 #include "run_config.hpp"
@@ -21,10 +22,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-bool contains(const std::vector<std::string>& ids, const std::string& id) {
-  return std::find(ids.begin(), ids.end(), id) != ids.end();
-}
 
 // The solves run in parallel only where each controller's Ipopt keeps all its state
 // to itself: with advroad's LDL^T (per-solver handles, ipopt_interposition.cpp). Ipopt

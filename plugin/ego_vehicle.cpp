@@ -8,6 +8,7 @@
 
 #include "model/config.hpp"
 #include "model/error.hpp"
+#include "id_list.hpp"
 
 namespace advroad {
 namespace {
@@ -16,10 +17,6 @@ constexpr const char* kEgoType = "advroad_ego";
 // [m] a vType's length and width must match the car's this closely (SUMO keeps
 // the values of the XML, which name centimetres at most).
 constexpr double kSizeToleranceM = 1e-3;
-
-bool contains(const std::vector<std::string>& ids, const std::string& id) {
-  return std::find(ids.begin(), ids.end(), id) != ids.end();
-}
 
 // The scenario's vType, checked against the car: the MPC's model and the car SUMO
 // sees must be the same size.

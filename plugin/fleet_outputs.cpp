@@ -17,7 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-double number(const std::string& text) { return text.empty() ? 0.0 : std::strtod(text.c_str(), nullptr); }
+double number_or_zero(const std::string& text) { return text.empty() ? 0.0 : std::strtod(text.c_str(), nullptr); }
 
 void add_trip(TripTotals& t, const Trip& trip) {
   t.mean_duration_s += trip.duration_s;  // sums until averaged
@@ -51,10 +51,10 @@ std::vector<Trip> read_trips(const fs::path& tripinfo) {
   for (std::size_t at = trips.find("<tripinfo "); at != std::string::npos; at = trips.find("<tripinfo ", at + 1)) {
     Trip t;
     t.id = xml_attribute(trips, at, "id");
-    t.duration_s = number(xml_attribute(trips, at, "duration"));
-    t.route_length_m = number(xml_attribute(trips, at, "routeLength"));
-    t.time_loss_s = number(xml_attribute(trips, at, "timeLoss"));
-    t.halts = std::lround(number(xml_attribute(trips, at, "waitingCount")));
+    t.duration_s = number_or_zero(xml_attribute(trips, at, "duration"));
+    t.route_length_m = number_or_zero(xml_attribute(trips, at, "routeLength"));
+    t.time_loss_s = number_or_zero(xml_attribute(trips, at, "timeLoss"));
+    t.halts = std::lround(number_or_zero(xml_attribute(trips, at, "waitingCount")));
     out.push_back(std::move(t));
   }
   return out;
@@ -72,7 +72,7 @@ std::optional<NetworkFigures> read_network_figures(const fs::path& dir, const st
   for (TripTotals* t : {&n.all, &n.fleet, &n.others}) average(*t);
   const std::string steps = read_sumo_output(dir / "summary.xml").value_or("");
   for (std::size_t at = steps.find("<step "); at != std::string::npos; at = steps.find("<step ", at + 1))
-    n.max_halting = std::max(n.max_halting, static_cast<int>(number(xml_attribute(steps, at, "halting"))));
+    n.max_halting = std::max(n.max_halting, static_cast<int>(number_or_zero(xml_attribute(steps, at, "halting"))));
   return n;
 }
 

@@ -9,6 +9,7 @@
 #include <fmt/ranges.h>
 
 #include "model/error.hpp"
+#include "id_list.hpp"
 
 namespace advroad::sumo {
 
@@ -21,10 +22,6 @@ double polyline_length(const std::vector<Point>& points) {
 }
 
 namespace {
-
-bool contains(const std::vector<std::string>& names, const std::string& name) {
-  return std::find(names.begin(), names.end(), name) != names.end();
-}
 
 int lane_index(const std::string& lane) { return std::stoi(lane.substr(lane.rfind('_') + 1)); }
 
