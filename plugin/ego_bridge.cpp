@@ -25,7 +25,7 @@ std::string lane_before(const std::vector<sumo::LaneSpan>& spans, const std::str
 }  // namespace
 
 Pose2 centre_from_sumo(const SumoPlacement& p, double length) {
-  const double yaw = (90.0 - p.angle_deg) * std::numbers::pi / 180.0;
+  const double yaw = sumo::yaw_from_sumo_angle(p.angle_deg);
   return {p.front.x - 0.5 * length * std::cos(yaw), p.front.y - 0.5 * length * std::sin(yaw), yaw};
 }
 
@@ -75,7 +75,7 @@ void EgoBridge::hold_on_internal_lane(SumoPlacement& p, const sumo::RouteLanes& 
   // SUMO's lane positions run along the lane's length, which an imported network may
   // give unlike its shape's.
   const double pos_per_m = api_.lane_length(lane) / shape_length;
-  const double heading = (90.0 - p.angle_deg) * std::numbers::pi / 180.0;
+  const double heading = sumo::yaw_from_sumo_angle(p.angle_deg);
   const double ux = std::cos(heading), uy = std::sin(heading);
   const sumo::Point now = api_.vehicle_front(ego_.id);
   const double new_pos = prev_pos + ((p.front.x - now.x) * ux + (p.front.y - now.y) * uy) * pos_per_m;

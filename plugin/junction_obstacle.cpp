@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "id_list.hpp"
+
 namespace advroad {
 namespace {
 
@@ -13,10 +15,6 @@ constexpr double kOutlineStepM = 0.5;
 // [m] a projection farther along s than this from the hint is a foot on another
 // branch of the road.
 constexpr double kFootWindowM = 30.0;
-
-bool lane_listed(const std::vector<std::string>& list, const std::string& item) {
-  return std::find(list.begin(), list.end(), item) != list.end();
-}
 
 // Points along the rectangle's outline, corners included.
 std::vector<sumo::Point> outline(const Footprint& f) {
@@ -77,7 +75,7 @@ std::vector<std::string> junction_neighbour_lanes(sumo::SumoApi& api, const sumo
   for (const sumo::LaneSpan& span : lanes.lanes()) route.push_back(span.lane);
   std::vector<std::string> out;
   const auto add = [&](const std::string& lane) {
-    if (!lane.empty() && !lane_listed(route, lane) && !lane_listed(out, lane)) out.push_back(lane);
+    if (!lane.empty() && !contains(route, lane) && !contains(out, lane)) out.push_back(lane);
   };
   if (!approach_lane.empty())
     for (const sumo::LaneLink& link : api.lane_links(approach_lane)) {

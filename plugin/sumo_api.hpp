@@ -7,6 +7,7 @@
 // libsumo holds one simulation per process: never start two.
 #include <memory>
 #include <stdexcept>
+#include <numbers>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,6 +17,10 @@ namespace advroad::sumo {
 struct Point {
   double x = 0.0, y = 0.0;
 };
+
+// SUMO's vehicle angle (degrees, clockwise from north) as a heading (radians,
+// counter-clockwise from +x).
+inline double yaw_from_sumo_angle(double angle_deg) { return (90.0 - angle_deg) * std::numbers::pi / 180.0; }
 
 // A connection from a lane to a lane of another edge, through an internal
 // junction lane (empty when the lanes meet directly), and its state now (SUMO's

@@ -148,7 +148,7 @@ std::optional<LeaderView> TrafficView::junction_blocker(const Road& road, double
       for (const std::string& id : api_.lane_vehicle_ids(lane)) {
         if (id == ego_) continue;
         if (band_half_width_ < 0) band_half_width_ = 0.5 * api_.type_width(api_.vehicle_type(ego_)) + kJunctionBandMarginM;
-        const Footprint footprint{api_.vehicle_front(id), (90.0 - api_.vehicle_angle_deg(id)) * std::numbers::pi / 180.0,
+        const Footprint footprint{api_.vehicle_front(id), sumo::yaw_from_sumo_angle(api_.vehicle_angle_deg(id)),
                                   api_.vehicle_length(id), api_.type_width(api_.vehicle_type(id))};
         const std::optional<PathBlock> block = footprint_on_path(road, footprint, band_half_width_, hint);
         if (!block || block->begin_s <= front_s || block->begin_s > until_s) continue;
@@ -166,7 +166,7 @@ std::optional<double> TrafficView::rear_on_path(const Road& road, const std::str
                                                 double hint) const {
   if (hint < road.start() || hint > road.length()) return hint;
   const sumo::Point front = api_.vehicle_front(id);
-  const double yaw = (90.0 - api_.vehicle_angle_deg(id)) * std::numbers::pi / 180.0;
+  const double yaw = sumo::yaw_from_sumo_angle(api_.vehicle_angle_deg(id));
   const double x = front.x - length * std::cos(yaw), y = front.y - length * std::sin(yaw);
   const FrenetPose foot = road.project(x, y, yaw, hint);
   if (std::abs(foot.s - hint) > kFootCaptureM) return hint;  // a foot on another branch of the road
