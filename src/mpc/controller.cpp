@@ -20,6 +20,7 @@
 #include "mpc/solve_attempts.hpp"
 #include "mpc/terminal_set.hpp"
 #include "mpc/terminal_zdd.hpp"
+#include "mpc/thread_cpu_time.hpp"
 #include "mpc/warm_start.hpp"
 
 namespace advroad {
@@ -52,6 +53,12 @@ void tune_malloc(int top_pad_mb) {
   static const bool done = [&] { return mallopt(M_TOP_PAD, top_pad_mb * 1024 * 1024) == 1; }();
   (void)done;
 }
+
+// When a step's solve began, by the wall clock and by the solving thread's CPU time.
+struct SolveClock {
+  std::chrono::steady_clock::time_point wall;
+  double cpu = 0.0;
+};
 
 }  // namespace
 
@@ -128,7 +135,7 @@ struct MpcController::Impl {
     if (hold_at_rest(measured, last_applied, road, terminal, result)) return result;
 
     const std::vector<mpc::SolveAttempt> attempts = solve_attempts(terminal, start, measured, road, step_index);
-    std::chrono::steady_clock::time_point t0;
+    SolveClock t0;
     Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
     const mpc::SolveAttempt* solved = nullptr;
     for (const mpc::SolveAttempt& attempt : attempts) {
@@ -136,7 +143,8 @@ struct MpcController::Impl {
       solved = &attempt;
       if (mpc::converged(status)) break;
     }
-    result.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    result.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0.wall).count();
+    result.solve_cpu_s = mpc::thread_cpu_seconds() - t0.cpu;
     result.ipopt_status = mpc::status_name(status);
     counters.iterations += result.iterations;
 
@@ -238,7 +246,7 @@ struct MpcController::Impl {
   // keeps its warm start for the others; the solve time counts from there.
   Ipopt::ApplicationReturnStatus run_attempt(const mpc::SolveAttempt& attempt, const PathState<double>& measured,
                                              const Input<double>& last_applied, const RoadView& road,
-                                             MpcStepResult& result, std::chrono::steady_clock::time_point& t0) {
+                                             MpcStepResult& result, SolveClock& t0) {
     mpc::PrimalDual& start = nlp->start();
     const bool first = attempt.kind == mpc::SolveAttempt::Kind::first;
     if (!first) {
@@ -254,7 +262,7 @@ struct MpcController::Impl {
     if (nlp->screen_envelope_stop_rows()) rows_changed = true;
     const bool same_structure = attempt.may_reuse_structure && attempt.terminal.form == last_form && !rows_changed;
     if (first) {
-      t0 = std::chrono::steady_clock::now();
+      t0 = {std::chrono::steady_clock::now(), mpc::thread_cpu_seconds()};
       retry_start = start;
     }
     const Ipopt::ApplicationReturnStatus status =

@@ -25,7 +25,8 @@ struct MpcStepResult {
   Input<double> input{0.0, 0.0};  // always finite and inside its limits and U(v)
   bool solved = false;            // Ipopt converged to an acceptable point
   int iterations = 0;
-  double solve_time_s = 0.0;
+  double solve_time_s = 0.0;      // wall clock, from the first attempt to the last
+  double solve_cpu_s = 0.0;       // the solving thread's CPU time over the same span
   std::string status;             // Ipopt status name or "fallback"
   double kmax_used = 0.0, kmax_ahead = 0.0;
   Fallback fallback = Fallback::none;

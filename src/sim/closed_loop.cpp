@@ -46,6 +46,7 @@ StepRecord ClosedLoop::step(const Road& road, const InputOverride& override_inpu
   r.ref_offset = 0.5 * (lane.right - lane.left);
   r.edge_margin = edge_margin(x.d, frenet.mu, car_, lane);
   r.solve_time_s = result.solve_time_s;
+  r.solve_cpu_s = result.solve_cpu_s;
   r.iterations = result.iterations;
   r.status = result.status == result.ipopt_status ? result.status : result.status + ":" + result.ipopt_status;
   r.fallback = result.fallback;

@@ -120,8 +120,13 @@ std::vector<MetricSpec> build_schema() {
        "mean over the steps of Ipopt's iterations",  //
        tolerance({}, 0.5, "higher"), no_row()},
       {"solve_time_mean_s", kNumber, "s", kLoop, field<&RunMetrics::solve_time_mean_s>,
-       "mean over the steps of the MPC solve's wall-clock time",  //
-       tolerance({}, 9.0, "higher"), row(0, "mean solve time [s]", "{:.4f}", true)},
+       "mean over the steps of the MPC solve's wall-clock time (it grows with the machine's load: shown, the gate "
+       "bounds solve_cpu_mean_s)",  //
+       shown(), row(0, "mean solve time [s]", "{:.4f}", true)},
+      {"solve_cpu_mean_s", kNumber, "s", kLoop, field<&RunMetrics::solve_cpu_mean_s>,
+       "mean over the steps of the CPU time the solving thread spent in the MPC solve; unlike the wall-clock time "
+       "it does not count the time the thread waited for a core",  //
+       tolerance({}, 4.0, "higher"), no_row()},
       {"solve_time_p95_s", kNumber, "s", kLoop, field<&RunMetrics::solve_time_p95_s>,
        "95th percentile (nearest rank) of the solve times",  //
        shown(), no_row()},

@@ -16,7 +16,7 @@ RunMetrics compute_metrics(const std::vector<StepRecord>& records, bool complete
   m.min_edge_margin_m = records.front().edge_margin;
   std::vector<double> times;
   times.reserve(records.size());
-  double sum_abs_d = 0, sum_comb = 0, sum_time = 0, sum_iter = 0;
+  double sum_abs_d = 0, sum_comb = 0, sum_time = 0, sum_cpu = 0, sum_iter = 0;
   for (const StepRecord& r : records) {
     if (r.edge_margin < 0) ++m.road_departures;
     m.min_edge_margin_m = std::min(m.min_edge_margin_m, r.edge_margin);
@@ -38,6 +38,7 @@ RunMetrics compute_metrics(const std::vector<StepRecord>& records, bool complete
     if (r.fallback == Fallback::none && r.network_fallback != network_fallback_name(NetworkFallback::none))
       ++m.network_fallback_steps;
     sum_time += r.solve_time_s;
+    sum_cpu += r.solve_cpu_s;
     sum_iter += r.iterations;
     times.push_back(r.solve_time_s);
     m.solve_time_max_s = std::max(m.solve_time_max_s, r.solve_time_s);
@@ -49,6 +50,7 @@ RunMetrics compute_metrics(const std::vector<StepRecord>& records, bool complete
   m.mean_abs_d_m = sum_abs_d / n;
   m.comb_acc_mean = sum_comb / n;
   m.solve_time_mean_s = sum_time / n;
+  m.solve_cpu_mean_s = sum_cpu / n;
   m.iterations_mean = sum_iter / n;
   std::sort(times.begin(), times.end());
   m.solve_time_p95_s = times[static_cast<std::size_t>(std::ceil(0.95 * n)) - 1];

@@ -35,6 +35,7 @@ struct RunMetrics {
   double solve_time_mean_s = 0.0;
   double solve_time_p95_s = 0.0;
   double solve_time_max_s = 0.0;
+  double solve_cpu_mean_s = 0.0;  // the solving thread's CPU time: what the machine's load does not inflate
   double iterations_mean = 0.0;
 };
 

@@ -71,6 +71,7 @@ const std::vector<Column>& columns() {
       added(number("signal_dist", "{:.3f}", &StepRecord::signal_dist)),
       added(integer("cut_in", &StepRecord::cut_in)),
       added(number("ref_offset", "{:.4f}", &StepRecord::ref_offset)),
+      added(number("solve_cpu_s", "{:.6f}", &StepRecord::solve_cpu_s)),
   };
   return all;
 }

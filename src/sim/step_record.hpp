@@ -21,7 +21,8 @@ struct StepRecord {
   double lane_left = 0.0, lane_right = 0.0;
   double edge_margin = 0.0;  // nearest car corner to the lane edge, > 0 inside
   // Solver.
-  double solve_time_s = 0.0;
+  double solve_time_s = 0.0;  // wall clock
+  double solve_cpu_s = 0.0;   // the solving thread's CPU time
   int iterations = 0;
   std::string status;
   Fallback fallback = Fallback::none;

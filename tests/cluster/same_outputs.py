@@ -14,7 +14,7 @@ import re
 import sys
 from pathlib import Path
 
-TIMING = re.compile(r"solve_time|wall_time|wall_s|real_time_factor")
+TIMING = re.compile(r"solve_time|solve_cpu|wall_time|wall_s|real_time_factor")
 TIMING_LINE = re.compile(r"solve time|wall|took", re.IGNORECASE)  # a row or sentence that reports times
 TIMING_COLUMN = re.compile(r"solve|wall", re.IGNORECASE)  # a Markdown column of times
 SKIP = {"shard.json", "run.log"}

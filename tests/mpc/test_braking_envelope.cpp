@@ -431,9 +431,11 @@ TEST(EnvelopeTerminal, StopLineRowsMatchCentralDifferencesThroughTheAssembler) {
   // Far from the stop every row is implied by the speed bound: none left in the NLP.
   data.x0 = {-2000.0, 0.0, 0.0, 9.0};
   nlp->screen_envelope_stop_rows();
-  for (int full = 0; full < L.num_rows(); ++full)
-    if (std::string_view(nlp->piece(nlp->row_owner(full).piece).name()) == "envelope-stop")
+  for (int full = 0; full < L.num_rows(); ++full) {
+    if (std::string_view(nlp->piece(nlp->row_owner(full).piece).name()) == "envelope-stop") {
       EXPECT_FALSE(nlp->row_active(full));
+    }
+  }
 }
 
 TEST(EnvelopeTerminal, IpoptDerivativeCheckerReportsNoErrors) {
@@ -484,7 +486,9 @@ StopRun drive_to_obstacle(const RoadView& road, PathState<double> x, double s_ob
     EXPECT_FALSE(r.terminal_relaxed);
     if (r.solved) {
       // mu_{N+1} = 0, except in the rest set (v_{N+1} = 0: the heading is frozen).
-      if (r.plan_states.back().v > 0.0) EXPECT_EQ(r.plan_states.back().mu, 0.0);
+      if (r.plan_states.back().v > 0.0) {
+        EXPECT_EQ(r.plan_states.back().mu, 0.0);
+      }
       for (const PathState<double>& p : r.plan_states) run.plan_s_max = std::max(run.plan_s_max, p.s);
     }
     last = r.input;

@@ -1,6 +1,8 @@
 // advroad replaces Ipopt 3.11's getrusage-based CpuTime() and SysTime() by a
 // monotonic clock (src/mpc/ipopt_interposition.cpp). These tests check that libipopt
-// itself uses the replacement, not only code compiled against its header.
+// itself uses the replacement, not only code compiled against its header, and that the
+// thread CPU clock the controller records beside it (mpc/thread_cpu_time.hpp) leaves
+// out the time a thread does not run.
 #include <gtest/gtest.h>
 
 #include <coin/IpIpoptApplication.hpp>
@@ -8,6 +10,8 @@
 #include <coin/IpTNLP.hpp>
 #include <coin/IpUtils.hpp>
 #include <dlfcn.h>
+
+#include "mpc/thread_cpu_time.hpp"
 
 #include <chrono>
 #include <thread>
@@ -95,6 +99,19 @@ TEST(IpoptClock, IpoptsCpuTimeOfASolveCountsTheTimeItWaited) {
   // getrusage would report almost nothing for time spent asleep.
   EXPECT_GE(app->Statistics()->TotalCpuTime(), 0.9 * slept);
   EXPECT_EQ(app->Statistics()->TotalSysTime(), 0.0);
+}
+
+TEST(ThreadCpuTime, LeavesOutTheTimeTheThreadSleepsAndCountsItsWork) {
+  const double before_sleep = mpc::thread_cpu_seconds();
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const double slept = mpc::thread_cpu_seconds() - before_sleep;
+  EXPECT_GE(slept, 0.0);
+  EXPECT_LT(slept, 0.05) << "the thread's CPU time grew while it slept";
+
+  const double before_work = mpc::thread_cpu_seconds();
+  volatile double sink = 0.0;
+  while (mpc::thread_cpu_seconds() - before_work < 0.02) sink = sink + 1.0;
+  EXPECT_GE(mpc::thread_cpu_seconds() - before_work, 0.02);
 }
 
 }  // namespace

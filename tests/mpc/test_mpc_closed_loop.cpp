@@ -78,6 +78,21 @@ TEST(MpcClosedLoop, StraightRoadReachesTheSpeedLimitOnTheCentreLine) {
   EXPECT_EQ(stats.fallbacks, 0);
 }
 
+// Every solved step records its CPU time, which cannot exceed its wall-clock time on
+// the one thread that solved it.
+TEST(MpcClosedLoop, SolvedStepsRecordTheirCpuTimeWithinTheirWallTime) {
+  const SegmentRoad road({{500.0, 0.0}}, 10.0, 10.0);
+  MpcController controller(short_horizon(TerminalVariant::dd_adaptive), VehicleParams{});
+  int solved = 0;
+  run_loop(controller, road, {0, 0, 0, 0}, 20, [&](const PathState<double>&, const MpcStepResult& r) {
+    if (!r.solved || r.iterations == 0) return;  // a hold at rest solves nothing
+    ++solved;
+    EXPECT_GT(r.solve_cpu_s, 0.0);
+    EXPECT_LE(r.solve_cpu_s, r.solve_time_s + 1e-4);
+  });
+  EXPECT_GT(solved, 0);
+}
+
 TEST(MpcClosedLoop, CurvedRoadDdAdaptiveKeepsTerminalStatesInZdd) {
   const VehicleParams car;
   const SegmentRoad road = mpc_test::straight_then_bend(80.0, 30.0, M_PI / 2, 150.0, 10.0);

@@ -61,18 +61,19 @@ Scenario fleet_scenario(const fs::path& out) {
   return sc;
 }
 
-// A log's text without its solve_time_s column (the only one the load may change).
+// A log's text without its solve-time columns (the only ones the load may change).
 std::string without_solve_time(const fs::path& file) {
   std::ifstream in(file);
   std::string line, out;
-  int column = -1;
+  std::vector<bool> timing;
   while (std::getline(in, line)) {
     std::vector<std::string> fields;
     std::stringstream split(line);
     for (std::string f; std::getline(split, f, ',');) fields.push_back(f);
-    if (column < 0) column = static_cast<int>(std::find(fields.begin(), fields.end(), "solve_time_s") - fields.begin());
-    for (int i = 0; i < static_cast<int>(fields.size()); ++i)
-      if (i != column) out += fields[static_cast<std::size_t>(i)] + ",";
+    if (timing.empty())
+      for (const std::string& name : fields) timing.push_back(name == "solve_time_s" || name == "solve_cpu_s");
+    for (std::size_t i = 0; i < fields.size(); ++i)
+      if (i >= timing.size() || !timing[i]) out += fields[i] + ",";
     out += "\n";
   }
   return out;

@@ -41,6 +41,7 @@ StepRecord sample(double t) {
   r.signal_dist = 31.5;
   r.cut_in = 1;
   r.ref_offset = -0.25;
+  r.solve_cpu_s = 0.001875;
   return r;
 }
 
@@ -73,7 +74,8 @@ TEST_F(LogCsv, RoundTripKeepsEveryColumn) {
   EXPECT_EQ(text.substr(0, text.find('\n')),
             "t,s,d,mu,v,delta,a,a_lat,a_long,kappa,kmax_used,kmax_ahead,speed_limit,lane_left,lane_right,edge_margin,"
             "solve_time_s,iterations,status,fallback,x,y,yaw,lane_id,terminal_relaxed,kmax_gap,candidate,candidate_violation,"
-            "solver_failure,network_fallback,leader_id,leader_gap,leader_speed,signal,signal_dist,cut_in,ref_offset");
+            "solver_failure,network_fallback,leader_id,leader_gap,leader_speed,signal,signal_dist,cut_in,ref_offset,"
+            "solve_cpu_s");
   const std::vector<StepRecord> back = read_log_csv(log.string());
   ASSERT_EQ(back.size(), 2u);
   EXPECT_DOUBLE_EQ(back[1].t, 0.05);
@@ -96,6 +98,7 @@ TEST_F(LogCsv, RoundTripKeepsEveryColumn) {
   EXPECT_EQ(back[1].signal, "y");
   EXPECT_DOUBLE_EQ(back[1].signal_dist, 31.5);
   EXPECT_EQ(back[1].cut_in, 1);
+  EXPECT_DOUBLE_EQ(back[1].solve_cpu_s, 0.001875);
 }
 
 // No leader and no signal: empty ids and NaN gaps, written as "nan" and read back.
