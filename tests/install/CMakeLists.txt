@@ -21,3 +21,11 @@ set(WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
 add_test(NAME install.tree
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_install.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR} ${WORK}/tree)
 set_tests_properties(install.tree PROPERTIES LABELS "install;cli" ENVIRONMENT_MODIFICATION "ADVROAD_DATA_DIR=unset:")
+
+# The Debian package (cpack -G DEB into a scratch folder, from the same build): its
+# name, Depends against what the programs link, its files, and the unpacked advroad
+# run like the installed one.
+add_test(NAME install.package
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_package.sh ${CMAKE_CPACK_COMMAND} ${PROJECT_BINARY_DIR} ${WORK}/package
+                 ${PROJECT_VERSION})
+set_tests_properties(install.package PROPERTIES LABELS "install;cli" ENVIRONMENT_MODIFICATION "ADVROAD_DATA_DIR=unset:")
