@@ -172,6 +172,22 @@ def product(name, case):
                   "candidate_infeasible_steps,solver_failure_steps,start_infeasible,collisions,min_gap_m\n")
         return {"stress.json": json.dumps(summary),
                 "stress.csv": header + "dd-envelope,2,2,0,0,7,0,0.4041,8.1,0.0798,0,0,11,5,0,0,3.25\n"}
+    if name == "startup":
+        return {"startup.txt": "command                 wall [ms]   cpu [ms]  libraries\n"
+                               "advroad --help                7.8        2.7          5\n"
+                               "advroad kernel --help        12.2       64.3          7\n"}
+    if name.startswith("networks-"):
+        if name == "networks-lane-change":
+            return {"transcript.txt": "advroad: error: grid6.yaml: edge 'left_in' is 53.4 m long, too short\n"}
+        out = "out/env" if case == "dd-envelope" else "out/grid6"
+        files = {"transcript.txt": f"grid6 {case} @ 2.0 s: completed\n  666 m in 80.6 s\n"
+                                   f"  outputs in .../{out}: log.csv, metrics.json, 5 plots\n"}
+        if name == "networks-traffic":
+            files[f"{out}/metrics.json"] = json.dumps({"terminal": case, "red_light_entries": 2, "fallback_steps": 3,
+                                                       "failsafe_steps": 0, "collisions": 0})
+            files[f"{out}/log.csv"] = ("t,s,v,fallback\n0,0.0,5.0,none\n1,1.0,0.05,plan-backup\n"
+                                       "2,1.0,0.0,none\n3,1.0,0.0,none\n4,1.5,2.5,plan-backup\n")
+        return files
     space, variant = case.split("-", 1)
     evaluations = [{"restart": 0, "index": 0, "objective": 0.123, "valid": True,
                     "outcome": outcome(fallback_steps=2, candidate_infeasible_steps=5, min_gap_m=4.5)},
@@ -192,8 +208,8 @@ def figures_fixture(figures, runs):
             command = [a.replace("{out}", f"out/figures/{name}/{case}") for a in args]
             write(os.path.join(folder, "run.json"),
                   json.dumps({"command": command, "source": "abc1234", "cores": 2, "load_average_start": [1, 2, 3],
-                              "wall_time_s": 60.5, "cpu_time_s": 100.0, "exit_code": 0}))
-            for file, text in product(name, case).items():
+                              "wall_time_s": 60.5, "cpu_time_s": 100.0, "exit_code": figures.finished(name)[0]}))
+            for file, text in {**figures.INPUTS.get(name, {}), **product(name, case)}.items():
                 write(os.path.join(folder, file), text)
 
 
@@ -204,7 +220,16 @@ EXPECTED = {"fleet": ["| 1 | 1 | 8.12 | 5.00 |", "| 5 | 2 | 1.50 | 9.50 | 0.133 
                               "advroad stress --leader"],
             "falsify": ["| road | dd-adaptive | 24 | 2 | 0 | 0 | 1 | 0.123 | completed, exact | 2 / 0 / 0 / 5 | "
                         "2 / 0 / 0 / 5 | n/a |", "| leader | dd-envelope | 24 |", "| 4.500 |",
-                        "had 17 fail-safe steps per run", "advroad falsify --space reactive", "| `abc1234` | 60.5 | 100.0 | 2 | 1.0 / 2.0 / 3.0 | 0 |"]}
+                        "had 17 fail-safe steps per run", "advroad falsify --space reactive", "| `abc1234` | 60.5 | 100.0 | 2 | 1.0 / 2.0 / 3.0 | 0 |"],
+            "startup": ["| `advroad --help` | 5 | 7.8 | 2.7 |", "| `advroad kernel --help` | 7 | 12.2 | 64.3 |",
+                        "`advroad kernel --help`: 64.3 ms (NOT under the 50 ms", "started 20 times"],
+            "networks-lane-change": ["$ advroad run grid6.yaml\nadvroad: error: grid6.yaml: edge 'left_in'",
+                                     "$ echo $?\n2\n```", "  lane: 1\n", "| 2 |"],
+            "networks-run": ["$ advroad run grid6.yaml\ngrid6 lane-0 @ 2.0 s", "  lane: 0\n", "name: grid6\n"],
+            "networks-traffic": ["--terminal dd-envelope --out out/env\ngrid6 dd-envelope",
+                                 "| dd-adaptive | 2 | 3 | 0 | 0 | t = 1.0 to 3.0 s at s = 1 m | 2, below 2.5 m/s |",
+                                 "routes: /usr/share/sumo/tools/game/grid6/grid6.rou.xml"],
+            "networks-compare": ["--variants dd-fixed@2,dd-adaptive@2,dd-envelope@2 --out out/grid6-compare"]}
 
 
 def check_figures(source, work, problems):
