@@ -179,6 +179,16 @@ def product(name, case):
     if name.startswith("networks-"):
         if name == "networks-lane-change":
             return {"transcript.txt": "advroad: error: grid6.yaml: edge 'left_in' is 53.4 m long, too short\n"}
+        if name == "networks-bologna":
+            sumo_alone = case.endswith("-sumo")
+            metrics = {"background_vehicles": 501 if case.startswith("all") else 127, "outcome": "completed",
+                       "sim_time_s": 200.0 if sumo_alone else 198.7, "real_time_factor": 0.74, "failsafe_steps": 1,
+                       "fallback_steps": 2}
+            return {"transcript.txt": f"acosta-bologna dd-envelope @ 2.0 s: completed\n"
+                                      f"  outputs in .../out/{case}: log.csv, metrics.json, 5 plots\n",
+                    f"out/{case}/metrics.json": json.dumps(metrics),
+                    f"out/{case}/log.csv": "t,s,v,fallback\n0,0.0,5.0,failsafe\n1,1.0,0.05,plan-backup\n"
+                                           "2,1.0,0.0,none\n3,9.0,8.0,none\n"}
         out = "out/env" if case == "dd-envelope" else "out/grid6"
         files = {"transcript.txt": f"grid6 {case} @ 2.0 s: completed\n  666 m in 80.6 s\n"
                                    f"  outputs in .../{out}: log.csv, metrics.json, 5 plots\n"}
@@ -229,7 +239,11 @@ EXPECTED = {"fleet": ["| 1 | 1 | 8.12 | 5.00 |", "| 5 | 2 | 1.50 | 9.50 | 0.133 
             "networks-traffic": ["--terminal dd-envelope --out out/env\ngrid6 dd-envelope",
                                  "| dd-adaptive | 2 | 3 | 0 | 0 | t = 1.0 to 3.0 s at s = 1 m | 2, below 2.5 m/s |",
                                  "routes: /usr/share/sumo/tools/game/grid6/grid6.rou.xml"],
-            "networks-compare": ["--variants dd-fixed@2,dd-adaptive@2,dd-envelope@2 --out out/grid6-compare"]}
+            "networks-compare": ["--variants dd-fixed@2,dd-adaptive@2,dd-envelope@2 --out out/grid6-compare"],
+            "networks-bologna": ["| all | 501 | completed | 198.7 | 100.0 | 2.0x | 0.74x | 100.0 | 1 | 2 |",
+                                 "| scale 0.25 | 127 |", "run acosta-scale.yaml --ego-driver sumo --out out/scale-sumo",
+                                 "- all: 2 steps, 1 of them below 3 m/s, from t = 0.0 to 1.0 s; the longest stop "
+                                 "t = 1.0 to 2.0 s at s = 1 m; fail-safe steps at t = 0.00 s", "  to: 134b\n"]}
 
 
 def check_figures(source, work, problems):
