@@ -8,9 +8,10 @@
   the same text twice; a README without the markers or a folder without table.csv:
   exit 2, one error line, nothing written.
 - figures: tools/figures write, for each NAME, from a small folder shaped like the
-  runs' outputs, rewrites the block of a copy of NAME's real page (so its markers
+  runs' outputs (for nndk-model, a small metrics file in the committed file's format), rewrites the block of a copy of NAME's real page (so its markers
   must be there) and nothing around it, twice the same; a missing input file or
-  markers: exit 2, one line naming it, the page unchanged.
+  markers: exit 2, one line naming it, the page unchanged. A block read from a committed
+  file (nndk-model): `tools/figures run` without a build gives the page's block as it is.
 - links: every relative link and image of README.md and docs/ names a file that
   exists, and every #anchor a heading of its page.
 Exit 0 when all hold; 1 with the list of what did not.
@@ -172,6 +173,22 @@ def product(name, case):
                   "candidate_infeasible_steps,solver_failure_steps,start_infeasible,collisions,min_gap_m\n")
         return {"stress.json": json.dumps(summary),
                 "stress.csv": header + "dd-envelope,2,2,0,0,7,0,0.4041,8.1,0.0798,0,0,11,5,0,0,3.25\n"}
+    if name == "nndk-model":
+        rates = lambda acc, fn, fp, points: {"points": points, "accuracy": acc, "false_negative": fn,
+                                             "false_positive": fp}
+        per_kernel = [dict(rates(0.99, 0.009, 0.001, 600), kmax=0.015), dict(rates(0.98, 0.015, 0.005, 400), kmax=0.0035)]
+        config = {"network": {"activation": "ELU", "width": 16, "depth": 3},
+                  "training": {"epochs": 2, "batch": 1500, "validation_fraction": 0.05, "seed": 3, "threads": 2,
+                               "unsafe_weight": 12.0},
+                  "data": {"test_grid": [21, 17, 27]}}
+        metrics = {"model": "nndk_elu_3x16.json", "variant": "ELU 3x16", "parameters": 641, "cutoff": 0.25,
+                   "validation": rates(0.9925, 0.006, 0.0015, 50), "test": dict(rates(0.986, 0.0114, 0.0026, 1000),
+                                                                              per_kernel=per_kernel),
+                   "training_seconds": 12.34, "evaluation_seconds": 5.67, "data_seconds": 0.89,
+                   "points": {"train": 950, "validation": 50, "test": 1000},
+                   "epochs": [{"loss": 0.0138, "validation_accuracy": 0.9863}, {"loss": 0.0069, "validation_accuracy": 0.9925}],
+                   "config": config, "environment": {"libtorch": "1.13.0", "threads": 2}}
+        return {"nndk_elu_3x16.metrics.json": json.dumps(metrics)}
     if name == "startup":
         return {"startup.txt": "command                 wall [ms]   cpu [ms]  libraries\n"
                                "advroad --help                7.8        2.7          5\n"
@@ -231,6 +248,13 @@ EXPECTED = {"fleet": ["| 1 | 1 | 8.12 | 5.00 |", "| 5 | 2 | 1.50 | 9.50 | 0.133 
             "falsify": ["| road | dd-adaptive | 24 | 2 | 0 | 0 | 1 | 0.123 | completed, exact | 2 / 0 / 0 / 5 | "
                         "2 / 0 / 0 / 5 | n/a |", "| leader | dd-envelope | 24 |", "| 4.500 |",
                         "had 17 fail-safe steps per run", "advroad falsify --space reactive", "| `abc1234` | 60.5 | 100.0 | 2 | 1.0 / 2.0 / 3.0 | 0 |"],
+            "nndk-model": ["| test (kmax 0.015 and 0.0035, 21 x 17 x 27) | 1,000 | **98.600** | **1.140** | **0.260** | "
+                           "99.33 / 0.61 / 0.05 |", "| test, kmax 0.0035 | 400 | 98.000 | 1.500 | 0.500 | |",
+                           "| validation (5 % of the training points) | 50 | **99.250** | **0.600** | **0.150** | "
+                           "99.19 / 0.70 / 0.11 |", "test acc -0.730, fn +0.530, fp +0.210; validation acc +0.060",
+                           "0.0138 98.63 %, 0.0069 99.25 %.", "| 12.3 | 5.7 | 0.9 |",
+                           "from `models/nndk_elu_3x16.metrics.json`", "Not re-trained",
+                           "seed 3, unsafe_weight 12, cut-off 0.25, 2 epochs"],
             "startup": ["| `advroad --help` | 5 | 7.8 | 2.7 |", "| `advroad kernel --help` | 7 | 12.2 | 64.3 |",
                         "`advroad kernel --help`: 64.3 ms (NOT under the 50 ms", "started 20 times"],
             "networks-lane-change": ["$ advroad run grid6.yaml\nadvroad: error: grid6.yaml: edge 'left_in'",
@@ -271,6 +295,20 @@ def check_figures(source, work, problems):
         code, _, _ = run([tool, "write", name, "--runs", runs, "--doc", copy])
         if code != 0 or read(copy) != text:
             problems.append(f"tools/figures write {name}: a second run changed the page")
+
+    # A block read from a committed file: `run` needs no build, and the page's block is what
+    # the committed file gives (a changed metrics file without its page rewritten fails here).
+    for name, committed in figures.COMMITTED.items():
+        copy = os.path.join(work, name + "-committed.md")
+        page = os.path.join(source, figures.PAGES[name])
+        shutil.copy(page, copy)
+        code, _, err = run([tool, "run", name, "--runs", os.path.join(work, "committed"), "--doc", copy,
+                            "--advroad", os.path.join(work, "no-advroad")])
+        if code != 0:
+            problems.append(f"tools/figures run {name} (reads {committed}): exit {code}: {err.strip()}")
+        elif read(copy) != read(page):
+            problems.append(f"{figures.PAGES[name]}: its figures:{name} block is not what {committed} gives "
+                            f"(run `tools/figures run {name}`)")
 
     copy = os.path.join(work, "falsify.md")
     before = read(copy)
