@@ -8,7 +8,8 @@
   the same text twice; a README without the markers or a folder without table.csv:
   exit 2, one error line, nothing written.
 - figures: tools/figures write, for each NAME, from a small folder shaped like the
-  runs' outputs (for nndk-model, a small metrics file in the committed file's format), rewrites the block of a copy of NAME's real page (so its markers
+  runs' outputs (for nndk-model, a small metrics file in the committed file's format; for
+  nn-certify, a certify.json of 2 kmax at 2 a_max fractions), rewrites the block of a copy of NAME's real page (so its markers
   must be there) and nothing around it, twice the same; a missing input file or
   markers: exit 2, one line naming it, the page unchanged. A block read from a committed
   file (nndk-model): `tools/figures run` without a build gives the page's block as it is.
@@ -189,6 +190,24 @@ def product(name, case):
                    "epochs": [{"loss": 0.0138, "validation_accuracy": 0.9863}, {"loss": 0.0069, "validation_accuracy": 0.9925}],
                    "config": config, "environment": {"libtorch": "1.13.0", "threads": 2}}
         return {"nndk_elu_3x16.metrics.json": json.dumps(metrics)}
+    if name == "nn-certify":
+        def result(kmax, fraction, fp, worst):
+            boundary = {"lattice": [21, 17, 27], "samples": 400, "false_positive": 150, "false_positive_rate": 0.375,
+                        "beyond_grid": 10 if fraction == 1 else 12, "beyond_grid_rate": 0.025 if fraction == 1 else 0.03,
+                        "false_positive_by_cells_to_safe": [140, 10, 0, 0, 0], "worst": worst}
+            return {"kmax": kmax, "accel_fraction": fraction, "cells": 9639, "safe_cells": 5000, "false_positive": fp,
+                    "false_negative": 50, "false_positive_rate": fp / 9639, "false_negative_rate": 50 / 9639,
+                    "boundary": boundary, "kernel_seconds": 2.04, "certify_seconds": 1.96 if fraction == 1 else 1.5}
+        worst = lambda excess: {"d": 0.5, "mu": 0.1, "v": 10.0, "cells_to_safe": 2, "v_excess_mps": excess}
+        results = [result(0.0112, 1.0, 10, worst(1.25)), result(0.0112, 0.9, 20, worst(None)),
+                   result(0.0891, 1.0, 5, None), result(0.0891, 0.9, 8, worst(0.5))]
+        summary = [{"accel_fraction": f, "cells": 19278, "false_positive_rate": 0.001, "false_negative_rate": 0.005,
+                    "boundary_samples": 800, "boundary_false_positive": 300, "boundary_false_positive_rate": 0.375,
+                    "boundary_beyond_grid": 20, "boundary_beyond_grid_rate": 0.025} for f in (1.0, 0.9)]
+        return {"certify.json": json.dumps({"model": "models/nndk_elu_3x16.json", "grid": [21, 17, 27],
+                                            "planning_accel_fraction": 0.9,
+                                            "sampling": {"refine": 1, "bisection_steps": 12}, "results": results,
+                                            "summary": summary, "seconds": 7.5})}
     if name == "startup":
         return {"startup.txt": "command                 wall [ms]   cpu [ms]  libraries\n"
                                "advroad --help                7.8        2.7          5\n"
@@ -255,6 +274,15 @@ EXPECTED = {"fleet": ["| 1 | 1 | 8.12 | 5.00 |", "| 5 | 2 | 1.50 | 9.50 | 0.133 
                            "0.0138 98.63 %, 0.0069 99.25 %.", "| 12.3 | 5.7 | 0.9 |",
                            "from `models/nndk_elu_3x16.metrics.json`", "Not re-trained",
                            "seed 3, unsafe_weight 12, cut-off 0.25, 2 epochs"],
+            "nn-certify": ["| 2 kmax, 1 a_max | 19,278 | 0.100 | 0.500 | 800 | 37.5 % | 20 (2.50 %) |",
+                           "| 2 kmax, 0.9 a_max (the planning margin) |",
+                           "| 0.01120 | 0.104 / 0.207 | 0.519 / 0.519 | 400 / 400 | 37.5 / 37.5 | 10 / 12 (2.50 / 3.00 %) "
+                           "| 2, 1.25 m/s / 2, n/a |", "| 0.08910 | 0.052 / 0.083 |", "| - / 2, 0.50 m/s |",
+                           "1 a_max 280 / 20 / 0 / 0 / 0; 0.9 a_max 280 / 20 / 0 / 0 / 0.",
+                           "largest speed excess: 1.25 m/s (kmax 0.01120, 1 a_max)",
+                           "4 kernels and their comparisons in 8 s: 2.0 s per kernel", "1.5 to 2.0 s per comparison",
+                           "`advroad nn-certify models/nndk_elu_3x16.json --out out/figures/nn-certify/certify`",
+                           "grid 21 x 17 x 27, refine 1, 12 bisection steps, margin 0.9"],
             "startup": ["| `advroad --help` | 5 | 7.8 | 2.7 |", "| `advroad kernel --help` | 7 | 12.2 | 64.3 |",
                         "`advroad kernel --help`: 64.3 ms (NOT under the 50 ms", "started 20 times"],
             "networks-lane-change": ["$ advroad run grid6.yaml\nadvroad: error: grid6.yaml: edge 'left_in'",
