@@ -30,6 +30,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <memory>
 #include <mutex>
 #include <new>
 #include <stdexcept>
@@ -77,34 +78,52 @@ constexpr int kIparmNegative = 22;
 constexpr int kSymmetricIndefinite = -2;
 
 struct Handle {
-  SparseLdlt ldlt;
+  std::unique_ptr<SparseLdlt> ldlt;
   bool analysed = false;
   bool factorised = false;
 };
+
+// The calling thread's LdltReuse while an LdltReuseScope lives.
+thread_local advroad::mpc::LdltReuse* current_reuse = nullptr;
+
+Handle* new_handle() {
+  auto* handle = new Handle;
+  if (current_reuse && current_reuse->parked)
+    handle->ldlt = std::move(current_reuse->parked);
+  else
+    handle->ldlt = std::make_unique<SparseLdlt>();
+  return handle;
+}
+
+void release_handle(Handle* handle) {
+  if (handle && handle->ldlt && current_reuse && !current_reuse->parked) current_reuse->parked = std::move(handle->ldlt);
+  delete handle;
+}
 
 // The solver lives in the first slot of Pardiso's handle array.
 int run_phase(void** pt, int phase, int n, const double* a, const int* ia, const int* ja, int nrhs, int* iparm,
               double* b) {
   auto* handle = static_cast<Handle*>(pt[0]);
   if (phase == -1 || phase == 0) {
-    delete handle;
+    release_handle(handle);
     pt[0] = nullptr;
     return kNoError;
   }
   const int first = phase / 10, last = phase % 10;
   if (first < 1 || first > 3 || last < first || last > 3) return kInputInconsistent;
   if (!handle) {
-    handle = new Handle;
+    handle = new_handle();
     pt[0] = handle;
   }
+  SparseLdlt& ldlt = *handle->ldlt;
   if (first == 1) {
     handle->analysed = handle->factorised = false;  // stays so if the analysis throws
-    handle->ldlt.analyze(n, ia, ja, 1, a);
+    ldlt.analyze(n, ia, ja, 1, a);
     handle->analysed = true;
   }
-  if (!handle->analysed || handle->ldlt.size() != n) return kInputInconsistent;
+  if (!handle->analysed || ldlt.size() != n) return kInputInconsistent;
   if (first <= 2 && last >= 2) {
-    const LdltInertia inertia = handle->ldlt.factorize(a);
+    const LdltInertia inertia = ldlt.factorize(a);
     iparm[kIparmPerturbedPivots] = inertia.perturbed;
     iparm[kIparmPositive] = inertia.positive;
     iparm[kIparmNegative] = inertia.negative;
@@ -113,13 +132,23 @@ int run_phase(void** pt, int phase, int n, const double* a, const int* ia, const
   }
   if (last == 3) {
     if (!handle->factorised) return kInputInconsistent;
-    for (int r = 0; r < nrhs; ++r) handle->ldlt.solve(b + static_cast<long>(r) * n);
+    for (int r = 0; r < nrhs; ++r) ldlt.solve(b + static_cast<long>(r) * n);
     iparm[kIparmRefinementSteps] = 0;
   }
   return kNoError;
 }
 
 }  // namespace
+
+namespace advroad::mpc {
+
+LdltReuse::LdltReuse() = default;
+LdltReuse::~LdltReuse() = default;
+
+LdltReuseScope::LdltReuseScope(LdltReuse& reuse) : previous_(current_reuse) { current_reuse = &reuse; }
+LdltReuseScope::~LdltReuseScope() { current_reuse = previous_; }
+
+}  // namespace advroad::mpc
 
 extern "C" {
 

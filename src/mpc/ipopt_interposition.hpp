@@ -18,6 +18,7 @@
 // libipopt's in the global lookup scope (they do in an executable linked with
 // advroad_mpc; they do not in a library dlopen'ed with RTLD_LOCAL). Hence the
 // functional check below instead of trusting the build.
+#include <memory>
 #include <string>
 
 #include "mpc/mpc_config.hpp"
@@ -41,6 +42,35 @@ bool ldlt_binding_in_effect();
 // returns the solver in effect. When ldlt is asked for but the binding is not in
 // effect: mumps, with a warning on stderr (once per process).
 LinearSolver apply_linear_solver(Ipopt::IpoptApplication& app, LinearSolver choice);
+
+class SparseLdlt;
+
+// Where an application's LDL^T waits between its solves. Ipopt 3.11 frees its linear
+// solver (Pardiso's phase -1) whenever it initialises the algorithm again, at the start
+// of every ReOptimizeTNLP; a solver freed while an LdltReuseScope lives is parked in
+// its LdltReuse and handed to the next one the application asks for. Its analysis is
+// kept for a matrix with the same pattern and delayed nodes (SparseLdlt::analyze):
+// the analysis is a function of that input, so reuse changes no result, only the time.
+struct LdltReuse {
+  LdltReuse();
+  ~LdltReuse();
+  LdltReuse(const LdltReuse&) = delete;
+  LdltReuse& operator=(const LdltReuse&) = delete;
+  std::unique_ptr<SparseLdlt> parked;
+};
+
+// Makes `reuse` the calling thread's while the scope lives (as IpoptTagScope does for
+// the tags: an application may be solved on any thread, one at a time).
+class LdltReuseScope {
+ public:
+  explicit LdltReuseScope(LdltReuse& reuse);
+  ~LdltReuseScope();
+  LdltReuseScope(const LdltReuseScope&) = delete;
+  LdltReuseScope& operator=(const LdltReuseScope&) = delete;
+
+ private:
+  LdltReuse* previous_;
+};
 
 namespace detail {
 // The check's probe: our factorisations counted while the probe NLP is solved with

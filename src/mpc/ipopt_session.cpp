@@ -78,6 +78,7 @@ Ipopt::ApplicationReturnStatus IpoptSession::solve(const Ipopt::SmartPtr<Ipopt::
   // as exceptions: every one of them is a failed solve, never a crash.
   try {
     const IpoptTagScope tags(tags_);
+    const LdltReuseScope reuse(ldlt_reuse_);
     if (!optimized_once_) {
       optimized_once_ = true;
       return app_->OptimizeTNLP(nlp);

@@ -6,6 +6,7 @@
 // from any thread, one at a time: its tags come from its own counter (ipopt_tags.hpp).
 #include <coin/IpIpoptApplication.hpp>
 
+#include "mpc/ipopt_interposition.hpp"
 #include "mpc/ipopt_tags.hpp"
 #include "mpc/mpc_config.hpp"
 
@@ -43,6 +44,7 @@ class IpoptSession {
   std::vector<std::pair<std::string, std::string>> options_;
   LinearSolver linear_solver_;
   IpoptTagCounter tags_;  // before app_: its objects' tags come from it
+  LdltReuse ldlt_reuse_;  // before app_: app_'s solver may be parked in it
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
   int configured_max_iter_ = 3000;
   bool optimized_once_ = false;

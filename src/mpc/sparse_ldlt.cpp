@@ -35,6 +35,27 @@ void check_pattern(int n, const int* row_start, const int* col_index, int base) 
   }
 }
 
+// The nodes whose diagonal is (close to) zero at `values` (none without values): those
+// elimination_order delays.
+void find_delayed_nodes(int n, const int* row_start, const int* col_index, int base, const double* values,
+                        std::vector<char>& delayed) {
+  delayed.assign(n, 0);
+  if (!values) return;
+  std::vector<double> diagonal(n, 0.0), largest_coupling(n, 0.0);
+  for (int i = 0; i < n; ++i)
+    for (int p = row_start[i] - base; p < row_start[i + 1] - base; ++p) {
+      const int j = col_index[p] - base;
+      const double value = std::abs(values[p]);
+      if (j == i) {
+        diagonal[i] = value;
+        continue;
+      }
+      largest_coupling[i] = std::max(largest_coupling[i], value);
+      largest_coupling[j] = std::max(largest_coupling[j], value);
+    }
+  for (int i = 0; i < n; ++i) delayed[i] = !(diagonal[i] > kDelayedDiagonal * largest_coupling[i]);
+}
+
 // The elimination order. Without pivoting, a node whose diagonal is (close to) zero
 // must not be eliminated before a neighbour it is coupled to: its pivot would be zero.
 // In a KKT matrix these are the constraint rows, and variables whose Hessian diagonal
@@ -48,23 +69,16 @@ void check_pattern(int n, const int* row_start, const int* col_index, int base) 
 // delayed node coupled only to delayed nodes follows the last of those (its pivot is
 // then -J D^-1 J^T over them, positive for a variable behind its constraint rows).
 std::vector<int> elimination_order(int n, const int* row_start, const int* col_index, int base,
-                                   const double* values) {
+                                   const double* values, const std::vector<char>& delayed) {
   // Adjacency (both triangles, no diagonal) as CSR, with whether each coupling is
   // nonzero now.
   std::vector<int> adj_start(n + 1, 0);
-  std::vector<double> diagonal(n, 0.0), largest_coupling(n, 0.0);
   for (int i = 0; i < n; ++i)
     for (int p = row_start[i] - base; p < row_start[i + 1] - base; ++p) {
       const int j = col_index[p] - base;
-      const double value = values ? std::abs(values[p]) : 1.0;
-      if (j == i) {
-        diagonal[i] = value;
-        continue;
-      }
+      if (j == i) continue;
       ++adj_start[i + 1];
       ++adj_start[j + 1];
-      largest_coupling[i] = std::max(largest_coupling[i], value);
-      largest_coupling[j] = std::max(largest_coupling[j], value);
     }
   for (int i = 0; i < n; ++i) adj_start[i + 1] += adj_start[i];
   std::vector<int> adj(adj_start[n]), fill(adj_start.begin(), adj_start.end() - 1);
@@ -80,9 +94,6 @@ std::vector<int> elimination_order(int n, const int* row_start, const int* col_i
       adj[fill[j]++] = i;
     }
 
-  std::vector<char> delayed(n, 0);
-  if (values)
-    for (int i = 0; i < n; ++i) delayed[i] = !(diagonal[i] > kDelayedDiagonal * largest_coupling[i]);
   std::vector<int> kept, index_in_kept(n, -1);
   for (int i = 0; i < n; ++i)
     if (!delayed[i]) {
@@ -182,10 +193,42 @@ std::vector<int> elimination_order(int n, const int* row_start, const int* col_i
 
 }  // namespace
 
+// What the analysis depends on: the pattern and, of the values, only which nodes are
+// delayed and which entries are exactly zero (elimination_order reads nothing else).
+bool SparseLdlt::same_analysis_input(int n, const int* row_start, const int* col_index, int base,
+                                     const double* values) {
+  const int nnz = row_start[n] - base;
+  find_delayed_nodes(n, row_start, col_index, base, values, delayed_);
+  const auto same_ints = [](const std::vector<int>& kept, const int* now, int count) {
+    return static_cast<int>(kept.size()) == count && std::equal(kept.begin(), kept.end(), now);
+  };
+  bool same = n == n_ && base == input_base_ && same_ints(input_row_start_, row_start, n + 1) &&
+              same_ints(input_col_index_, col_index, nnz) && delayed_ == input_delayed_ &&
+              static_cast<int>(input_nonzero_.size()) == nnz;
+  for (int p = 0; same && p < nnz; ++p) same = input_nonzero_[p] == (values ? values[p] != 0.0 : 1);
+  return same;
+}
+
+void SparseLdlt::remember_analysis_input(int n, const int* row_start, const int* col_index, int base,
+                                         const double* values) {
+  const int nnz = row_start[n] - base;
+  input_base_ = base;
+  input_row_start_.assign(row_start, row_start + n + 1);
+  input_col_index_.assign(col_index, col_index + nnz);
+  input_delayed_ = delayed_;
+  input_nonzero_.resize(nnz);
+  for (int p = 0; p < nnz; ++p) input_nonzero_[p] = values ? values[p] != 0.0 : 1;
+}
+
 void SparseLdlt::analyze(int n, const int* row_start, const int* col_index, int base, const double* values) {
   check_pattern(n, row_start, col_index, base);
+  // Ipopt analyses again at the start of every solve and after every perturbed pivot,
+  // mostly a matrix that the last analysis already ordered: that order (and all the
+  // rest of the analysis) is then still this one's.
+  if (same_analysis_input(n, row_start, col_index, base, values)) return;
+  input_base_ = -1;  // no valid analysis until this one is complete
   n_ = n;
-  new_of_old_ = elimination_order(n, row_start, col_index, base, values);
+  new_of_old_ = elimination_order(n, row_start, col_index, base, values, delayed_);
   const int nnz = row_start[n] - base;
 
   // The upper triangle of C = P A P^T by column: entry (i, j) of A lands in column
@@ -228,6 +271,7 @@ void SparseLdlt::analyze(int n, const int* row_start, const int* col_index, int 
   y_.assign(n, 0.0);
   pattern_.assign(n, 0);
   work_.assign(n, 0.0);
+  remember_analysis_input(n, row_start, col_index, base, values);
 }
 
 LdltInertia SparseLdlt::factorize(const double* values) {

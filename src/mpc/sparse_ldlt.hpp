@@ -33,6 +33,8 @@ class SparseLdlt {
   // Every diagonal entry must be present. Throws std::invalid_argument otherwise.
   // `values` (optional, in pattern order) tell which diagonal entries are zero: those
   // nodes are ordered after their neighbours (see elimination_order in the .cpp).
+  // An analysis of the same pattern with the same delayed nodes and the same exact
+  // zeros as the previous one is that one: nothing is redone.
   void analyze(int n, const int* row_start, const int* col_index, int base, const double* values = nullptr);
 
   // Factorises the matrix whose values come in the order of the analysed pattern.
@@ -46,7 +48,15 @@ class SparseLdlt {
   double pivot_tolerance = 1e-14;
 
  private:
+  bool same_analysis_input(int n, const int* row_start, const int* col_index, int base, const double* values);
+  void remember_analysis_input(int n, const int* row_start, const int* col_index, int base, const double* values);
+
   int n_ = 0;
+  // The last analysis's input, as far as the analysis depends on it.
+  int input_base_ = -1;
+  std::vector<int> input_row_start_, input_col_index_;
+  std::vector<char> input_delayed_, input_nonzero_;
+  std::vector<char> delayed_;
   std::vector<int> new_of_old_;      // permutation: row i of A is row new_of_old_[i] of P A P^T
   std::vector<int> c_start_;         // upper triangle of P A P^T, by column (CSC), diagonal last
   std::vector<int> c_row_;

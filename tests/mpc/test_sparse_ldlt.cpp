@@ -216,6 +216,43 @@ TEST(SparseLdlt, RefactorisesNewValuesOnTheAnalysedPattern) {
   }
 }
 
+// analyze() keeps its analysis for the same pattern with the same delayed nodes and
+// exact zeros: one solver analysing a sequence of matrices (the same one again, new
+// values, a delayed node more, a zero coupling, another pattern) gives the bits of a
+// fresh solver for each.
+TEST(SparseLdlt, AReusedAnalysisGivesTheBitsOfAFreshOne) {
+  std::mt19937 rng(6);
+  const Eigen::MatrixXd k1 = kkt_matrix(8, 4, rng);
+  Eigen::MatrixXd k2 = k1;  // new values, same delayed nodes
+  for (int i = 0; i < 32; ++i) k2(i, i) += 0.7;
+  Eigen::MatrixXd k3 = k2;  // a Hessian diagonal that vanishes: one more delayed node
+  k3(5, 5) = 0.0;
+  const UpperCsr m1 = upper_csr(k1);
+  UpperCsr m4 = upper_csr(k2);
+  for (int p = m4.row_start[0]; p < m4.row_start[1]; ++p)
+    if (m4.col[p] != 0) {
+      m4.value[p] = 0.0;
+      break;
+    }
+  const UpperCsr m5 = upper_csr(kkt_matrix(6, 4, rng));  // another pattern
+  const std::vector<UpperCsr> sequence = {m1, m1, upper_csr(k2), upper_csr(k3), m4, m5, m1};
+  SparseLdlt reused;
+  for (const UpperCsr& m : sequence) {
+    SparseLdlt fresh;
+    for (SparseLdlt* ldlt : {&reused, &fresh}) ldlt->analyze(m.n, m.row_start.data(), m.col.data(), 0, m.value.data());
+    const LdltInertia a = reused.factorize(m.value.data()), b = fresh.factorize(m.value.data());
+    EXPECT_EQ(a.positive, b.positive);
+    EXPECT_EQ(a.negative, b.negative);
+    EXPECT_EQ(a.perturbed, b.perturbed);
+    ASSERT_EQ(reused.nonzeros_in_factor(), fresh.nonzeros_in_factor());
+    std::vector<double> x(m.n), y(m.n);
+    for (int i = 0; i < m.n; ++i) x[i] = y[i] = std::sin(1.0 + i);
+    reused.solve(x.data());
+    fresh.solve(y.data());
+    EXPECT_EQ(x, y);  // bit for bit
+  }
+}
+
 TEST(SparseLdlt, TakesOneBasedIndices) {
   Eigen::MatrixXd a(2, 2);
   a << 4.0, 1.0, 1.0, 3.0;
