@@ -193,90 +193,108 @@ std::vector<int> elimination_order(int n, const int* row_start, const int* col_i
 
 }  // namespace
 
-// What the analysis depends on: the pattern and, of the values, only which nodes are
-// delayed and which entries are exactly zero (elimination_order reads nothing else).
-bool SparseLdlt::same_analysis_input(int n, const int* row_start, const int* col_index, int base,
-                                     const double* values) {
+bool SparseLdlt::same_input(const Analysis& a, int n, const int* row_start, const int* col_index, int base,
+                            const double* values) const {
   const int nnz = row_start[n] - base;
-  find_delayed_nodes(n, row_start, col_index, base, values, delayed_);
-  const auto same_ints = [](const std::vector<int>& kept, const int* now, int count) {
-    return static_cast<int>(kept.size()) == count && std::equal(kept.begin(), kept.end(), now);
-  };
-  bool same = n == n_ && base == input_base_ && same_ints(input_row_start_, row_start, n + 1) &&
-              same_ints(input_col_index_, col_index, nnz) && delayed_ == input_delayed_ &&
-              static_cast<int>(input_nonzero_.size()) == nnz;
-  for (int p = 0; same && p < nnz; ++p) same = input_nonzero_[p] == (values ? values[p] != 0.0 : 1);
-  return same;
-}
-
-void SparseLdlt::remember_analysis_input(int n, const int* row_start, const int* col_index, int base,
-                                         const double* values) {
-  const int nnz = row_start[n] - base;
-  input_base_ = base;
-  input_row_start_.assign(row_start, row_start + n + 1);
-  input_col_index_.assign(col_index, col_index + nnz);
-  input_delayed_ = delayed_;
-  input_nonzero_.resize(nnz);
-  for (int p = 0; p < nnz; ++p) input_nonzero_[p] = values ? values[p] != 0.0 : 1;
+  if (a.base != base || a.n != n || static_cast<int>(a.col_index.size()) != nnz || a.delayed != delayed_ ||
+      !std::equal(a.row_start.begin(), a.row_start.end(), row_start) ||
+      !std::equal(a.col_index.begin(), a.col_index.end(), col_index))
+    return false;
+  for (int p = 0; p < nnz; ++p)
+    if (a.nonzero[p] != (values ? values[p] != 0.0 : 1)) return false;
+  return true;
 }
 
 void SparseLdlt::analyze(int n, const int* row_start, const int* col_index, int base, const double* values) {
   check_pattern(n, row_start, col_index, base);
   // Ipopt analyses again at the start of every solve and after every perturbed pivot,
-  // mostly a matrix that the last analysis already ordered: that order (and all the
-  // rest of the analysis) is then still this one's.
-  if (same_analysis_input(n, row_start, col_index, base, values)) return;
-  input_base_ = -1;  // no valid analysis until this one is complete
+  // mostly a matrix that one of the last analyses already ordered: the analysis is a
+  // function of what same_input compares, so that one is this one's.
+  find_delayed_nodes(n, row_start, col_index, base, values, delayed_);
+  if (!same_input(a_, n, row_start, col_index, base, values)) {
+    std::size_t k = 0;
+    while (k < kept_.size() && !same_input(kept_[k], n, row_start, col_index, base, values)) ++k;
+    if (k < kept_.size()) {
+      std::swap(a_, kept_[k]);  // the current one becomes the most recent kept one
+      std::rotate(kept_.begin(), kept_.begin() + static_cast<std::ptrdiff_t>(k),
+                  kept_.begin() + static_cast<std::ptrdiff_t>(k) + 1);
+    } else {
+      if (a_.base >= 0) {
+        if (static_cast<int>(kept_.size()) == kKeptAnalyses - 1) kept_.pop_back();
+        kept_.insert(kept_.begin(), std::move(a_));
+      }
+      a_ = Analysis{};
+      analyze_afresh(n, row_start, col_index, base, values);
+    }
+  }
   n_ = n;
-  new_of_old_ = elimination_order(n, row_start, col_index, base, values, delayed_);
+  size_work_arrays();
+}
+
+void SparseLdlt::size_work_arrays() {
+  const int n = n_;
+  c_value_.assign(a_.c_row.size(), 0.0);
+  l_row_.resize(a_.l_start[n]);
+  l_value_.resize(a_.l_start[n]);
+  d_.assign(n, 0.0);
+  y_.assign(n, 0.0);
+  pattern_.assign(n, 0);
+  flag_.assign(n, -1);
+  l_count_.assign(n, 0);
+  work_.assign(n, 0.0);
+}
+
+void SparseLdlt::analyze_afresh(int n, const int* row_start, const int* col_index, int base, const double* values) {
+  Analysis& a = a_;
+  a.new_of_old = elimination_order(n, row_start, col_index, base, values, delayed_);
   const int nnz = row_start[n] - base;
 
   // The upper triangle of C = P A P^T by column: entry (i, j) of A lands in column
   // max(P i, P j) at row min(P i, P j).
-  c_start_.assign(n + 1, 0);
+  a.c_start.assign(n + 1, 0);
   for (int i = 0; i < n; ++i)
     for (int p = row_start[i] - base; p < row_start[i + 1] - base; ++p)
-      ++c_start_[std::max(new_of_old_[i], new_of_old_[col_index[p] - base]) + 1];
-  for (int k = 0; k < n; ++k) c_start_[k + 1] += c_start_[k];
-  std::vector<int> next(c_start_.begin(), c_start_.end() - 1);
-  c_row_.resize(nnz);
-  c_slot_of_input_.resize(nnz);
+      ++a.c_start[std::max(a.new_of_old[i], a.new_of_old[col_index[p] - base]) + 1];
+  for (int k = 0; k < n; ++k) a.c_start[k + 1] += a.c_start[k];
+  std::vector<int> next(a.c_start.begin(), a.c_start.end() - 1);
+  a.c_row.resize(nnz);
+  a.c_slot_of_input.resize(nnz);
   for (int i = 0; i < n; ++i)
     for (int p = row_start[i] - base; p < row_start[i + 1] - base; ++p) {
-      const int a = new_of_old_[i], b = new_of_old_[col_index[p] - base];
-      const int slot = next[std::max(a, b)]++;
-      c_row_[slot] = std::min(a, b);
-      c_slot_of_input_[p] = slot;
+      const int x = a.new_of_old[i], y = a.new_of_old[col_index[p] - base];
+      const int slot = next[std::max(x, y)]++;
+      a.c_row[slot] = std::min(x, y);
+      a.c_slot_of_input[p] = slot;
     }
-  c_value_.assign(nnz, 0.0);
 
   // Elimination tree and column counts of L (Davis, LDL: ldl_symbolic).
-  parent_.assign(n, -1);
-  flag_.assign(n, -1);
-  l_count_.assign(n, 0);
+  a.parent.assign(n, -1);
+  std::vector<int> flag(n, -1), count(n, 0);
   for (int k = 0; k < n; ++k) {
-    flag_[k] = k;
-    for (int p = c_start_[k]; p < c_start_[k + 1]; ++p)
-      for (int i = c_row_[p]; i < k && flag_[i] != k; i = parent_[i]) {
-        if (parent_[i] == -1) parent_[i] = k;
-        ++l_count_[i];
-        flag_[i] = k;
+    flag[k] = k;
+    for (int p = a.c_start[k]; p < a.c_start[k + 1]; ++p)
+      for (int i = a.c_row[p]; i < k && flag[i] != k; i = a.parent[i]) {
+        if (a.parent[i] == -1) a.parent[i] = k;
+        ++count[i];
+        flag[i] = k;
       }
   }
-  l_start_.assign(n + 1, 0);
-  for (int k = 0; k < n; ++k) l_start_[k + 1] = l_start_[k] + l_count_[k];
-  l_row_.resize(l_start_[n]);
-  l_value_.resize(l_start_[n]);
-  d_.assign(n, 0.0);
-  y_.assign(n, 0.0);
-  pattern_.assign(n, 0);
-  work_.assign(n, 0.0);
-  remember_analysis_input(n, row_start, col_index, base, values);
+  a.l_start.assign(n + 1, 0);
+  for (int k = 0; k < n; ++k) a.l_start[k + 1] = a.l_start[k] + count[k];
+
+  // What it depends on, last: an analysis that threw is none.
+  a.row_start.assign(row_start, row_start + n + 1);
+  a.col_index.assign(col_index, col_index + nnz);
+  a.delayed = delayed_;
+  a.nonzero.resize(nnz);
+  for (int p = 0; p < nnz; ++p) a.nonzero[p] = values ? values[p] != 0.0 : 1;
+  a.n = n;
+  a.base = base;
 }
 
 LdltInertia SparseLdlt::factorize(const double* values) {
   std::fill(c_value_.begin(), c_value_.end(), 0.0);
-  for (std::size_t k = 0; k < c_slot_of_input_.size(); ++k) c_value_[c_slot_of_input_[k]] += values[k];
+  for (std::size_t k = 0; k < a_.c_slot_of_input.size(); ++k) c_value_[a_.c_slot_of_input[k]] += values[k];
 
   LdltInertia inertia;
   const int n = n_;
@@ -287,11 +305,11 @@ LdltInertia SparseLdlt::factorize(const double* values) {
     int top = n;
     flag_[k] = k;
     l_count_[k] = 0;
-    for (int p = c_start_[k]; p < c_start_[k + 1]; ++p) {
-      int i = c_row_[p];
+    for (int p = a_.c_start[k]; p < a_.c_start[k + 1]; ++p) {
+      int i = a_.c_row[p];
       y_[i] += c_value_[p];
       int len = 0;
-      for (; flag_[i] != k; i = parent_[i]) {
+      for (; flag_[i] != k; i = a_.parent[i]) {
         pattern_[len++] = i;
         flag_[i] = k;
       }
@@ -304,7 +322,7 @@ LdltInertia SparseLdlt::factorize(const double* values) {
       const int i = pattern_[top];
       const double yi = y_[i];
       y_[i] = 0.0;
-      const int begin = l_start_[i], end = begin + l_count_[i];
+      const int begin = a_.l_start[i], end = begin + l_count_[i];
       for (int p = begin; p < end; ++p) y_[l_row_[p]] -= l_value_[p] * yi;
       const double l_ki = yi / d_[i];
       pivot -= l_ki * yi;
@@ -328,18 +346,18 @@ LdltInertia SparseLdlt::factorize(const double* values) {
 
 void SparseLdlt::solve(double* rhs) const {
   const int n = n_;
-  for (int i = 0; i < n; ++i) work_[new_of_old_[i]] = rhs[i];
+  for (int i = 0; i < n; ++i) work_[a_.new_of_old[i]] = rhs[i];
   for (int j = 0; j < n; ++j) {
     const double xj = work_[j];
-    for (int p = l_start_[j]; p < l_start_[j + 1]; ++p) work_[l_row_[p]] -= l_value_[p] * xj;
+    for (int p = a_.l_start[j]; p < a_.l_start[j + 1]; ++p) work_[l_row_[p]] -= l_value_[p] * xj;
   }
   for (int j = 0; j < n; ++j) work_[j] /= d_[j];
   for (int j = n - 1; j >= 0; --j) {
     double xj = work_[j];
-    for (int p = l_start_[j]; p < l_start_[j + 1]; ++p) xj -= l_value_[p] * work_[l_row_[p]];
+    for (int p = a_.l_start[j]; p < a_.l_start[j + 1]; ++p) xj -= l_value_[p] * work_[l_row_[p]];
     work_[j] = xj;
   }
-  for (int i = 0; i < n; ++i) rhs[i] = work_[new_of_old_[i]];
+  for (int i = 0; i < n; ++i) rhs[i] = work_[a_.new_of_old[i]];
 }
 
 }  // namespace advroad::mpc

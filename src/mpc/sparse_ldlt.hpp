@@ -34,7 +34,7 @@ class SparseLdlt {
   // `values` (optional, in pattern order) tell which diagonal entries are zero: those
   // nodes are ordered after their neighbours (see elimination_order in the .cpp).
   // An analysis of the same pattern with the same delayed nodes and the same exact
-  // zeros as the previous one is that one: nothing is redone.
+  // zeros as one of the last few is that one: nothing is redone.
   void analyze(int n, const int* row_start, const int* col_index, int base, const double* values = nullptr);
 
   // Factorises the matrix whose values come in the order of the analysed pattern.
@@ -44,26 +44,37 @@ class SparseLdlt {
   void solve(double* rhs) const;
 
   int size() const { return n_; }
-  int nonzeros_in_factor() const { return l_start_.empty() ? 0 : l_start_.back(); }
+  int nonzeros_in_factor() const { return a_.l_start.empty() ? 0 : a_.l_start.back(); }
   double pivot_tolerance = 1e-14;
 
  private:
-  bool same_analysis_input(int n, const int* row_start, const int* col_index, int base, const double* values);
-  void remember_analysis_input(int n, const int* row_start, const int* col_index, int base, const double* values);
+  // One analysis: what it depends on (the pattern; of the values only which nodes are
+  // delayed and which entries are exactly zero) and what it gives.
+  struct Analysis {
+    int n = 0, base = -1;  // base -1: none
+    std::vector<int> row_start, col_index;
+    std::vector<char> delayed, nonzero;
+    std::vector<int> new_of_old;       // permutation: row i of A is row new_of_old[i] of P A P^T
+    std::vector<int> c_start;          // upper triangle of P A P^T, by column (CSC), diagonal last
+    std::vector<int> c_row;
+    std::vector<int> c_slot_of_input;  // input value k goes to C's slot c_slot_of_input[k]
+    std::vector<int> parent;           // elimination tree
+    std::vector<int> l_start;          // L (strictly lower, CSC), column sizes from the analysis
+  };
+  // Ipopt's KKT matrices alternate between a few delayed sets (a Hessian diagonal at
+  // the threshold, the re-analysis after a perturbed pivot): this many analyses are kept.
+  static constexpr int kKeptAnalyses = 4;
+
+  bool same_input(const Analysis& a, int n, const int* row_start, const int* col_index, int base,
+                  const double* values) const;
+  void analyze_afresh(int n, const int* row_start, const int* col_index, int base, const double* values);
+  void size_work_arrays();
 
   int n_ = 0;
-  // The last analysis's input, as far as the analysis depends on it.
-  int input_base_ = -1;
-  std::vector<int> input_row_start_, input_col_index_;
-  std::vector<char> input_delayed_, input_nonzero_;
-  std::vector<char> delayed_;
-  std::vector<int> new_of_old_;      // permutation: row i of A is row new_of_old_[i] of P A P^T
-  std::vector<int> c_start_;         // upper triangle of P A P^T, by column (CSC), diagonal last
-  std::vector<int> c_row_;
-  std::vector<int> c_slot_of_input_; // input value k goes to C's slot c_slot_of_input_[k]
+  Analysis a_;                  // the current one
+  std::vector<Analysis> kept_;  // earlier ones, the most recent first
+  std::vector<char> delayed_;   // of the matrix being analysed
   std::vector<double> c_value_;
-  std::vector<int> parent_;          // elimination tree
-  std::vector<int> l_start_;         // L (strictly lower, CSC), column sizes from the analysis
   std::vector<int> l_row_;
   std::vector<double> l_value_;
   std::vector<double> d_;
