@@ -38,10 +38,12 @@ void check_pattern(int n, const int* row_start, const int* col_index, int base) 
 // The nodes whose diagonal is (close to) zero at `values` (none without values): those
 // elimination_order delays.
 void find_delayed_nodes(int n, const int* row_start, const int* col_index, int base, const double* values,
-                        std::vector<char>& delayed) {
+                        std::vector<char>& delayed, std::vector<double>& diagonal,
+                        std::vector<double>& largest_coupling) {
   delayed.assign(n, 0);
   if (!values) return;
-  std::vector<double> diagonal(n, 0.0), largest_coupling(n, 0.0);
+  diagonal.assign(n, 0.0);
+  largest_coupling.assign(n, 0.0);
   for (int i = 0; i < n; ++i)
     for (int p = row_start[i] - base; p < row_start[i + 1] - base; ++p) {
       const int j = col_index[p] - base;
@@ -193,39 +195,44 @@ std::vector<int> elimination_order(int n, const int* row_start, const int* col_i
 
 }  // namespace
 
-bool SparseLdlt::same_input(const Analysis& a, int n, const int* row_start, const int* col_index, int base,
-                            const double* values) const {
-  const int nnz = row_start[n] - base;
-  if (a.base != base || a.n != n || static_cast<int>(a.col_index.size()) != nnz || a.delayed != delayed_ ||
-      !std::equal(a.row_start.begin(), a.row_start.end(), row_start) ||
-      !std::equal(a.col_index.begin(), a.col_index.end(), col_index))
-    return false;
+bool SparseLdlt::same_pattern(const Analysis& a, int n, const int* row_start, const int* col_index, int base) {
+  return a.base == base && a.n == n && std::equal(a.row_start.begin(), a.row_start.end(), row_start) &&
+         static_cast<int>(a.col_index.size()) == row_start[n] - base &&
+         std::equal(a.col_index.begin(), a.col_index.end(), col_index);
+}
+
+bool SparseLdlt::same_value_class(const Analysis& a, const double* values) const {
+  if (a.delayed != delayed_) return false;
+  const int nnz = static_cast<int>(a.nonzero.size());
   for (int p = 0; p < nnz; ++p)
     if (a.nonzero[p] != (values ? values[p] != 0.0 : 1)) return false;
   return true;
 }
 
 void SparseLdlt::analyze(int n, const int* row_start, const int* col_index, int base, const double* values) {
-  check_pattern(n, row_start, col_index, base);
   // Ipopt analyses again at the start of every solve and after every perturbed pivot,
   // mostly a matrix that one of the last analyses already ordered: the analysis is a
-  // function of what same_input compares, so that one is this one's.
-  find_delayed_nodes(n, row_start, col_index, base, values, delayed_);
-  if (!same_input(a_, n, row_start, col_index, base, values)) {
-    std::size_t k = 0;
-    while (k < kept_.size() && !same_input(kept_[k], n, row_start, col_index, base, values)) ++k;
-    if (k < kept_.size()) {
-      std::swap(a_, kept_[k]);  // the current one becomes the most recent kept one
-      std::rotate(kept_.begin(), kept_.begin() + static_cast<std::ptrdiff_t>(k),
-                  kept_.begin() + static_cast<std::ptrdiff_t>(k) + 1);
-    } else {
-      if (a_.base >= 0) {
-        if (static_cast<int>(kept_.size()) == kKeptAnalyses - 1) kept_.pop_back();
-        kept_.insert(kept_.begin(), std::move(a_));
-      }
-      a_ = Analysis{};
-      analyze_afresh(n, row_start, col_index, base, values);
+  // function of the pattern, the delayed nodes and the exact zeros, so that one is this
+  // one's.
+  const bool current_pattern = same_pattern(a_, n, row_start, col_index, base);
+  if (!current_pattern) check_pattern(n, row_start, col_index, base);  // a kept pattern was checked
+  find_delayed_nodes(n, row_start, col_index, base, values, delayed_, diagonal_, largest_coupling_);
+  if (current_pattern && same_value_class(a_, values)) return;  // the work arrays are a_'s
+  std::size_t k = 0;
+  while (k < kept_.size() &&
+         !(same_pattern(kept_[k], n, row_start, col_index, base) && same_value_class(kept_[k], values)))
+    ++k;
+  if (k < kept_.size()) {
+    std::swap(a_, kept_[k]);  // the current one becomes the most recent kept one
+    std::rotate(kept_.begin(), kept_.begin() + static_cast<std::ptrdiff_t>(k),
+                kept_.begin() + static_cast<std::ptrdiff_t>(k) + 1);
+  } else {
+    if (a_.base >= 0) {
+      if (static_cast<int>(kept_.size()) == kKeptAnalyses - 1) kept_.pop_back();
+      kept_.insert(kept_.begin(), std::move(a_));
     }
+    a_ = Analysis{};
+    analyze_afresh(n, row_start, col_index, base, values);
   }
   n_ = n;
   size_work_arrays();

@@ -65,8 +65,8 @@ class SparseLdlt {
   // the threshold, the re-analysis after a perturbed pivot): this many analyses are kept.
   static constexpr int kKeptAnalyses = 4;
 
-  bool same_input(const Analysis& a, int n, const int* row_start, const int* col_index, int base,
-                  const double* values) const;
+  static bool same_pattern(const Analysis& a, int n, const int* row_start, const int* col_index, int base);
+  bool same_value_class(const Analysis& a, const double* values) const;  // against delayed_
   void analyze_afresh(int n, const int* row_start, const int* col_index, int base, const double* values);
   void size_work_arrays();
 
@@ -74,6 +74,7 @@ class SparseLdlt {
   Analysis a_;                  // the current one
   std::vector<Analysis> kept_;  // earlier ones, the most recent first
   std::vector<char> delayed_;   // of the matrix being analysed
+  std::vector<double> diagonal_, largest_coupling_;  // find_delayed_nodes' work arrays
   std::vector<double> c_value_;
   std::vector<int> l_row_;
   std::vector<double> l_value_;
