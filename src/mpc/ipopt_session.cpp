@@ -83,8 +83,9 @@ Ipopt::ApplicationReturnStatus IpoptSession::solve(const Ipopt::SmartPtr<Ipopt::
       optimized_once_ = true;
       return app_->OptimizeTNLP(nlp);
     }
-    // Same fixed variables and sizes: Ipopt reuses its structure (the linear solver
-    // still redoes its analysis: Ipopt 3.11 resets it on every re-initialisation).
+    // Same fixed variables and sizes: Ipopt reuses its structure. It still frees its
+    // linear solver and asks for a new analysis on every re-initialisation; the LDL^T
+    // parked in ldlt_reuse_ answers that from its kept analyses.
     options.SetStringValue("warm_start_same_structure", same_structure ? "yes" : "no");
     return app_->ReOptimizeTNLP(nlp);
   } catch (...) {

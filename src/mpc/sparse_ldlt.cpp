@@ -245,8 +245,6 @@ void SparseLdlt::size_work_arrays() {
   l_value_.resize(a_.l_start[n]);
   d_.assign(n, 0.0);
   y_.assign(n, 0.0);
-  pattern_.assign(n, 0);
-  flag_.assign(n, -1);
   l_count_.assign(n, 0);
   work_.assign(n, 0.0);
 }
@@ -289,6 +287,28 @@ void SparseLdlt::analyze_afresh(int n, const int* row_start, const int* col_inde
   a.l_start.assign(n + 1, 0);
   for (int k = 0; k < n; ++k) a.l_start[k + 1] = a.l_start[k] + count[k];
 
+  // Row k of L's pattern in the order ldl_numeric visits it: the reach of column k's
+  // entries in the elimination tree, topologically ordered. It depends on the structure
+  // only, so factorize() reads it instead of walking the tree again.
+  a.row_pattern_start.assign(n + 1, 0);
+  a.row_pattern.resize(a.l_start[n]);
+  std::fill(flag.begin(), flag.end(), -1);
+  std::vector<int> stack(n), reach(n);
+  for (int k = 0; k < n; ++k) {
+    int top = n;
+    flag[k] = k;
+    for (int p = a.c_start[k]; p < a.c_start[k + 1]; ++p) {
+      int len = 0;
+      for (int i = a.c_row[p]; flag[i] != k; i = a.parent[i]) {
+        stack[len++] = i;
+        flag[i] = k;
+      }
+      while (len > 0) reach[--top] = stack[--len];
+    }
+    std::copy(reach.begin() + top, reach.end(), a.row_pattern.begin() + a.row_pattern_start[k]);
+    a.row_pattern_start[k + 1] = a.row_pattern_start[k] + (n - top);
+  }
+
   // What it depends on, last: an analysis that threw is none.
   a.row_start.assign(row_start, row_start + n + 1);
   a.col_index.assign(col_index, col_index + nnz);
@@ -305,28 +325,17 @@ LdltInertia SparseLdlt::factorize(const double* values) {
 
   LdltInertia inertia;
   const int n = n_;
-  // Up-looking: row k of L from a sparse triangular solve whose pattern is the reach
-  // of column k's entries in the elimination tree (Davis, LDL: ldl_numeric).
+  // Up-looking: row k of L from a sparse triangular solve over row k's pattern (the
+  // reach of column k's entries in the elimination tree; Davis, LDL: ldl_numeric).
   for (int k = 0; k < n; ++k) {
     y_[k] = 0.0;
-    int top = n;
-    flag_[k] = k;
     l_count_[k] = 0;
-    for (int p = a_.c_start[k]; p < a_.c_start[k + 1]; ++p) {
-      int i = a_.c_row[p];
-      y_[i] += c_value_[p];
-      int len = 0;
-      for (; flag_[i] != k; i = a_.parent[i]) {
-        pattern_[len++] = i;
-        flag_[i] = k;
-      }
-      while (len > 0) pattern_[--top] = pattern_[--len];
-    }
+    for (int p = a_.c_start[k]; p < a_.c_start[k + 1]; ++p) y_[a_.c_row[p]] += c_value_[p];
     double pivot = y_[k];
     double magnitude = std::abs(y_[k]);  // of the terms that make up the pivot
     y_[k] = 0.0;
-    for (; top < n; ++top) {
-      const int i = pattern_[top];
+    for (int q = a_.row_pattern_start[k]; q < a_.row_pattern_start[k + 1]; ++q) {
+      const int i = a_.row_pattern[q];
       const double yi = y_[i];
       y_[i] = 0.0;
       const int begin = a_.l_start[i], end = begin + l_count_[i];

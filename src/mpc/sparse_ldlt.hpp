@@ -60,6 +60,7 @@ class SparseLdlt {
     std::vector<int> c_slot_of_input;  // input value k goes to C's slot c_slot_of_input[k]
     std::vector<int> parent;           // elimination tree
     std::vector<int> l_start;          // L (strictly lower, CSC), column sizes from the analysis
+    std::vector<int> row_pattern_start, row_pattern;  // per row of L, its columns in elimination order
   };
   // Ipopt's KKT matrices alternate between a few delayed sets (a Hessian diagonal at
   // the threshold, the re-analysis after a perturbed pivot): this many analyses are kept.
@@ -81,7 +82,7 @@ class SparseLdlt {
   std::vector<double> d_;
   // Work arrays of factorize(), kept to avoid allocation per call.
   std::vector<double> y_;
-  std::vector<int> pattern_, flag_, l_count_;
+  std::vector<int> l_count_;
   mutable std::vector<double> work_;
 };
 
