@@ -35,6 +35,29 @@ void check_pattern(int n, const int* row_start, const int* col_index, int base) 
   }
 }
 
+// The nodes whose diagonal is (close to) zero at `values` (none without values): those
+// elimination_order delays.
+void find_delayed_nodes(int n, const int* row_start, const int* col_index, int base, const double* values,
+                        std::vector<char>& delayed, std::vector<double>& diagonal,
+                        std::vector<double>& largest_coupling) {
+  delayed.assign(n, 0);
+  if (!values) return;
+  diagonal.assign(n, 0.0);
+  largest_coupling.assign(n, 0.0);
+  for (int i = 0; i < n; ++i)
+    for (int p = row_start[i] - base; p < row_start[i + 1] - base; ++p) {
+      const int j = col_index[p] - base;
+      const double value = std::abs(values[p]);
+      if (j == i) {
+        diagonal[i] = value;
+        continue;
+      }
+      largest_coupling[i] = std::max(largest_coupling[i], value);
+      largest_coupling[j] = std::max(largest_coupling[j], value);
+    }
+  for (int i = 0; i < n; ++i) delayed[i] = !(diagonal[i] > kDelayedDiagonal * largest_coupling[i]);
+}
+
 // The elimination order. Without pivoting, a node whose diagonal is (close to) zero
 // must not be eliminated before a neighbour it is coupled to: its pivot would be zero.
 // In a KKT matrix these are the constraint rows, and variables whose Hessian diagonal
@@ -48,23 +71,16 @@ void check_pattern(int n, const int* row_start, const int* col_index, int base) 
 // delayed node coupled only to delayed nodes follows the last of those (its pivot is
 // then -J D^-1 J^T over them, positive for a variable behind its constraint rows).
 std::vector<int> elimination_order(int n, const int* row_start, const int* col_index, int base,
-                                   const double* values) {
+                                   const double* values, const std::vector<char>& delayed) {
   // Adjacency (both triangles, no diagonal) as CSR, with whether each coupling is
   // nonzero now.
   std::vector<int> adj_start(n + 1, 0);
-  std::vector<double> diagonal(n, 0.0), largest_coupling(n, 0.0);
   for (int i = 0; i < n; ++i)
     for (int p = row_start[i] - base; p < row_start[i + 1] - base; ++p) {
       const int j = col_index[p] - base;
-      const double value = values ? std::abs(values[p]) : 1.0;
-      if (j == i) {
-        diagonal[i] = value;
-        continue;
-      }
+      if (j == i) continue;
       ++adj_start[i + 1];
       ++adj_start[j + 1];
-      largest_coupling[i] = std::max(largest_coupling[i], value);
-      largest_coupling[j] = std::max(largest_coupling[j], value);
     }
   for (int i = 0; i < n; ++i) adj_start[i + 1] += adj_start[i];
   std::vector<int> adj(adj_start[n]), fill(adj_start.begin(), adj_start.end() - 1);
@@ -80,9 +96,6 @@ std::vector<int> elimination_order(int n, const int* row_start, const int* col_i
       adj[fill[j]++] = i;
     }
 
-  std::vector<char> delayed(n, 0);
-  if (values)
-    for (int i = 0; i < n; ++i) delayed[i] = !(diagonal[i] > kDelayedDiagonal * largest_coupling[i]);
   std::vector<int> kept, index_in_kept(n, -1);
   for (int i = 0; i < n; ++i)
     if (!delayed[i]) {
@@ -182,85 +195,150 @@ std::vector<int> elimination_order(int n, const int* row_start, const int* col_i
 
 }  // namespace
 
+bool SparseLdlt::same_pattern(const Analysis& a, int n, const int* row_start, const int* col_index, int base) {
+  return a.base == base && a.n == n && std::equal(a.row_start.begin(), a.row_start.end(), row_start) &&
+         static_cast<int>(a.col_index.size()) == row_start[n] - base &&
+         std::equal(a.col_index.begin(), a.col_index.end(), col_index);
+}
+
+bool SparseLdlt::same_value_class(const Analysis& a, const double* values) const {
+  if (a.delayed != delayed_) return false;
+  const int nnz = static_cast<int>(a.nonzero.size());
+  for (int p = 0; p < nnz; ++p)
+    if (a.nonzero[p] != (values ? values[p] != 0.0 : 1)) return false;
+  return true;
+}
+
 void SparseLdlt::analyze(int n, const int* row_start, const int* col_index, int base, const double* values) {
-  check_pattern(n, row_start, col_index, base);
+  // Ipopt analyses again at the start of every solve and after every perturbed pivot,
+  // mostly a matrix that one of the last analyses already ordered: the analysis is a
+  // function of the pattern, the delayed nodes and the exact zeros, so that one is this
+  // one's.
+  const bool current_pattern = same_pattern(a_, n, row_start, col_index, base);
+  if (!current_pattern) check_pattern(n, row_start, col_index, base);  // a kept pattern was checked
+  find_delayed_nodes(n, row_start, col_index, base, values, delayed_, diagonal_, largest_coupling_);
+  if (current_pattern && same_value_class(a_, values)) return;  // the work arrays are a_'s
+  std::size_t k = 0;
+  while (k < kept_.size() &&
+         !(same_pattern(kept_[k], n, row_start, col_index, base) && same_value_class(kept_[k], values)))
+    ++k;
+  if (k < kept_.size()) {
+    std::swap(a_, kept_[k]);  // the current one becomes the most recent kept one
+    std::rotate(kept_.begin(), kept_.begin() + static_cast<std::ptrdiff_t>(k),
+                kept_.begin() + static_cast<std::ptrdiff_t>(k) + 1);
+  } else {
+    if (a_.base >= 0) {
+      if (static_cast<int>(kept_.size()) == kKeptAnalyses - 1) kept_.pop_back();
+      kept_.insert(kept_.begin(), std::move(a_));
+    }
+    a_ = Analysis{};
+    analyze_afresh(n, row_start, col_index, base, values);
+  }
   n_ = n;
-  new_of_old_ = elimination_order(n, row_start, col_index, base, values);
+  size_work_arrays();
+}
+
+void SparseLdlt::size_work_arrays() {
+  const int n = n_;
+  c_value_.assign(a_.c_row.size(), 0.0);
+  l_row_.resize(a_.l_start[n]);
+  l_value_.resize(a_.l_start[n]);
+  d_.assign(n, 0.0);
+  y_.assign(n, 0.0);
+  l_count_.assign(n, 0);
+  work_.assign(n, 0.0);
+}
+
+void SparseLdlt::analyze_afresh(int n, const int* row_start, const int* col_index, int base, const double* values) {
+  Analysis& a = a_;
+  a.new_of_old = elimination_order(n, row_start, col_index, base, values, delayed_);
   const int nnz = row_start[n] - base;
 
   // The upper triangle of C = P A P^T by column: entry (i, j) of A lands in column
   // max(P i, P j) at row min(P i, P j).
-  c_start_.assign(n + 1, 0);
+  a.c_start.assign(n + 1, 0);
   for (int i = 0; i < n; ++i)
     for (int p = row_start[i] - base; p < row_start[i + 1] - base; ++p)
-      ++c_start_[std::max(new_of_old_[i], new_of_old_[col_index[p] - base]) + 1];
-  for (int k = 0; k < n; ++k) c_start_[k + 1] += c_start_[k];
-  std::vector<int> next(c_start_.begin(), c_start_.end() - 1);
-  c_row_.resize(nnz);
-  c_slot_of_input_.resize(nnz);
+      ++a.c_start[std::max(a.new_of_old[i], a.new_of_old[col_index[p] - base]) + 1];
+  for (int k = 0; k < n; ++k) a.c_start[k + 1] += a.c_start[k];
+  std::vector<int> next(a.c_start.begin(), a.c_start.end() - 1);
+  a.c_row.resize(nnz);
+  a.c_slot_of_input.resize(nnz);
   for (int i = 0; i < n; ++i)
     for (int p = row_start[i] - base; p < row_start[i + 1] - base; ++p) {
-      const int a = new_of_old_[i], b = new_of_old_[col_index[p] - base];
-      const int slot = next[std::max(a, b)]++;
-      c_row_[slot] = std::min(a, b);
-      c_slot_of_input_[p] = slot;
+      const int x = a.new_of_old[i], y = a.new_of_old[col_index[p] - base];
+      const int slot = next[std::max(x, y)]++;
+      a.c_row[slot] = std::min(x, y);
+      a.c_slot_of_input[p] = slot;
     }
-  c_value_.assign(nnz, 0.0);
 
   // Elimination tree and column counts of L (Davis, LDL: ldl_symbolic).
-  parent_.assign(n, -1);
-  flag_.assign(n, -1);
-  l_count_.assign(n, 0);
+  a.parent.assign(n, -1);
+  std::vector<int> flag(n, -1), count(n, 0);
   for (int k = 0; k < n; ++k) {
-    flag_[k] = k;
-    for (int p = c_start_[k]; p < c_start_[k + 1]; ++p)
-      for (int i = c_row_[p]; i < k && flag_[i] != k; i = parent_[i]) {
-        if (parent_[i] == -1) parent_[i] = k;
-        ++l_count_[i];
-        flag_[i] = k;
+    flag[k] = k;
+    for (int p = a.c_start[k]; p < a.c_start[k + 1]; ++p)
+      for (int i = a.c_row[p]; i < k && flag[i] != k; i = a.parent[i]) {
+        if (a.parent[i] == -1) a.parent[i] = k;
+        ++count[i];
+        flag[i] = k;
       }
   }
-  l_start_.assign(n + 1, 0);
-  for (int k = 0; k < n; ++k) l_start_[k + 1] = l_start_[k] + l_count_[k];
-  l_row_.resize(l_start_[n]);
-  l_value_.resize(l_start_[n]);
-  d_.assign(n, 0.0);
-  y_.assign(n, 0.0);
-  pattern_.assign(n, 0);
-  work_.assign(n, 0.0);
+  a.l_start.assign(n + 1, 0);
+  for (int k = 0; k < n; ++k) a.l_start[k + 1] = a.l_start[k] + count[k];
+
+  // Row k of L's pattern in the order ldl_numeric visits it: the reach of column k's
+  // entries in the elimination tree, topologically ordered. It depends on the structure
+  // only, so factorize() reads it instead of walking the tree again.
+  a.row_pattern_start.assign(n + 1, 0);
+  a.row_pattern.resize(a.l_start[n]);
+  std::fill(flag.begin(), flag.end(), -1);
+  std::vector<int> stack(n), reach(n);
+  for (int k = 0; k < n; ++k) {
+    int top = n;
+    flag[k] = k;
+    for (int p = a.c_start[k]; p < a.c_start[k + 1]; ++p) {
+      int len = 0;
+      for (int i = a.c_row[p]; flag[i] != k; i = a.parent[i]) {
+        stack[len++] = i;
+        flag[i] = k;
+      }
+      while (len > 0) reach[--top] = stack[--len];
+    }
+    std::copy(reach.begin() + top, reach.end(), a.row_pattern.begin() + a.row_pattern_start[k]);
+    a.row_pattern_start[k + 1] = a.row_pattern_start[k] + (n - top);
+  }
+
+  // What it depends on, last: an analysis that threw is none.
+  a.row_start.assign(row_start, row_start + n + 1);
+  a.col_index.assign(col_index, col_index + nnz);
+  a.delayed = delayed_;
+  a.nonzero.resize(nnz);
+  for (int p = 0; p < nnz; ++p) a.nonzero[p] = values ? values[p] != 0.0 : 1;
+  a.n = n;
+  a.base = base;
 }
 
 LdltInertia SparseLdlt::factorize(const double* values) {
   std::fill(c_value_.begin(), c_value_.end(), 0.0);
-  for (std::size_t k = 0; k < c_slot_of_input_.size(); ++k) c_value_[c_slot_of_input_[k]] += values[k];
+  for (std::size_t k = 0; k < a_.c_slot_of_input.size(); ++k) c_value_[a_.c_slot_of_input[k]] += values[k];
 
   LdltInertia inertia;
   const int n = n_;
-  // Up-looking: row k of L from a sparse triangular solve whose pattern is the reach
-  // of column k's entries in the elimination tree (Davis, LDL: ldl_numeric).
+  // Up-looking: row k of L from a sparse triangular solve over row k's pattern (the
+  // reach of column k's entries in the elimination tree; Davis, LDL: ldl_numeric).
   for (int k = 0; k < n; ++k) {
     y_[k] = 0.0;
-    int top = n;
-    flag_[k] = k;
     l_count_[k] = 0;
-    for (int p = c_start_[k]; p < c_start_[k + 1]; ++p) {
-      int i = c_row_[p];
-      y_[i] += c_value_[p];
-      int len = 0;
-      for (; flag_[i] != k; i = parent_[i]) {
-        pattern_[len++] = i;
-        flag_[i] = k;
-      }
-      while (len > 0) pattern_[--top] = pattern_[--len];
-    }
+    for (int p = a_.c_start[k]; p < a_.c_start[k + 1]; ++p) y_[a_.c_row[p]] += c_value_[p];
     double pivot = y_[k];
     double magnitude = std::abs(y_[k]);  // of the terms that make up the pivot
     y_[k] = 0.0;
-    for (; top < n; ++top) {
-      const int i = pattern_[top];
+    for (int q = a_.row_pattern_start[k]; q < a_.row_pattern_start[k + 1]; ++q) {
+      const int i = a_.row_pattern[q];
       const double yi = y_[i];
       y_[i] = 0.0;
-      const int begin = l_start_[i], end = begin + l_count_[i];
+      const int begin = a_.l_start[i], end = begin + l_count_[i];
       for (int p = begin; p < end; ++p) y_[l_row_[p]] -= l_value_[p] * yi;
       const double l_ki = yi / d_[i];
       pivot -= l_ki * yi;
@@ -284,18 +362,18 @@ LdltInertia SparseLdlt::factorize(const double* values) {
 
 void SparseLdlt::solve(double* rhs) const {
   const int n = n_;
-  for (int i = 0; i < n; ++i) work_[new_of_old_[i]] = rhs[i];
+  for (int i = 0; i < n; ++i) work_[a_.new_of_old[i]] = rhs[i];
   for (int j = 0; j < n; ++j) {
     const double xj = work_[j];
-    for (int p = l_start_[j]; p < l_start_[j + 1]; ++p) work_[l_row_[p]] -= l_value_[p] * xj;
+    for (int p = a_.l_start[j]; p < a_.l_start[j + 1]; ++p) work_[l_row_[p]] -= l_value_[p] * xj;
   }
   for (int j = 0; j < n; ++j) work_[j] /= d_[j];
   for (int j = n - 1; j >= 0; --j) {
     double xj = work_[j];
-    for (int p = l_start_[j]; p < l_start_[j + 1]; ++p) xj -= l_value_[p] * work_[l_row_[p]];
+    for (int p = a_.l_start[j]; p < a_.l_start[j + 1]; ++p) xj -= l_value_[p] * work_[l_row_[p]];
     work_[j] = xj;
   }
-  for (int i = 0; i < n; ++i) rhs[i] = work_[new_of_old_[i]];
+  for (int i = 0; i < n; ++i) rhs[i] = work_[a_.new_of_old[i]];
 }
 
 }  // namespace advroad::mpc
