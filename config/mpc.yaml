@@ -159,6 +159,13 @@ mpc:
     # long horizon. Off: country road, dd-envelope at 9 s, 164 -> 513 fallback steps
     # (Ipopt's iteration limit with a feasible candidate; docs/design/guarantee.md).
     inner_stop_line: false
+    # [1/m] per node: w (s_1 + ... + s_{N+1}) added to the cost while the rest set
+    # (v_{N+1} = 0) is the terminal set, small against q_progress: v_k >= 0 at the
+    # plan's resting nodes then has a clear multiplier (src/mpc/rest_progress_piece.hpp);
+    # a cost term only. 0: off. 0.05 takes the fallbacks on the leader roads (advroad
+    # stress --leader, 20 roads) from 10 to 0, but at a road's end the car then comes
+    # to rest 1 to 5 m short of it (docs/design/tried.md).
+    rest_progress_penalty: 0.0
 
   # Ipopt 3.11.9 options, applied in this order (any Ipopt option may be added here).
   ipopt:

@@ -5,6 +5,7 @@ add_library(advroad_mpc
   stage_pieces.cpp
   path_limit_piece.cpp
   envelope_stop_piece.cpp
+  rest_progress_piece.cpp
   terminal_pieces.cpp
   terminal_set.cpp
   terminal_basic.cpp

@@ -132,6 +132,8 @@ void validate(const MpcConfig& c, const std::string& origin) {
          "is above the steering-limit bound tan(delta_max) / (L + d_max tan(delta_max)) of SPEC 4");
   if (!(c.envelope.grid_spacing_m > 0 && c.envelope.grid_spacing_m <= 1))
     fail("envelope.grid_spacing_m", c.envelope.grid_spacing_m, "must be in (0, 1]");
+  if (!(c.envelope.rest_progress_penalty >= 0 && std::isfinite(c.envelope.rest_progress_penalty)))
+    fail("envelope.rest_progress_penalty", c.envelope.rest_progress_penalty, "must be >= 0 (0: off)");
   if (!(c.feasibility_tol > 0)) fail("feasibility_tol", c.feasibility_tol, "must be > 0");
   if (!(c.road_screening_margin >= 0))
     fail("road_screening_margin", c.road_screening_margin, "must be >= 0 (0: keep all road rows)");
@@ -266,6 +268,7 @@ MpcConfig load_mpc_config(const std::string& path) {
       .number("kmax_unknown", c.envelope.kmax_unknown)
       .number("grid_spacing_m", c.envelope.grid_spacing_m)
       .boolean("inner_stop_line", c.envelope.inner_stop_line)
+      .number("rest_progress_penalty", c.envelope.rest_progress_penalty)
       .reject_unknown();
   FieldReader(mpc["backup"], path + ": mpc.backup")
       .number("natural_frequency", c.backup.natural_frequency)

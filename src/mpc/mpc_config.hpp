@@ -98,6 +98,13 @@ struct EnvelopeConfig {
   // 9 s it kept the car inside the envelope but Ipopt failed more often
   // (docs/design/guarantee.md).
   bool inner_stop_line = false;
+  // [1/m] per node: w sum_{k=1..N+1} s_k added to the cost while the rest set is the
+  // terminal set (mpc/rest_progress_piece.hpp), so that v_k >= 0 at the plan's resting
+  // nodes has a clear multiplier; a cost term only (the feasible set is unchanged).
+  // 0: off. On the leader roads of `advroad stress --leader` 0.05 takes the fallbacks
+  // on the approach to a stop from 10 to 0, but at a road's end the car then comes to
+  // rest 1 to 5 m short of it (docs/design/tried.md).
+  double rest_progress_penalty = 0.0;
 };
 
 // The backup manoeuvre's feedback law (mpc/backup_tracker.hpp), applied at every step

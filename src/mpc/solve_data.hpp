@@ -31,6 +31,9 @@ struct SolveData {
   // must have stopped and the braking b it is measured with (0: the rows are off).
   double stop_line_s = 0.0;
   double stop_line_brake = 0.0;
+  // dd-envelope's penalty on every node's progress in its rest set
+  // (rest_progress_piece.hpp; 0: off).
+  double rest_progress_penalty = 0.0;
   std::array<double, 4> terminal_lower{-2e19, -2e19, -2e19, -2e19};
   std::array<double, 4> terminal_upper{2e19, 2e19, 2e19, 2e19};
   // Radius of U(v) and a_max of Z_DD's speed rows in this solve [m/s^2]; 0: the car's
@@ -48,6 +51,7 @@ struct SolveData {
     network_kmax = 0.0;
     envelope = nullptr;
     stop_line_s = stop_line_brake = 0.0;
+    rest_progress_penalty = 0.0;
     terminal_lower.fill(-2e19);
     terminal_upper.fill(2e19);
   }

@@ -13,6 +13,7 @@
 #include "mpc/adaptive_kmax.hpp"
 #include "mpc/braking_envelope.hpp"
 #include "mpc/envelope_stop_piece.hpp"
+#include "mpc/rest_progress_piece.hpp"
 #include "mpc/terminal_set.hpp"
 #include "safeset/discriminating_domain.hpp"
 
@@ -76,6 +77,7 @@ class EnvelopeTerminal final : public TerminalSet {
     std::vector<std::unique_ptr<OcpPiece>> pieces;
     pieces.push_back(make_envelope_stop_piece());
     pieces.push_back(std::make_unique<EnvelopeRow>());
+    pieces.push_back(make_rest_progress_piece());
     return pieces;
   }
 
@@ -133,6 +135,7 @@ class EnvelopeTerminal final : public TerminalSet {
     data.envelope = at_rest ? nullptr : &envelope_;
     if (at_rest) {
       data.terminal_lower[kV] = data.terminal_upper[kV] = 0.0;
+      data.rest_progress_penalty = setup_.config->envelope.rest_progress_penalty;
     } else {
       data.terminal_lower[kMu] = data.terminal_upper[kMu] = 0.0;
     }

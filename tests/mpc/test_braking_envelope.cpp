@@ -659,5 +659,89 @@ TEST(EnvelopeTerminal, RefusesAKmaxUnknownAboveTheCarsSteeringBound) {
   }
 }
 
+// The rest set's progress penalty w sum_{k=1..N+1} s_k (rest_progress_piece.hpp),
+// through the assembler: on only in the rest set, the objective and its gradient
+// against the same problem without it and against central differences, the Hessian
+// unchanged (the term is linear), and the rows and their bounds unchanged (a cost term
+// only).
+TEST(EnvelopeTerminal, RestProgressPenaltyIsOnlyACostOfTheRestSet) {
+  constexpr int N = 8;
+  constexpr double w = 0.7;
+  MpcConfig config;
+  config.envelope.rest_progress_penalty = w;
+  const VehicleParams car;
+  const VehicleParams plan_car = planning_car(car, config);
+  const auto set = mpc::make_terminal_set("dd-envelope", {&config, car, plan_car, nullptr});
+  Ipopt::SmartPtr<mpc::PathFollowingNlp> nlp =
+      new mpc::PathFollowingNlp(N, 0.05, car, config.weights, set->constraint_pieces(), nullptr);
+  const SegmentRoad road({{60.0, 0.0}}, 10.0, 12.0);
+  auto& data = nlp->data();
+  data.road = &road;
+  for (auto& lane : data.lanes) lane = {1.6, 1.7};
+  mpc::TerminalContext ctx;
+  ctx.measured = {55.0, 0.0, 0.0, 0.6};
+  ctx.road = &road;
+  mpc::TerminalChoice choice = set->choose(ctx);
+  set->apply(choice, data);
+  data.x0 = ctx.measured;
+  EXPECT_EQ(data.rest_progress_penalty, 0.0) << choice.form;  // the moving set: off
+  choice.form = "envelope-rest";
+  data.clear_terminal();
+  set->apply(choice, data);
+  EXPECT_EQ(data.rest_progress_penalty, w);
+  EXPECT_EQ(data.terminal_upper[mpc::kV], 0.0);
+
+  Ipopt::Index n, m, nj, nh;
+  Ipopt::TNLP::IndexStyleEnum style;
+  nlp->get_nlp_info(n, m, nj, nh, style);
+  const auto& L = nlp->layout();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> x(n);
+  for (int k = 0; k <= N + 1; ++k) {
+    x[L.var(k, mpc::kS)] = 55.0 + 0.02 * k + 0.01 * u(rng);
+    x[L.var(k, mpc::kD)] = 0.3 * u(rng);
+    x[L.var(k, mpc::kMu)] = 0.1 * u(rng);
+    x[L.var(k, mpc::kV)] = 0.3 + 0.2 * u(rng);
+    if (k <= N) x[L.var(k, mpc::kDelta)] = 0.1 * u(rng), x[L.var(k, mpc::kA)] = u(rng);
+  }
+  struct Eval {
+    double f = 0.0;
+    std::vector<double> grad, g, g_lower, g_upper, hessian;
+  };
+  auto evaluate = [&](const std::vector<double>& at) {
+    Eval e;
+    e.grad.resize(n), e.g.resize(m), e.g_lower.resize(m), e.g_upper.resize(m), e.hessian.resize(nh);
+    std::vector<double> x_lower(n), x_upper(n), lambda(m, 0.3);
+    nlp->eval_f(n, at.data(), true, e.f);
+    nlp->eval_grad_f(n, at.data(), true, e.grad.data());
+    nlp->eval_g(n, at.data(), true, m, e.g.data());
+    nlp->get_bounds_info(n, x_lower.data(), x_upper.data(), m, e.g_lower.data(), e.g_upper.data());
+    nlp->eval_h(n, at.data(), true, 1.0, m, lambda.data(), true, nh, nullptr, nullptr, e.hessian.data());
+    return e;
+  };
+  const Eval on = evaluate(x);
+  double sum_s = 0.0;
+  for (int k = 1; k <= N + 1; ++k) sum_s += x[L.var(k, mpc::kS)];
+  data.rest_progress_penalty = 0.0;
+  const Eval off = evaluate(x);
+  data.rest_progress_penalty = w;
+
+  EXPECT_NEAR(on.f - off.f, w * sum_s, 1e-9);
+  for (int i = 0; i < n; ++i) {
+    const bool penalised = i % mpc::OcpLayout::kNodeVars == mpc::kS && i >= L.var(1, mpc::kS);
+    EXPECT_NEAR(on.grad[i] - off.grad[i], penalised ? w : 0.0, 1e-12) << "variable " << i;
+    std::vector<double> xp = x, xm = x;
+    xp[i] += 1e-6;
+    xm[i] -= 1e-6;
+    EXPECT_NEAR(on.grad[i], (evaluate(xp).f - evaluate(xm).f) / 2e-6, 1e-5 * (1.0 + std::abs(on.grad[i])))
+        << "variable " << i;
+  }
+  EXPECT_EQ(on.g, off.g);
+  EXPECT_EQ(on.g_lower, off.g_lower);
+  EXPECT_EQ(on.g_upper, off.g_upper);
+  EXPECT_EQ(on.hessian, off.hessian);
+}
+
 }  // namespace
 }  // namespace advroad
