@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <string_view>
@@ -259,18 +260,33 @@ TEST(RoadLookahead, ExceedsTheReachPlusTheStoppingDistance) {
 
 // The row v_{N+1}^2 - V_s^2(s_{N+1}) <= 0 through the assembler, on a stretch where V varies
 // with s (braking for a bend), against central differences.
+// dd-envelope's NLP of N stages through the generic assembler on `road`, lanes of 1.6 m
+// left and 1.7 m right at every node, no terminal choice applied yet; `config` must
+// outlive it.
+struct EnvelopeNlp {
+  std::unique_ptr<mpc::TerminalSet> set;
+  Ipopt::SmartPtr<mpc::PathFollowingNlp> nlp;
+};
+
+EnvelopeNlp envelope_nlp(int N, const MpcConfig& config, const RoadView& road) {
+  const VehicleParams car;
+  EnvelopeNlp e;
+  e.set = mpc::make_terminal_set("dd-envelope", {&config, car, planning_car(car, config), nullptr});
+  e.nlp = new mpc::PathFollowingNlp(N, 0.05, car, config.weights, e.set->constraint_pieces(), nullptr);
+  auto& data = e.nlp->data();
+  data.road = &road;
+  for (auto& lane : data.lanes) lane = {1.6, 1.7};
+  return e;
+}
+
 TEST(EnvelopeTerminal, RowDerivativesMatchCentralDifferencesThroughTheAssembler) {
   constexpr int N = 3;
   MpcConfig config;
-  const VehicleParams car;
-  const VehicleParams plan_car = planning_car(car, config);
-  const auto set = mpc::make_terminal_set("dd-envelope", {&config, car, plan_car, nullptr});
-  Ipopt::SmartPtr<mpc::PathFollowingNlp> nlp =
-      new mpc::PathFollowingNlp(N, 0.05, car, config.weights, set->constraint_pieces(), nullptr);
   const auto road = mpc_test::straight_then_bend(14.0, 10.0, 1.0, 100.0, 12.0);
+  const EnvelopeNlp envelope = envelope_nlp(N, config, road);
+  const auto& set = envelope.set;
+  const auto& nlp = envelope.nlp;
   auto& data = nlp->data();
-  data.road = &road;
-  for (auto& lane : data.lanes) lane = {1.6, 1.7};
   mpc::TerminalContext ctx;
   ctx.measured = {5.0, 0.0, 0.0, 6.0};
   ctx.road = &road;
@@ -338,21 +354,17 @@ TEST(EnvelopeTerminal, StopLineRowsMatchCentralDifferencesThroughTheAssembler) {
   constexpr int N = 10;
   MpcConfig config;
   config.envelope.inner_stop_line = true;
-  const VehicleParams car;
-  const VehicleParams plan_car = planning_car(car, config);
-  const auto set = mpc::make_terminal_set("dd-envelope", {&config, car, plan_car, nullptr});
-  Ipopt::SmartPtr<mpc::PathFollowingNlp> nlp =
-      new mpc::PathFollowingNlp(N, 0.05, car, config.weights, set->constraint_pieces(), nullptr);
   const SegmentRoad road({{60.0, 0.0}}, 10.0, 12.0);
+  const EnvelopeNlp envelope = envelope_nlp(N, config, road);
+  const auto& set = envelope.set;
+  const auto& nlp = envelope.nlp;
   auto& data = nlp->data();
-  data.road = &road;
-  for (auto& lane : data.lanes) lane = {1.6, 1.7};
   mpc::TerminalContext ctx;
   ctx.measured = {30.0, 0.0, 0.0, 8.0};
   ctx.road = &road;
   set->apply(set->choose(ctx), data);
   data.x0 = ctx.measured;
-  const double b = config.feasibility_brake_fraction * plan_car.a_comb_max;
+  const double b = config.feasibility_brake_fraction * planning_car(VehicleParams{}, config).a_comb_max;
   EXPECT_DOUBLE_EQ(data.stop_line_s, 60.0);
   EXPECT_DOUBLE_EQ(data.stop_line_brake, b);
   nlp->screen_envelope_stop_rows();
@@ -669,15 +681,11 @@ TEST(EnvelopeTerminal, RestProgressPenaltyIsOnlyACostOfTheRestSet) {
   constexpr double w = 0.7;
   MpcConfig config;
   config.envelope.rest_progress_penalty = w;
-  const VehicleParams car;
-  const VehicleParams plan_car = planning_car(car, config);
-  const auto set = mpc::make_terminal_set("dd-envelope", {&config, car, plan_car, nullptr});
-  Ipopt::SmartPtr<mpc::PathFollowingNlp> nlp =
-      new mpc::PathFollowingNlp(N, 0.05, car, config.weights, set->constraint_pieces(), nullptr);
   const SegmentRoad road({{60.0, 0.0}}, 10.0, 12.0);
+  const EnvelopeNlp envelope = envelope_nlp(N, config, road);
+  const auto& set = envelope.set;
+  const auto& nlp = envelope.nlp;
   auto& data = nlp->data();
-  data.road = &road;
-  for (auto& lane : data.lanes) lane = {1.6, 1.7};
   mpc::TerminalContext ctx;
   ctx.measured = {55.0, 0.0, 0.0, 0.6};
   ctx.road = &road;
