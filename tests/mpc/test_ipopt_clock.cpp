@@ -13,6 +13,7 @@
 
 #include "mpc/thread_cpu_time.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <thread>
 
@@ -101,17 +102,30 @@ TEST(IpoptClock, IpoptsCpuTimeOfASolveCountsTheTimeItWaited) {
   EXPECT_EQ(app->Statistics()->TotalSysTime(), 0.0);
 }
 
-TEST(ThreadCpuTime, LeavesOutTheTimeTheThreadSleepsAndCountsItsWork) {
+TEST(ThreadCpuTime, LeavesOutTheTimeTheThreadSleepsAndOtherThreadsWork) {
   const double before_sleep = mpc::thread_cpu_seconds();
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   const double slept = mpc::thread_cpu_seconds() - before_sleep;
   EXPECT_GE(slept, 0.0);
   EXPECT_LT(slept, 0.05) << "the thread's CPU time grew while it slept";
 
+  // Both threads spin for 100 ms of wall time: a process-wide clock would count both
+  // (up to twice the wall time on two free cores), the thread's clock only its own.
+  std::atomic<bool> stop{false};
+  std::thread other([&] {
+    volatile double sink = 0.0;
+    while (!stop) sink = sink + 1.0;
+  });
+  const auto wall_start = std::chrono::steady_clock::now();
   const double before_work = mpc::thread_cpu_seconds();
   volatile double sink = 0.0;
-  while (mpc::thread_cpu_seconds() - before_work < 0.02) sink = sink + 1.0;
-  EXPECT_GE(mpc::thread_cpu_seconds() - before_work, 0.02);
+  while (std::chrono::steady_clock::now() - wall_start < std::chrono::milliseconds(100)) sink = sink + 1.0;
+  const double worked = mpc::thread_cpu_seconds() - before_work;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  stop = true;
+  other.join();
+  EXPECT_GT(worked, 0.0);
+  EXPECT_LE(worked, wall + 1e-3) << "more CPU time than wall time: not the thread's own clock";
 }
 
 }  // namespace
