@@ -225,6 +225,18 @@ def product(name, case):
                     f"out/{case}/metrics.json": json.dumps(metrics),
                     f"out/{case}/log.csv": "t,s,v,fallback\n0,0.0,5.0,failsafe\n1,1.0,0.05,plan-backup\n"
                                            "2,1.0,0.0,none\n3,9.0,8.0,none\n"}
+        if name == "networks-osm-circuit":
+            # A straight 20 m in 10 s from rest (the link road: then a stop before a bend); the profile
+            # accelerates from rest at a_max: 20 m in sqrt(2 * 20 / a_max) s (5 s at 1.6 m/s^2).
+            stops = case == "hairpin"
+            rows = "".join(f"{i},{2.0 * i if i < 10 or not stops else 20.0},{10.0 if i and (i < 10 or not stops) else 0.0},"
+                           f"{0.4 if stops and i >= 10 else 0.0},20.0,none\n" for i in range(12 if stops else 11))
+            return {"transcript.txt": f"spreewald {case}: completed\n  outputs in .../out/{case}: log.csv\n",
+                    f"out/{case}/metrics.json": json.dumps({"terminal": "dd-envelope" if case != "dd-adaptive" else case,
+                                                            "outcome": "time_limit" if stops else "completed",
+                                                            "fallback_steps": 2, "failsafe_steps": 0,
+                                                            "road_departures": 0}),
+                    f"out/{case}/log.csv": "t,s,v,kappa,speed_limit,fallback\n" + rows}
         out = "out/env" if case == "dd-envelope" else "out/grid6"
         files = {"transcript.txt": f"grid6 {case} @ 2.0 s: completed\n  666 m in 80.6 s\n"
                                    f"  outputs in .../{out}: log.csv, metrics.json, 5 plots\n"}
@@ -292,6 +304,11 @@ EXPECTED = {"fleet": ["| 1 | 1 | 8.12 | 5.00 |", "| 5 | 2 | 1.50 | 9.50 | 0.133 
                                  "| dd-adaptive | 2 | 3 | 0 | 0 | t = 1.0 to 3.0 s at s = 1 m | 2, below 2.5 m/s |",
                                  "routes: /usr/share/sumo/tools/game/grid6/grid6.rou.xml"],
             "networks-compare": ["--variants dd-fixed@2,dd-adaptive@2,dd-envelope@2 --out out/grid6-compare"],
+            "networks-osm-circuit": ["| main loop | dd-adaptive | completed | 20 | 2.00 | 4.00 | 0.500 | 3.79 | 0.527 | "
+                                     "0.000 to 0.000 | 2 / 0 | 0 |", "| link road | dd-envelope | time_limit | 20 | 1.82 | "
+                                     "- | - | - | - | 0.000 to 0.400 |", "stands from t = 10.0 s to its end at s = 20 m, "
+                                     "where the reference's curvature reaches 0.400 1/m; the car steers at most "
+                                     "tan(delta_max) / L = 0.255 1/m.", "  route: [\"172927073#2\""],
             "networks-bologna": ["| all | 501 | completed | 198.7 | 100.0 | 2.0x | 0.74x | 100.0 | 1 | 2 |",
                                  "| scale 0.25 | 127 |", "run acosta-scale.yaml --ego-driver sumo --out out/scale-sumo",
                                  "- all: 2 steps, 1 of them below 3 m/s, from t = 0.0 to 1.0 s; the longest stop "

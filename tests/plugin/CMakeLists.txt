@@ -275,9 +275,10 @@ outputs:
 endif()
 
 # SUMO's spreewaldring racing circuit (an OpenStreetMap import) allows only `vip` on
-# its lanes: a vip ego departs and drives (a short run: its coarse geometry keeps the
-# car slow, docs/networks.md); a passenger car is refused at its first lane, and
-# SUMO's router finds it no route.
+# its lanes: a vip ego departs and drives the first metres of the link road from the
+# pits (routed by SUMO; the link road's hairpin is tighter than the car steers,
+# docs/networks.md); a passenger car is refused at its first lane, and SUMO's router
+# finds it no route.
 set(SPREEWALD "${ADVROAD_SUMO_HOME}/tools/game/racing/spreewaldring.net.xml")
 if(EXISTS "${SPREEWALD}")
   routing_scenario(spreewald-vip ${SPREEWALD} "vclass: vip" "from: 165986119#0" "to: 165986119#3" END "edge: 165986119#0" "pos: 10" "time_limit_s: 40")
@@ -287,6 +288,29 @@ if(EXISTS "${SPREEWALD}")
                    completed == true road_departures == 0 collisions == 0 distance_m > 5)
   set_tests_properties(run.routing.spreewald_vip PROPERTIES LABELS "sumo;integration;routing" TIMEOUT 600)
   set_tests_properties(run.routing.spreewald_vip.checks PROPERTIES LABELS "sumo;integration;routing" DEPENDS run.routing.spreewald_vip)
+  # The circuit's 2.5 km main loop (coarse OSM polylines: the reference is smoothed inside
+  # the lane, SPEC 8.4) with dd-envelope: completed, and its mean speed at least 85 % of
+  # the fastest speed profile of the road it drove at the car's a_max (config/vehicle.yaml's
+  # a_comb_max, 1.6 m/s^2; docs/networks.md, "Coarse geometry").
+  file(WRITE ${ROUTING}/spreewald-loop.yaml
+"name: spreewald-loop
+sumo:
+  net: ${SPREEWALD}
+ego:
+  vclass: vip
+  route: [\"172927073#2\", \"172927073#3\", \"172927073#4\", \"172927073#5\", \"172927073#6\", \"172927073#7\"]
+controller:
+  terminal: dd-envelope
+end:
+  time_limit_s: 500
+outputs:
+  fcd: false
+")
+  add_test(NAME run.routing.spreewald_loop COMMAND $<TARGET_FILE:advroad> run ${ROUTING}/spreewald-loop.yaml --out ${ROUTING}/spreewald-loop)
+  add_test(NAME run.routing.spreewald_loop.checks
+           COMMAND sh -c "${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${ROUTING}/spreewald-loop/metrics.json completed == true road_departures == 0 failsafe_steps == 0 && ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/speed_profile.py ${ROUTING}/spreewald-loop/log.csv --a-max 1.6 --min-ratio 0.85")
+  set_tests_properties(run.routing.spreewald_loop PROPERTIES LABELS "sumo;integration;routing" TIMEOUT 600)
+  set_tests_properties(run.routing.spreewald_loop.checks PROPERTIES LABELS "sumo;integration;routing" DEPENDS run.routing.spreewald_loop)
   routing_scenario(spreewald-passenger ${SPREEWALD} "route: [165986119#0, 165986119#1]")
   routing_bad(spreewald-passenger "spreewald-passenger\\.yaml: ego\\.route in .*spreewaldring\\.net\\.xml: the ego's lane '165986119#0_0' \\(edge '165986119#0', ego\\.lane 0\\) does not allow vehicle class 'passenger', it allows only vip; no lane of edge '165986119#0' does")
   routing_scenario(spreewald-passenger-routed ${SPREEWALD} "from: 165986119#0" "to: 165986119#3")
