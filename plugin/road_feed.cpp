@@ -1,11 +1,14 @@
 #include "road_feed.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <optional>
 
 #include <fmt/format.h>
 
 #include "model/error.hpp"
 #include "mpc/lookahead.hpp"
+#include "tight_bend.hpp"
 
 namespace advroad {
 namespace {
@@ -40,6 +43,17 @@ double route_end_s(const sumo::RouteLanes& lanes, const Scenario& sc, const Vehi
   return std::min(route_end, edge_start + std::max(0.0, sc.end.pos));
 }
 
+void warn_of_tight_bend(const sumo::RouteLanes& lanes, const Scenario& sc, const VehicleParams& car, double end_s) {
+  const double steerable = std::tan(car.delta_max) / car.wheelbase;
+  const std::optional<TightBend> bend = tightest_bend(lanes, steerable, end_s);
+  if (!bend) return;
+  fmt::print(stderr,
+             "advroad: warning: {}: {}'s route bends at up to {:.3f} 1/m, {:.0f} m along it (lane '{}', {:.0f} m into "
+             "it), more than the car steers (tan(delta_max) / wheelbase = {:.3f} 1/m): the car may stop before it "
+             "(road.e_max_m widens the band round a kinked lane; docs/networks.md, Coarse geometry)\n",
+             sc.file, sc.ego.id, std::abs(bend->kappa), bend->s, bend->lane, bend->lane_pos, steerable);
+}
+
 }  // namespace
 
 RoadFeed::RoadFeed(sumo::SumoApi& api, const Scenario& sc, const EgoVehicle& ego, const VehicleParams& car,
@@ -48,7 +62,9 @@ RoadFeed::RoadFeed(sumo::SumoApi& api, const Scenario& sc, const EgoVehicle& ego
       end_s_(route_end_s(lanes_, sc, car)),
       horizon_s_(config.horizon_s),
       a_max_(car.a_comb_max * config.planning_accel_fraction),
-      stop_distance_factor_(config.adaptive_kmax.stop_distance_factor) {}
+      stop_distance_factor_(config.adaptive_kmax.stop_distance_factor) {
+  warn_of_tight_bend(lanes_, sc, car, end_s_);
+}
 
 double RoadFeed::lookahead(double top_speed) const {
   return road_lookahead_m(top_speed, horizon_s_, a_max_, stop_distance_factor_);
