@@ -56,7 +56,7 @@ class ControlledVehicle {
   void solve() noexcept;
   // The step's record, with the traffic's columns and the lane; kept in records().
   const StepRecord& finish();
-  void push() { bridge_.push(*plant_, feed_.lanes()); }
+  void push() { bridge_.push(*plant_, feed_.lanes(), ts_); }
 
   std::exception_ptr error() const { return error_; }
   const std::string& id() const { return view_.ego.id; }

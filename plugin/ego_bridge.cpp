@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "hidden_internal_lanes.hpp"
 #include "internal_lane_hold.hpp"
 #include "model/error.hpp"
 
@@ -13,6 +14,9 @@ namespace {
 constexpr const char* kEgoRoute = "advroad_ego_route";
 // Insertion happens in the next step, later if the spot is occupied: 10 s at 0.05 s.
 constexpr int kInsertionSteps = 200;
+// The front is looked for on SUMO's lane and this many route lanes after it (SUMO
+// holds the ego on the lane before a hidden one; lanes can be shorter than a step's travel).
+constexpr std::ptrdiff_t kHiddenLanesAhead = 3;
 
 // The lane before `lane` on the route's lanes ("" when `lane` is not among them or first).
 std::string lane_before(const std::vector<sumo::LaneSpan>& spans, const std::string& lane) {
@@ -55,13 +59,47 @@ Pose2 EgoBridge::centre_pose() {
   return centre_from_sumo({api_.vehicle_front(ego_.id), api_.vehicle_angle_deg(ego_.id)}, car_.length);
 }
 
-void EgoBridge::push(const Plant& plant, const sumo::RouteLanes& lanes) {
+void EgoBridge::push(const Plant& plant, const sumo::RouteLanes& lanes, double step_s) {
   SumoPlacement p = sumo_from_centre(plant.centre_pose(), car_.length);
   if (!std::isfinite(p.front.x) || !std::isfinite(p.front.y) || !std::isfinite(p.angle_deg))
     throw PlantDiverged("non-finite ego pose, not sent to SUMO");
-  hold_on_internal_lane(p, lanes);
-  api_.move_to_xy(ego_.id, "", 0, p.front.x, p.front.y, p.angle_deg, 1);
+  if (!move_onto_hidden_lane(p.front, plant.speed() * step_s, lanes)) {
+    hold_on_internal_lane(p, lanes);
+    api_.move_to_xy(ego_.id, "", 0, p.front.x, p.front.y, p.angle_deg, 1);
+  }
   api_.set_previous_speed(ego_.id, plant.speed(), plant.longitudinal_acceleration());
+}
+
+// moveTo tells SUMO the lane and the position along it, nothing else: the ego keeps
+// the lateral offset from the lane's centre it had when it left moveToXY (on the lane
+// before), its angle is SUMO's own (from where its front and back are on its lanes),
+// and SUMO's driver moves it on through the next step from the speed set here, which
+// the step's travel subtracted here makes up for. So on such a lane SUMO does not
+// follow the plant's lateral motion and heading (on Bologna's 4.45 m ':1_6_0' its
+// front came within 0.2 m of the plant's, its angle within 4.3 degrees).
+bool EgoBridge::move_onto_hidden_lane(sumo::Point front, double step_travel, const sumo::RouteLanes& lanes) {
+  if (!hidden_lanes_) hidden_lanes_ = sumo::internal_lanes_hidden_from_xy(api_, lanes.lanes(), vehicle_.vclass);
+  if (hidden_lanes_->empty()) return false;
+  const std::vector<sumo::LaneSpan>& spans = lanes.lanes();
+  const std::string now = api_.vehicle_lane(ego_.id);
+  const auto at = std::find_if(spans.begin(), spans.end(), [&](const sumo::LaneSpan& s) { return s.lane == now; });
+  if (at == spans.end()) return false;
+  for (auto it = at; it != spans.end() && it - at <= kHiddenLanesAhead; ++it) {
+    if (!hidden_lanes_->count(it->lane)) continue;
+    const std::vector<sumo::Point> shape = api_.lane_shape(it->lane);
+    const std::optional<sumo::ShapeFoot> foot = sumo::foot_inside(shape, front);
+    if (!foot || foot->distance > 0.5 * api_.lane_width(it->lane)) continue;
+    std::string lane = it->lane;
+    double pos = foot->along * api_.lane_length(lane) / sumo::polyline_length(shape) - step_travel;
+    // The step's travel starts on the lane before (an internal lane of the same junction).
+    if (pos < 0 && it != spans.begin() && std::prev(it)->edge.empty()) {
+      lane = std::prev(it)->lane;
+      pos += api_.lane_length(lane);
+    }
+    api_.move_to(ego_.id, lane, std::max(0.0, pos));
+    return true;
+  }
+  return false;
 }
 
 void EgoBridge::hold_on_internal_lane(SumoPlacement& p, const sumo::RouteLanes& lanes) {

@@ -3,6 +3,8 @@
 // conversions both ways. SUMO places a vehicle by its front bumper with an angle in
 // degrees from north, clockwise; the plant by its centre with a heading in radians
 // from x, counter-clockwise.
+#include <optional>
+#include <set>
 #include <string>
 #include <utility>
 
@@ -39,9 +41,12 @@ class EgoBridge {
   Pose2 centre_pose();
   // Moves the ego to the plant's pose (moveToXY, keepRoute = 1) with the plant's
   // speed and acceleration, held back for one step on an internal lane where SUMO
-  // needs it (internal_lane_hold.hpp; `lanes`: the route's lanes read so far);
+  // needs it (internal_lane_hold.hpp; `lanes`: the route's lanes); on an internal
+  // lane moveToXY does not search (hidden_internal_lanes.hpp) with moveTo instead,
+  // a step's travel (`step_s` at the plant's speed) short of the plant's front:
+  // SUMO's own driver moves a vehicle placed so through the step.
   // PlantDiverged for a non-finite pose (never sent).
-  void push(const Plant& plant, const sumo::RouteLanes& lanes);
+  void push(const Plant& plant, const sumo::RouteLanes& lanes, double step_s);
   std::string lane() { return api_.vehicle_lane(ego_.id); }
   void remove() { api_.remove_vehicle(ego_.id); }
   const std::string& id() const { return ego_.id; }
@@ -49,11 +54,15 @@ class EgoBridge {
  private:
   // Moves `front` back along the heading where internal_lane_pos_to_show says so.
   void hold_on_internal_lane(SumoPlacement& placement, const sumo::RouteLanes& lanes);
+  // Places the ego with moveTo when `front` is on an internal lane of the route that
+  // moveToXY does not search, at or just after SUMO's lane; false (nothing sent) otherwise.
+  bool move_onto_hidden_lane(sumo::Point front, double step_travel, const sumo::RouteLanes& lanes);
 
   sumo::SumoApi& api_;
   const Scenario::Ego& ego_;
   EgoVehicle vehicle_;
   VehicleParams car_;
+  std::optional<std::set<std::string>> hidden_lanes_;  // of the route, found at the first push
 };
 
 }  // namespace advroad

@@ -117,6 +117,10 @@ class SumoApi {
   virtual void set_lane_change_mode(const std::string& id, int mode) = 0;
   virtual void move_to_xy(const std::string& id, const std::string& edge, int lane, double x, double y, double angle_deg,
                           int keep_route) = 0;
+  // Puts the vehicle at `pos` along `lane` (SUMO's lane position of the front bumper;
+  // Vehicle::moveTo): a lane of its route, or an internal lane between two of its
+  // edges. Not remote control: SUMO's driver moves it on in the next step.
+  virtual void move_to(const std::string& id, const std::string& lane, double pos) = 0;
   virtual void set_previous_speed(const std::string& id, double speed, double acceleration) = 0;
   virtual void remove_vehicle(const std::string& id) = 0;
   virtual std::vector<Collision> collisions() = 0;

@@ -165,6 +165,9 @@ class ADVROAD_BACKEND_CLASS final : public SumoApi {
                   int keep_route) override {
     guarded(("moving " + id).c_str(), [&] { api::Vehicle::moveToXY(id, edge, lane, x, y, angle_deg, keep_route); });
   }
+  void move_to(const std::string& id, const std::string& lane, double pos) override {
+    guarded(("moving " + id + " to lane " + lane).c_str(), [&] { api::Vehicle::moveTo(id, lane, pos); });
+  }
   void set_previous_speed(const std::string& id, double speed, double acceleration) override {
     guarded(("previous speed of " + id).c_str(), [&] { api::Vehicle::setPreviousSpeed(id, speed, acceleration); });
   }

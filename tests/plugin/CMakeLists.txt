@@ -1,5 +1,5 @@
 advroad_add_test(test_plugin SOURCES test_route_lanes.cpp test_lane_change.cpp test_scenario.cpp test_cosim.cpp test_traffic.cpp test_yield.cpp
-                 test_ego_vehicle.cpp test_internal_lane_hold.cpp test_ssm_summary.cpp test_fleet.cpp test_junction_obstacle.cpp LIBS advroad_plugin)
+                 test_ego_vehicle.cpp test_internal_lane_hold.cpp test_hidden_internal_lanes.cpp test_ssm_summary.cpp test_fleet.cpp test_junction_obstacle.cpp LIBS advroad_plugin)
 target_include_directories(test_plugin PRIVATE ${PROJECT_SOURCE_DIR}/plugin)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   # GCC 12 warns of an overlapping memcpy in std::string's assignment of a short

@@ -1,8 +1,9 @@
 #pragma once
 // An in-memory stand-in for SUMO: the network queries (for the lane walk and the
 // lane-geometry conversion), and a simple simulation (time, the ego's insertion,
-// moveToXY taken as given, removal, scripted background vehicles, collisions and
-// teleports) that run_scenario can be driven with.
+// moveToXY taken as given, moveTo with the driver moving the vehicle on through the
+// next step, removal, scripted background vehicles, collisions and teleports) that
+// run_scenario can be driven with.
 #include <algorithm>
 #include <functional>
 #include <cmath>
@@ -55,6 +56,7 @@ class FakeSumo final : public sumo::SumoApi {
   // After step k (1-based): collisions as pairs (collider, victim, collider, ...), teleports.
   std::map<int, std::vector<std::string>> colliding_at, teleporting_at;
   int moves = 0;                                      // move_to_xy calls
+  std::vector<std::pair<std::string, double>> move_tos;  // move_to calls: lane, position
   // Scripted per vehicle: the traffic lights ahead (the test keeps them current).
   std::map<std::string, std::vector<sumo::NextSignal>> next_signals;
 
@@ -88,6 +90,10 @@ class FakeSumo final : public sumo::SumoApi {
     handed_back_.clear();
     for (auto& [id, v] : pending_) vehicles[id] = v;
     pending_.clear();
+    for (const auto& [id, pos] : driven_)
+      if (auto it = vehicles.find(id); it != vehicles.end())
+        put(it->second, it->second.lane, std::min(pos + it->second.speed * step_length, lane_length(it->second.lane)));
+    driven_.clear();
   }
   // Writes the FCD file SUMO was asked for, as SUMO does when it closes.
   void close() override {
@@ -104,7 +110,13 @@ class FakeSumo final : public sumo::SumoApi {
     for (const auto& [id, n] : edges) out.push_back(id);
     return out;
   }
-  int edge_lane_count(const std::string& edge) override { return edges.at(edge); }
+  // Internal edges are not in `edges`: their lanes are counted.
+  int edge_lane_count(const std::string& edge) override {
+    if (edge[0] != ':') return edges.at(edge);
+    int n = 0;
+    while (lanes.count(sumo::lane_id(edge, n))) ++n;
+    return n;
+  }
   std::vector<sumo::Point> lane_shape(const std::string& lane) override { return get(lane).shape; }
   double lane_width(const std::string& lane) override { return get(lane).width; }
   double lane_max_speed(const std::string& lane) override { return get(lane).speed; }
@@ -206,6 +218,13 @@ class FakeSumo final : public sumo::SumoApi {
     v.angle_deg = angle_deg;
     ++moves;
   }
+  // As SUMO: on `lane` at `pos`, heading along it; its driver moves it on by its speed
+  // through the next step (along the lane, to at most its end).
+  void move_to(const std::string& id, const std::string& lane, double pos) override {
+    put(vehicle(id), lane, pos);
+    driven_[id] = pos;
+    move_tos.push_back({lane, pos});
+  }
   void set_previous_speed(const std::string& id, double speed, double) override { vehicle(id).speed = speed; }
   void remove_vehicle(const std::string& id) override {
     vehicle(id);
@@ -285,7 +304,15 @@ class FakeSumo final : public sumo::SumoApi {
     }
     return v;
   }
+  // Puts `v` (its speed and size kept) at `pos` along `lane`.
+  void put(Vehicle& v, const std::string& lane, double pos) const {
+    const Vehicle placed = at_position(lane, pos);
+    v.front = placed.front;
+    v.angle_deg = placed.angle_deg;
+    v.lane = lane;
+  }
   std::map<std::string, Vehicle> pending_;
+  std::map<std::string, double> driven_;  // placed by move_to: lane position, moved on in the next step
   std::vector<std::string> handed_back_, arrived_;
 };
 
