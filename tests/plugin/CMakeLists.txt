@@ -336,6 +336,39 @@ outputs:
   fcd: false
 ")
   advroad_foreign_net_run(acosta ${ACOSTA}/acosta_buslanes.net.xml 4 "distance_m > 1700 background_vehicles > 100")
+  # The left turn at junction 1 from the left lane of edge 1 through the split
+  # internal lane :1_3_1 then :1_6_0 (the route from 78[1][1] to 125 SUMO's router
+  # gives, cut to the 65 m edge before the junction and 20 m after it; no traffic, SUMO
+  # started at 60 s so that the light before it is green). moveToXY never maps the ego
+  # to :1_6_0 (hidden_internal_lanes.hpp): SUMO's lanes must run through it, and SUMO's
+  # lane position must stay within 0.5 m of the plant's front along the lane (held at
+  # the end of :1_3_1 it fell 2.2 m behind; a step's travel is up to 0.7 m here).
+  file(WRITE ${RUNS}/acosta_split_lane.yaml
+"name: acosta-split-lane
+sumo:
+  net: ${ACOSTA}/acosta_buslanes.net.xml
+  args: [--begin, \"60\"]
+ego:
+  route: [1b, \"1\", \"204a[0]\"]
+  lane: 1
+controller:
+  terminal: dd-envelope
+  horizon_s: 2.0
+end:
+  edge: \"204a[0]\"
+  pos: 20
+  time_limit_s: 40
+outputs:
+  fcd: true
+")
+  advroad_foreign_net_run(acosta_split_lane ${ACOSTA}/acosta_buslanes.net.xml 0 "distance_m > 100")
+  # --length: the car of config/vehicle.yaml.
+  add_test(NAME run.foreign_net.acosta_split_lane.sync
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_ego_sync.py ${ACOSTA}/acosta_buslanes.net.xml
+                   ${RUNS}/acosta_split_lane/log.csv ${RUNS}/acosta_split_lane/fcd.xml --length 4.52 --tolerance 0.5
+                   --lanes "1_1,:1_3_1,:1_6_0,204a[0]_1")
+  set_tests_properties(run.foreign_net.acosta_split_lane.sync PROPERTIES LABELS "sumo;integration;foreign_net"
+                       DEPENDS run.foreign_net.acosta_split_lane)
 endif()
 
 # SUMO's DRT game network (tools/game/DRT: an OpenStreetMap import of a city, with
