@@ -78,7 +78,7 @@ void EgoBridge::push(const Plant& plant, const sumo::RouteLanes& lanes, double s
 // follow the plant's lateral motion and heading (on Bologna's 4.45 m ':1_6_0' its
 // front came within 0.2 m of the plant's, its angle within 4.3 degrees).
 bool EgoBridge::move_onto_hidden_lane(sumo::Point front, double step_travel, const sumo::RouteLanes& lanes) {
-  if (!hidden_lanes_) hidden_lanes_ = sumo::internal_lanes_hidden_from_xy(api_, lanes.lanes(), vehicle_.vclass);
+  if (!hidden_lanes_) hidden_lanes_ = sumo::internal_lanes_hidden_from_xy(api_, lanes.lanes());
   if (hidden_lanes_->empty()) return false;
   const std::vector<sumo::LaneSpan>& spans = lanes.lanes();
   const std::string now = api_.vehicle_lane(ego_.id);

@@ -7,26 +7,21 @@ namespace advroad::sumo {
 namespace {
 
 // The via lane of the link MSEdge::getInternalFollowingEdge takes from `edge` to
-// `next_edge`: the first such link of the lowest-indexed lane that has one, passing
-// over via lanes closed to `vclass`; "" when the first link found has no via lane or
-// there is none.
-std::string following_via(SumoApi& api, const std::string& edge, const std::string& next_edge, const std::string& vclass) {
+// `next_edge`: the first such link of the lowest-indexed lane that has one; "" when
+// that link has no via lane or there is none.
+std::string following_via(SumoApi& api, const std::string& edge, const std::string& next_edge) {
   const int count = api.edge_lane_count(edge);
   for (int k = 0; k < count; ++k)
-    for (const LaneLink& link : api.lane_links(lane_id(edge, k))) {
-      if (edge_of_lane(link.to_lane) != next_edge) continue;
-      if (link.via_lane.empty()) return "";
-      if (vclass.empty() || lane_allows(api, link.via_lane, vclass)) return link.via_lane;
-    }
+    for (const LaneLink& link : api.lane_links(lane_id(edge, k)))
+      if (edge_of_lane(link.to_lane) == next_edge) return link.via_lane;
   return "";
 }
 
 // The internal edges moveToXY searches between `edge` and `next_edge`.
-std::set<std::string> searched_internal_edges(SumoApi& api, const std::string& edge, const std::string& next_edge,
-                                              const std::string& vclass) {
+std::set<std::string> searched_internal_edges(SumoApi& api, const std::string& edge, const std::string& next_edge) {
   std::set<std::string> searched;
   for (std::string at = edge;;) {
-    const std::string via = following_via(api, at, next_edge, vclass);
+    const std::string via = following_via(api, at, next_edge);
     if (via.empty()) break;
     at = edge_of_lane(via);
     if (!searched.insert(at).second) break;  // a malformed network's loop
@@ -41,7 +36,7 @@ std::string edge_of_lane(const std::string& lane) {
   return cut == std::string::npos ? lane : lane.substr(0, cut);
 }
 
-std::set<std::string> internal_lanes_hidden_from_xy(SumoApi& api, const std::vector<LaneSpan>& spans, const std::string& vclass) {
+std::set<std::string> internal_lanes_hidden_from_xy(SumoApi& api, const std::vector<LaneSpan>& spans) {
   std::set<std::string> hidden;
   for (std::size_t i = 0; i < spans.size();) {
     if (spans[i].edge.empty()) {  // the route starts inside a junction: nothing to walk from
@@ -52,7 +47,7 @@ std::set<std::string> internal_lanes_hidden_from_xy(SumoApi& api, const std::vec
     while (next < spans.size() && spans[next].edge.empty()) ++next;
     if (next == spans.size()) break;
     if (next > i + 1) {
-      const std::set<std::string> searched = searched_internal_edges(api, spans[i].edge, spans[next].edge, vclass);
+      const std::set<std::string> searched = searched_internal_edges(api, spans[i].edge, spans[next].edge);
       for (std::size_t k = i + 1; k < next; ++k)
         if (!searched.count(edge_of_lane(spans[k].lane))) hidden.insert(spans[k].lane);
     }

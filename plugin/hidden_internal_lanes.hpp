@@ -6,8 +6,9 @@
 // With keepRoute = 1 moveToXY looks for the closest lane among the route's edges
 // and, between two of them, the internal edges MSEdge::getInternalFollowingEdge
 // gives: from the incoming edge, the via lane of the first link to the next edge of
-// its lowest-indexed lane that has one (skipping via lanes closed to the vehicle's
-// class), then the same from that internal edge, until a link without a via lane.
+// its lowest-indexed lane that has one, then the same from that internal edge, until
+// a link without a via lane (moveToXY passes no vehicle class there, so the lanes'
+// permissions play no part).
 // Every one of those links starts on the edge's first lane that has one. A junction
 // crossed from another lane through a split internal lane (two internal lanes in a
 // row: ':1_3_1' then ':1_6_0' at junction 1 of SUMO's Bologna network) leaves the
@@ -24,9 +25,8 @@
 namespace advroad::sumo {
 
 // The internal lanes of `spans` (a route's lanes in driving order, route_lanes.hpp)
-// that moveToXY with keepRoute = 1 does not search for vehicle class `vclass`
-// ("": any).
-std::set<std::string> internal_lanes_hidden_from_xy(SumoApi& api, const std::vector<LaneSpan>& spans, const std::string& vclass);
+// that moveToXY with keepRoute = 1 does not search.
+std::set<std::string> internal_lanes_hidden_from_xy(SumoApi& api, const std::vector<LaneSpan>& spans);
 
 // The edge of a lane id (SUMO's convention edge_index; internal lanes too).
 std::string edge_of_lane(const std::string& lane);

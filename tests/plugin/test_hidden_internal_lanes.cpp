@@ -70,18 +70,17 @@ class SplitJunction : public ::testing::Test {
 TEST(HiddenInternalLanes, OnlyTheSecondLaneOfTheChainNotStartingOnTheFirstLane) {
   FakeSumo sumo = split_junction();
   sumo::RouteLanes left(sumo, {"in", "out"}, 1);
-  EXPECT_EQ(sumo::internal_lanes_hidden_from_xy(sumo, left.lanes(), "passenger"), std::set<std::string>{":j_2_0"});
+  EXPECT_EQ(sumo::internal_lanes_hidden_from_xy(sumo, left.lanes()), std::set<std::string>{":j_2_0"});
   sumo::RouteLanes right(sumo, {"in", "out"}, 0);
-  EXPECT_TRUE(sumo::internal_lanes_hidden_from_xy(sumo, right.lanes(), "passenger").empty());
+  EXPECT_TRUE(sumo::internal_lanes_hidden_from_xy(sumo, right.lanes()).empty());
 }
 
-TEST(HiddenInternalLanes, AViaLaneClosedToTheClassIsPassedOver) {
+TEST(HiddenInternalLanes, ThePermissionsPlayNoPart) {
   FakeSumo sumo = split_junction();
-  // The right chain's second lane closed to cars: from the split, the left one is searched.
+  // The right chain's second lane closed to cars: moveToXY still searches that chain.
   sumo.lanes.at(":j_1_0").allowed = {"bus"};
   sumo::RouteLanes left(sumo, {"in", "out"}, 1, "passenger");
-  EXPECT_TRUE(sumo::internal_lanes_hidden_from_xy(sumo, left.lanes(), "passenger").empty());
-  EXPECT_EQ(sumo::internal_lanes_hidden_from_xy(sumo, left.lanes(), ""), std::set<std::string>{":j_2_0"});
+  EXPECT_EQ(sumo::internal_lanes_hidden_from_xy(sumo, left.lanes()), std::set<std::string>{":j_2_0"});
 }
 
 TEST(HiddenInternalLanes, FootInsideAShapeOnly) {
