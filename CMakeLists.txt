@@ -35,6 +35,24 @@ if(ADVROAD_SANITIZE)
   add_link_options(${ADVROAD_SANITIZER_FLAGS})
 endif()
 
+# ThreadSanitizer for the threaded parts (tools/test --thread-sanitize): the fleet's
+# solve pool and what each of its solves keeps per Ipopt application (tag counter,
+# LDL^T state, clock). Clang only, for its OpenMP run time (libomp), which TSan
+# understands; GCC's libgomp is not instrumented and its barriers look like races.
+# Exclusive with ADVROAD_SANITIZE (TSan cannot run beside ASan). Run-time options
+# and the suppressions for the uninstrumented Debian libraries: tests/sanitizers/.
+option(ADVROAD_TSAN "Build with ThreadSanitizer (clang)" OFF)
+if(ADVROAD_TSAN)
+  if(ADVROAD_SANITIZE)
+    message(FATAL_ERROR "ADVROAD_TSAN and ADVROAD_SANITIZE exclude each other (ThreadSanitizer cannot run beside AddressSanitizer)")
+  endif()
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ADVROAD_TSAN needs clang (CMAKE_CXX_COMPILER=clang++); the compiler is ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+
 # libFuzzer targets (tests/fuzz/): clang only, on by default with clang. They
 # compile their own coverage-instrumented copies of the libraries they fuzz, so
 # the ordinary libraries and tests of the same build stay uninstrumented.
@@ -81,6 +99,9 @@ if(BUILD_TESTING)
   add_subdirectory(tests)
   if(ADVROAD_SANITIZE)
     include(tests/sanitizers/sanitizers.cmake)
+  endif()
+  if(ADVROAD_TSAN)
+    include(tests/sanitizers/tsan.cmake)
   endif()
 endif()
 

@@ -1,0 +1,21 @@
+# Run-time options of ThreadSanitizer for the tests of an ADVROAD_TSAN build
+# (included by the top-level CMakeLists.txt), written like sanitizers.cmake: ctest
+# reads the generated tsan_env.cmake before it runs anything, and an option the
+# caller already set in the environment wins.
+#
+#   TSAN: the suppressions in tsan.supp (races inside the Debian libraries only);
+#         a report fails the program at exit (exitcode 66); halt_on_error stays off
+#         so that one run lists every race it sees.
+set(ADVROAD_TSAN_ENV
+    TSAN_OPTIONS=suppressions=${CMAKE_CURRENT_LIST_DIR}/tsan.supp:print_suppressions=0:second_deadlock_stack=1:history_size=4)
+
+set(env_file ${PROJECT_BINARY_DIR}/tsan_env.cmake)
+set(text "# Generated from tests/sanitizers/tsan.cmake.\n")
+foreach(assignment IN LISTS ADVROAD_TSAN_ENV)
+  string(REGEX MATCH "^[A-Z_]+" variable "${assignment}")
+  string(LENGTH "${variable}=" skip)
+  string(SUBSTRING "${assignment}" ${skip} -1 value)
+  string(APPEND text "if(NOT DEFINED ENV{${variable}})\n  set(ENV{${variable}} \"${value}\")\nendif()\n")
+endforeach()
+file(WRITE ${env_file} "${text}")
+set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY TEST_INCLUDE_FILES ${env_file})
