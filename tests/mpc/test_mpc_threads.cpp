@@ -76,8 +76,13 @@ MpcConfig bend_config() {
   return c;
 }
 
+// Where thread_of puts every vehicle of a step: all of them solved at the same time,
+// each on a new thread of its own (as the fleet's solve pool does).
+constexpr int kAllAtOnce = -2;
+
 // `vehicles` closed loops on a bend, stepped together; step k of vehicle i is solved on
-// thread thread_of(k, i), or on a new thread where that is < 0.
+// thread thread_of(k, i), on a new thread where that is -1, or with the step's other
+// vehicles at once where it is kAllAtOnce.
 std::vector<std::vector<MpcStepResult>> run_fleet(int vehicles, int steps, std::vector<SolveThread>& workers,
                                                   const std::function<int(int, int)>& thread_of) {
   const SegmentRoad road({{30.0, 0.0}, {40.0, 0.05}, {30.0, -0.04}, {200.0, 0.0}}, 10.0, 12.0);
@@ -87,14 +92,19 @@ std::vector<std::vector<MpcStepResult>> run_fleet(int vehicles, int steps, std::
     fleet.push_back(std::make_unique<ThreadedVehicle>(
         ThreadedVehicle{MpcController(bend_config(), car), {2.0 * i, 0.0, 0.0, 1.0 + i}, {0.0, 0.0}, {}}));
   for (int k = 0; k < steps; ++k) {
+    std::vector<std::thread> at_once;
     for (int i = 0; i < vehicles; ++i) {
       ThreadedVehicle& v = *fleet[i];
       const int t = thread_of(k, i);
-      const auto solve = [&] { v.results.push_back(v.controller.step(v.x, v.last, road)); };
-      if (t < 0) std::thread(solve).join();  // a new thread, its tag counter at its start
+      const auto solve = [&v, &road] { v.results.push_back(v.controller.step(v.x, v.last, road)); };
+      if (t == kAllAtOnce) at_once.emplace_back(solve);
+      else if (t < 0) std::thread(solve).join();  // a new thread, its tag counter at its start
       else workers[t].run(solve);
-      v.last = v.results.back().input;
-      v.x = kinematic_plant(v.x, v.last, road, car.wheelbase, v.controller.config().ts);
+    }
+    for (std::thread& thread : at_once) thread.join();
+    for (const auto& v : fleet) {
+      v->last = v->results.back().input;
+      v->x = kinematic_plant(v->x, v->last, road, car.wheelbase, v->controller.config().ts);
     }
   }
   std::vector<std::vector<MpcStepResult>> out;
@@ -137,6 +147,16 @@ TEST(MpcThreads, ResultsAreTheSameOnWhicheverThreadEachStepIsSolved) {
   expect_same(reference,
               run_fleet(kVehicles, kSteps, workers, [&](int k, int i) { return assignment[k * kVehicles + i]; }),
               "shuffled over 3 threads");
+}
+
+// The vehicles of a step solved at the same time, each on its own thread: nothing one
+// controller's solve uses (Ipopt's application, the LDL^T, the terminal set) is changed
+// by another's. The ThreadSanitizer build (tools/test --thread-sanitize) watches it.
+TEST(MpcThreads, ResultsAreTheSameWhenTheVehiclesOfAStepAreSolvedAtOnce) {
+  constexpr int kVehicles = 3, kSteps = 40;
+  std::vector<SolveThread> workers(1);
+  const auto reference = run_fleet(kVehicles, kSteps, workers, [](int, int) { return 0; });
+  expect_same(reference, run_fleet(kVehicles, kSteps, workers, [](int, int) { return kAllAtOnce; }), "all at once");
 }
 
 // The tags Ipopt gives while a scope lives come from its counter, on any thread.
