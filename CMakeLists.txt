@@ -37,8 +37,10 @@ endif()
 
 # ThreadSanitizer for the threaded parts (tools/test --thread-sanitize): the fleet's
 # solve pool and what each of its solves keeps per Ipopt application (tag counter,
-# LDL^T state, clock). Clang only, for its OpenMP run time (libomp), which TSan
-# understands; GCC's libgomp is not instrumented and its barriers look like races.
+# LDL^T state, clock), and the kernel solver's OpenMP loops. Clang only: its OpenMP
+# run time, LLVM's libomp, loads Archer (libarcher.so), which tells TSan how OpenMP's
+# barriers and reductions order the threads; under GCC's libgomp, which has no such
+# tool, every barrier would look like a race.
 # Exclusive with ADVROAD_SANITIZE (TSan cannot run beside ASan). Run-time options
 # and the suppressions for the uninstrumented Debian libraries: tests/sanitizers/.
 option(ADVROAD_TSAN "Build with ThreadSanitizer (clang)" OFF)
