@@ -4,6 +4,7 @@ add_library(advroad_road
   centreline_spline.cpp
   curvature_spline.cpp
   path_point.cpp
+  area_room.cpp
   band_smoother.cpp
   polyline_samples.cpp
   road_pieces.cpp

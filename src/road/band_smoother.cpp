@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "model/error.hpp"
+#include "road/area_room.hpp"
 #include "road/plane.hpp"
 
 namespace advroad {
@@ -119,15 +120,16 @@ void curvature_energy(const std::vector<Sample>& samples, double anchor, double 
   hessian.setFromTriplets(triplets.begin(), triplets.end());
 }
 
-// Minimises 1/2 x^T H x + q^T x subject to |n_i . (p_i - c_i)| <= bound_i, and
-// p_i = c_i where bound_i is 0 (a stiff pin, 1e8 times H's largest diagonal).
+// Minimises 1/2 x^T H x + q^T x subject to lower_i <= n_i . (p_i - c_i) <= upper_i, and
+// p_i = c_i where both are 0 (a stiff pin, 1e8 times H's largest diagonal).
 // ADMM as OSQP runs it (Stellato et al. 2020): one sparse LDLT of
 // H + sigma I + rho A^T A, then each iteration a back-substitution and a
 // projection onto the band; A has one row n_i^T per free sample, so A^T A keeps
 // H's 2x2 blocks. Stops when the band and stationarity residuals are below
 // 1e-7 m and 1e-7 (scaled), or after 20000 iterations.
 Eigen::VectorXd solve_band(const std::vector<Sample>& samples, const Eigen::SparseMatrix<double>& hessian,
-                           const Eigen::VectorXd& q, const std::vector<double>& bound) {
+                           const Eigen::VectorXd& q, const std::vector<double>& lower, const std::vector<double>& upper) {
+  const auto pinned_at = [&](std::size_t k) { return upper[k] <= 0.0 && lower[k] >= 0.0; };
   const Eigen::Index n = static_cast<Eigen::Index>(samples.size());
   const double pin = 1e8 * hessian.diagonal().cwiseAbs().maxCoeff();
   constexpr double kSigma = 1e-6, kRho = 0.1, kRelax = 1.6;
@@ -135,7 +137,7 @@ Eigen::VectorXd solve_band(const std::vector<Sample>& samples, const Eigen::Spar
   Eigen::VectorXd linear = q;
   for (Eigen::Index i = 0; i < n; ++i) {
     const Sample& sample = samples[static_cast<std::size_t>(i)];
-    const bool pinned = bound[static_cast<std::size_t>(i)] <= 0.0;
+    const bool pinned = pinned_at(static_cast<std::size_t>(i));
     for (int a = 0; a < 2; ++a) {
       system.coeffRef(2 * i + a, 2 * i + a) += kSigma + (pinned ? pin : 0.0);
       if (pinned) linear[2 * i + a] -= pin * sample.c[a];
@@ -154,18 +156,18 @@ Eigen::VectorXd solve_band(const std::vector<Sample>& samples, const Eigen::Spar
     rhs = kSigma * x - linear;
     for (Eigen::Index i = 0; i < n; ++i) {
       const Sample& sample = samples[static_cast<std::size_t>(i)];
-      if (bound[static_cast<std::size_t>(i)] <= 0.0) continue;
+      if (pinned_at(static_cast<std::size_t>(i))) continue;
       rhs.segment<2>(2 * i) += (kRho * (z[i] + sample.normal.dot(sample.c)) - y[i]) * sample.normal;
     }
     const Eigen::VectorXd x_tilde = ldlt.solve(rhs);
     double band_residual = 0.0, change = 0.0;
     for (Eigen::Index i = 0; i < n; ++i) {
       const std::size_t k = static_cast<std::size_t>(i);
-      if (bound[k] <= 0.0) continue;
+      if (pinned_at(k)) continue;
       const Sample& sample = samples[k];
       const double z_tilde = sample.normal.dot(x_tilde.segment<2>(2 * i) - sample.c);
       const double relaxed = kRelax * z_tilde + (1.0 - kRelax) * z[i];
-      const double z_next = std::clamp(relaxed + y[i] / kRho, -bound[k], bound[k]);
+      const double z_next = std::clamp(relaxed + y[i] / kRho, lower[k], upper[k]);
       y[i] += kRho * (relaxed - z_next);
       change = std::max(change, std::abs(z_next - z[i]));
       z[i] = z_next;
@@ -194,14 +196,40 @@ void BandOptions::validate() const {
   require_positive(window, "window");
   require_positive(spacing, "spacing");
   require_positive(duplicate_distance, "duplicate_distance");
+  if (!(std::isfinite(area_margin) && area_margin >= 0.0)) {
+    std::ostringstream message;
+    message << "band option area_margin must be finite and at least 0, got " << area_margin;
+    throw InputError(message.str());
+  }
+  for (const BandArea& area : areas)
+    if (!(std::isfinite(area.e_max) && area.e_max >= 0.0) || area.polygon.size() < 3) {
+      std::ostringstream message;
+      message << "band area needs an outline of 3 points or more and e_max finite and at least 0, got "
+              << area.polygon.size() << " points, e_max " << area.e_max;
+      throw InputError(message.str());
+    }
+  for (const int index : area_of)
+    if (index < -1 || index >= static_cast<int>(areas.size())) {
+      std::ostringstream message;
+      message << "band option area_of names area " << index << " of " << areas.size();
+      throw InputError(message.str());
+    }
 }
 
 BandPath smooth_in_band(std::span<const PathPoint> centre, const BandOptions& options) {
   options.validate();
-  BandPath unchanged{std::vector<PathPoint>(centre.begin(), centre.end()), std::vector<double>(centre.size(), 0.0), {}, false};
+  if (!options.area_of.empty() && options.area_of.size() != centre.size()) {
+    std::ostringstream message;
+    message << "band option area_of has " << options.area_of.size() << " entries for " << centre.size() << " points";
+    throw InputError(message.str());
+  }
+  BandPath unchanged{std::vector<PathPoint>(centre.begin(), centre.end()), std::vector<double>(centre.size(), 0.0),
+                     std::vector<int>(centre.size(), -1), {}, false};
   for (std::size_t i = 0; i < centre.size(); ++i) unchanged.sources.push_back(i);
+  const auto area_at = [&](std::size_t source) { return options.area_of.empty() ? -1 : options.area_of[source]; };
   const std::vector<Vertex> vertices = distinct_vertices(centre, options.duplicate_distance);
-  if (vertices.size() < 3 || options.e_max <= 0.0) return unchanged;
+  const bool any_area = std::any_of(options.area_of.begin(), options.area_of.end(), [](int a) { return a >= 0; });
+  if (vertices.size() < 3 || (options.e_max <= 0.0 && !any_area)) return unchanged;
 
   const std::vector<Sample> samples = resample(vertices, options.spacing);
   std::vector<double> kinks;  // s of the coarse vertices
@@ -209,20 +237,40 @@ BandPath smooth_in_band(std::span<const PathPoint> centre, const BandOptions& op
     if (sample.is_vertex && sample.vertex > 0 && sample.vertex + 1 < vertices.size() &&
         turn_at(vertices, sample.vertex) > options.coarse_turn)
       kinks.push_back(sample.s);
-  if (kinks.empty()) return unchanged;
+  // An area's samples count as kinks too: the lanes into and out of it get the lane
+  // rule's band within the window, so that the reference may swing out before the
+  // junction and in after it, as a driver does for a tight turn.
+  if (any_area)
+    for (const Sample& sample : samples)
+      if (area_at(vertices[sample.vertex].source) >= 0) kinks.push_back(sample.s);
+  std::sort(kinks.begin(), kinks.end());
+  if (options.e_max <= 0.0) kinks.clear();
+  if (kinks.empty() && !any_area) return unchanged;
 
-  std::vector<double> bound(samples.size(), 0.0);
+  std::vector<double> lower(samples.size(), 0.0), upper(samples.size(), 0.0);
+  std::vector<int> area_of_sample(samples.size(), -1);
+  const double clearance = options.car_width / 2.0 + options.area_margin;
   for (std::size_t i = 0; i < samples.size(); ++i) {
-    const auto near = std::lower_bound(kinks.begin(), kinks.end(), samples[i].s - options.window);
-    if (near == kinks.end() || *near > samples[i].s + options.window) continue;
-    const LaneWidths& w = vertices[samples[i].vertex].attributes.widths;
-    bound[i] = std::clamp((w.left + w.right - options.car_width) / 4.0, 0.0, options.e_max);
+    const Sample& sample = samples[i];
+    const auto near = std::lower_bound(kinks.begin(), kinks.end(), sample.s - options.window);
+    const LaneWidths& w = vertices[sample.vertex].attributes.widths;
+    if (near != kinks.end() && *near <= sample.s + options.window) {
+      upper[i] = std::clamp((w.left + w.right - options.car_width) / 4.0, 0.0, options.e_max);
+      lower[i] = -upper[i];
+    }
+    // The last sample is the last vertex: it starts no segment.
+    const int area = i + 1 < samples.size() ? area_at(vertices[sample.vertex].source) : -1;
+    area_of_sample[i] = area;
+    if (area < 0) continue;
+    const BandArea& drivable = options.areas[static_cast<std::size_t>(area)];
+    upper[i] = std::max(upper[i], room_along(drivable.polygon, sample.c, sample.normal, clearance, drivable.e_max));
+    lower[i] = std::min(lower[i], -room_along(drivable.polygon, sample.c, -sample.normal, clearance, drivable.e_max));
   }
 
   Eigen::SparseMatrix<double> hessian;
   Eigen::VectorXd q;
   curvature_energy(samples, kAnchor, kSlide, hessian, q);
-  const Eigen::VectorXd x = solve_band(samples, hessian, q, bound);
+  const Eigen::VectorXd x = solve_band(samples, hessian, q, lower, upper);
 
   BandPath path;
   path.smoothed = true;
@@ -230,17 +278,25 @@ BandPath smooth_in_band(std::span<const PathPoint> centre, const BandOptions& op
     const Sample& sample = samples[i];
     const Vertex& vertex = vertices[sample.vertex];
     // Outside the windows the samples are the centre line's, exactly.
-    const Eigen::Vector2d p = bound[i] > 0.0 ? Eigen::Vector2d(x.segment<2>(2 * static_cast<Eigen::Index>(i))) : sample.c;
+    const bool free = upper[i] > 0.0 || lower[i] < 0.0;
+    Eigen::Vector2d p = free ? Eigen::Vector2d(x.segment<2>(2 * static_cast<Eigen::Index>(i))) : sample.c;
     // The band holds to the pin's precision; clamp so that it holds exactly.
-    const double b = bound[i];
-    const double offset = std::clamp(sample.normal.dot(p - sample.c), -b, b);
+    const double across = sample.normal.dot(p - sample.c);
+    const double offset = std::clamp(across, lower[i], upper[i]);
+    p += (offset - across) * sample.normal;
     PathPoint point = vertex.attributes;
     point.x = p.x();
     point.y = p.y();
     point.widths.left = vertex.attributes.widths.left - offset;
     point.widths.right = vertex.attributes.widths.right + offset;
+    if (const int area = area_of_sample[i]; area >= 0) {
+      const std::vector<Eigen::Vector2d>& polygon = options.areas[static_cast<std::size_t>(area)].polygon;
+      point.widths.left = std::max(point.widths.left, reach_along(polygon, p, sample.normal));
+      point.widths.right = std::max(point.widths.right, reach_along(polygon, p, -sample.normal));
+    }
     path.points.push_back(point);
     path.offsets.push_back(offset);
+    path.areas.push_back(area_of_sample[i]);
     path.sources.push_back(vertex.source);
   }
   return path;

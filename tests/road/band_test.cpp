@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "model/error.hpp"
+#include "road/area_room.hpp"
 #include "road/band_smoother.hpp"
 #include "road/road.hpp"
 #include "road_test_support.hpp"
@@ -144,6 +145,75 @@ TEST(BandSmoother, BadOptionIsRefused) {
   const std::vector<PathPoint> polygon = circle_polygon(kRadius, kTurn, 1.0);
   EXPECT_THROW(smooth_in_band(polygon, {.e_max = -1.0}), InputError);
   EXPECT_THROW(smooth_in_band(polygon, {.spacing = 0.0}), InputError);
+}
+
+// A drivable area (a junction's outline, SPEC 8.4): the room across the road inside
+// it with a clearance, and the reach to its outline.
+TEST(AreaRoom, RoomKeepsTheClearanceAndReachEndsAtTheOutline) {
+  const std::vector<Eigen::Vector2d> square{{0, 0}, {10, 0}, {10, 10}, {0, 10}};
+  const Eigen::Vector2d up(0, 1), down(0, -1);
+  EXPECT_TRUE(inside_polygon(square, {5, 5}));
+  EXPECT_FALSE(inside_polygon(square, {11, 5}));
+  EXPECT_NEAR(distance_to_outline(square, {5, 2}), 2.0, 1e-12);
+  EXPECT_NEAR(room_along(square, {5, 5}, up, 1.0, 10.0), 4.0, 0.05 + 1e-9);
+  EXPECT_NEAR(room_along(square, {5, 5}, up, 1.0, 2.5), 2.5, 1e-12);  // capped
+  EXPECT_EQ(room_along(square, {5, 0.5}, down, 1.0, 5.0), 0.0);      // too near the outline already
+  EXPECT_NEAR(reach_along(square, {5, 2}, down), 2.0, 1e-12);
+  EXPECT_NEAR(reach_along(square, {5, 2}, up), 8.0, 1e-12);
+  EXPECT_EQ(reach_along(square, {-1, 2}, up), 0.0);
+}
+
+// A smooth (kink-free) turn of radius 3 m late in a 16 m square: alone it is left as
+// it is; with the square as its area the reference turns wider, stays inside the
+// square with the clearance, and its widths reach to the outline.
+TEST(BandSmoother, AnAreaWidensASmoothTightTurnInsideItsOutline) {
+  std::vector<PathPoint> turn;
+  for (int i = 0; i <= 40; ++i) turn.push_back({-40.0 + i, 0.0, 13.89, {1.5, 1.5}});  // before the area
+  for (int i = 1; i <= 8; ++i) turn.push_back({double(i), 0.0, 13.89, {1.5, 1.5}});
+  for (int i = 1; i <= 24; ++i) {  // 3.75 degrees a vertex: no kink
+    const double a = -std::numbers::pi / 2 + std::numbers::pi / 2 * i / 24;
+    turn.push_back({8.0 + 3.0 * std::cos(a), 3.0 + 3.0 * std::sin(a), 13.89, {1.5, 1.5}});
+  }
+  for (int i = 1; i <= 5; ++i) turn.push_back({11.0, 3.0 + i, 13.89, {1.5, 1.5}});
+  const std::size_t in_area = turn.size();
+  for (int i = 1; i <= 40; ++i) turn.push_back({11.0, 8.0 + i, 13.89, {1.5, 1.5}});
+
+  EXPECT_FALSE(smooth_in_band(turn, {.e_max = 0.5, .car_width = 1.8}).smoothed);  // no kink
+
+  BandOptions options{.e_max = 0.5, .car_width = 1.8};
+  options.areas.push_back({.polygon = {{0, -8}, {16, -8}, {16, 8}, {0, 8}}, .e_max = 2.0});
+  options.area_of.assign(turn.size(), -1);
+  for (std::size_t i = 40; i + 1 < in_area; ++i) options.area_of[i] = 0;  // the segments from (0, 0) to (11, 8)
+  const BandPath band = smooth_in_band(turn, options);
+  ASSERT_TRUE(band.smoothed);
+  const Road centre = Road::from_polyline(turn), reference = Road::from_polyline(band.points);
+  const KappaRange before = kappa_range(centre, 35.0, centre.length() - 35.0);
+  const KappaRange after = kappa_range(reference, 35.0, reference.length() - 35.0);
+  EXPECT_GT(before.high, 0.3);
+  EXPECT_LT(after.high, 0.8 * before.high);
+  bool reaches = false;
+  for (std::size_t i = 0; i < band.points.size(); ++i) {
+    const PathPoint& p = band.points[i];
+    if (band.areas[i] < 0) {
+      EXPECT_LE(std::abs(band.offsets[i]), 0.3 + 1e-9);  // (3 - 1.8) / 4 outside
+      continue;
+    }
+    EXPECT_LE(std::abs(band.offsets[i]), 2.0 + 1e-9);
+    const bool inside = p.x >= 0.0 && p.x <= 16.0 && p.y >= -8.0 && p.y <= 8.0;
+    // Inside the area with the car's half width + 0.2 m, or within the lane rule's band.
+    if (std::abs(band.offsets[i]) > 0.3 + 1e-9) {
+      EXPECT_TRUE(inside && std::min({p.x, 16.0 - p.x, p.y + 8.0, 8.0 - p.y}) >= 1.1 - 1e-6) << i;
+    }
+    reaches = reaches || p.widths.right > 3.0;
+  }
+  EXPECT_TRUE(reaches);  // the widths reach past the lane's edge to the outline
+}
+
+TEST(BandSmoother, RejectsAnAreaIndexOutOfRange) {
+  BandOptions options;
+  options.area_of = {0, -1, 0};
+  const std::vector<PathPoint> line{{0, 0, 13.89, {1.5, 1.5}}, {1, 0, 13.89, {1.5, 1.5}}, {2, 0, 13.89, {1.5, 1.5}}};
+  EXPECT_THROW(smooth_in_band(line, options), InputError);
 }
 
 }  // namespace
