@@ -43,6 +43,45 @@ double route_end_s(const sumo::RouteLanes& lanes, const Scenario& sc, const Vehi
   return std::min(route_end, edge_start + std::max(0.0, sc.end.pos));
 }
 
+// SPEC 8.4: inside a junction the drivable area is the junction's outline. Where the
+// reference bends tighter than the car steers on an internal lane, the band of those
+// junctions is widened to the room their outlines leave (RouteLanes::use_band); a
+// junction still too tight refuses the route, naming it.
+void fit_junctions(sumo::RouteLanes& lanes, const Scenario& sc, const VehicleParams& car, double end_s) {
+  const double steerable = std::tan(car.delta_max) / car.wheelbase;
+  const auto tight_junctions = [&] {
+    std::vector<TightBend> inside;
+    for (const TightBend& bend : bends_beyond(lanes, steerable, end_s))
+      if (!sumo::junction_of_lane(bend.lane).empty()) inside.push_back(bend);
+    return inside;
+  };
+  std::vector<TightBend> tight = tight_junctions();
+  if (tight.empty()) return;
+  std::vector<std::string> junctions;
+  for (const TightBend& bend : tight) junctions.push_back(sumo::junction_of_lane(bend.lane));
+  if (sc.road.junction_e_max_m > 0) {
+    try {
+      lanes.use_band({.e_max = sc.road.e_max_m, .car_width = car.width}, junctions, sc.road.junction_e_max_m);
+    } catch (const sumo::SumoError& e) {
+      throw InputError(fmt::format("{}: the outline of junction '{}' cannot be read: {}", sc.file, junctions.front(), e.what()));
+    }
+    tight = tight_junctions();
+  }
+  if (tight.empty()) return;
+  const TightBend& worst = *std::max_element(tight.begin(), tight.end(), [](const TightBend& a, const TightBend& b) {
+    return std::abs(a.kappa) < std::abs(b.kappa);
+  });
+  const std::string key = sc.ego.route.empty() ? "ego.from/ego.to" : "ego.route";
+  throw InputError(fmt::format(
+      "{}: {} in {}: junction '{}' is tighter than the car steers: the reference bends at {:.3f} 1/m on its lane '{}' "
+      "({:.0f} m along the route), more than tan(delta_max) / wheelbase = {:.3f} 1/m, {} (SPEC 8.4; docs/networks.md, "
+      "Coarse geometry)",
+      sc.file, key, sc.sumo.net, sumo::junction_of_lane(worst.lane), std::abs(worst.kappa), worst.lane, worst.s, steerable,
+      sc.road.junction_e_max_m > 0
+          ? fmt::format("also within the room its outline leaves the car (road.junction_e_max_m {:g})", sc.road.junction_e_max_m)
+          : std::string("and road.junction_e_max_m is 0")));
+}
+
 void warn_of_tight_bend(const sumo::RouteLanes& lanes, const Scenario& sc, const VehicleParams& car, double end_s) {
   const double steerable = std::tan(car.delta_max) / car.wheelbase;
   const std::optional<TightBend> bend = tightest_bend(lanes, steerable, end_s);
@@ -63,6 +102,7 @@ RoadFeed::RoadFeed(sumo::SumoApi& api, const Scenario& sc, const EgoVehicle& ego
       horizon_s_(config.horizon_s),
       a_max_(car.a_comb_max * config.planning_accel_fraction),
       stop_distance_factor_(config.adaptive_kmax.stop_distance_factor) {
+  fit_junctions(lanes_, sc, car, end_s_);
   warn_of_tight_bend(lanes_, sc, car, end_s_);
 }
 

@@ -15,6 +15,15 @@ namespace advroad::sumo {
 
 std::string lane_id(const std::string& edge, int index) { return edge + "_" + std::to_string(index); }
 
+std::string junction_of_lane(const std::string& lane) {
+  if (lane.empty() || lane[0] != ':') return "";
+  const std::size_t index = lane.rfind('_');
+  if (index == std::string::npos || index < 2) return "";
+  const std::size_t link = lane.rfind('_', index - 1);
+  if (link == std::string::npos || link < 2) return "";
+  return lane.substr(1, link - 1);
+}
+
 double polyline_length(const std::vector<Point>& points) {
   double length = 0.0;
   for (std::size_t i = 1; i < points.size(); ++i) length += std::hypot(points[i].x - points[i - 1].x, points[i].y - points[i - 1].y);
@@ -234,15 +243,28 @@ void RouteLanes::build_points() {
   }
 }
 
-void RouteLanes::use_band(const BandOptions& options) {
+void RouteLanes::use_band(const BandOptions& options, const std::vector<std::string>& junctions, double junction_e_max) {
+  BandOptions with_areas = options;
+  with_areas.areas.clear();
+  with_areas.area_of.clear();
+  std::map<std::string, int> area_index;
+  for (const std::string& junction : junctions) {
+    if (area_index.count(junction)) continue;
+    BandArea area{.polygon = {}, .e_max = junction_e_max};
+    for (const Point& p : sumo_.junction_shape(junction)) area.polygon.emplace_back(p.x, p.y);
+    area_index[junction] = static_cast<int>(with_areas.areas.size());
+    with_areas.areas.push_back(std::move(area));
+  }
   std::vector<PathPoint> centre;
   std::vector<std::size_t> lane_of;  // per centre point
   for (std::size_t k = 0; k < lanes_.size(); ++k) {
     const std::vector<PathPoint>& points = points_[k];
     centre.insert(centre.end(), points.begin(), points.end());
     lane_of.insert(lane_of.end(), points.size(), k);
+    const auto area = area_index.find(junction_of_lane(lanes_[k].lane));
+    if (!area_index.empty()) with_areas.area_of.insert(with_areas.area_of.end(), points.size(), area == area_index.end() ? -1 : area->second);
   }
-  const BandPath band = smooth_in_band(centre, options);
+  const BandPath band = smooth_in_band(centre, with_areas);
   band_points_.clear();
   if (!band.smoothed) return;
   band_points_.resize(lanes_.size());

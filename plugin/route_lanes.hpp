@@ -58,8 +58,13 @@ class RouteLanes {
   // From now on the points read are the reference of SPEC 8.4: where the route's
   // centre line has kinks, the least-curvature path within the band round it
   // (road/band_smoother.hpp), widths measured from it; a route without kinks is
-  // read as it is. Call before the first read.
-  void use_band(const BandOptions& options);
+  // read as it is. Call before the first read (again: the last call holds).
+  //
+  // On the internal lanes of the junctions `junctions` the band is the room the
+  // junction's outline leaves the car (SumoApi::junction_shape; BandArea, capped by
+  // `junction_e_max` each side), with or without a kink, and the lane bounds there reach
+  // to that outline; `options.areas` and `area_of` are set here.
+  void use_band(const BandOptions& options, const std::vector<std::string>& junctions = {}, double junction_e_max = 0.0);
   bool finished() const { return next_ >= lanes_.size(); }
   double length_read() const { return length_read_; }
   // Polyline length from the route start to the start of `edge` (the first lane
@@ -111,6 +116,10 @@ class RouteLanes {
   double total_length_ = 0.0;
   double max_speed_ = 0.0;
 };
+
+// The junction an internal lane (":<junction>_<link>_<index>") lies in; "" for a
+// lane of a normal edge.
+std::string junction_of_lane(const std::string& lane);
 
 // Lane id of lane `index` on `edge` (SUMO's convention edge_index).
 std::string lane_id(const std::string& edge, int index);

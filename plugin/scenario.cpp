@@ -221,6 +221,7 @@ Scenario load_scenario(const std::string& path) {
 
   FieldReader(child(root, "road"), path + ": road")
       .number("e_max_m", sc.road.e_max_m)
+      .number("junction_e_max_m", sc.road.junction_e_max_m)
       .number("lane_change_s", sc.road.lane_change_s)
       .number("lane_change_min_m", sc.road.lane_change_min_m)
       .reject_unknown();
@@ -230,6 +231,8 @@ Scenario load_scenario(const std::string& path) {
     throw InputError(path + ": road.lane_change_min_m must be a number of metres > 0");
   if (!(std::isfinite(sc.road.e_max_m) && sc.road.e_max_m >= 0))
     throw InputError(path + ": road.e_max_m must be a number of metres >= 0");
+  if (!(std::isfinite(sc.road.junction_e_max_m) && sc.road.junction_e_max_m >= 0))
+    throw InputError(path + ": road.junction_e_max_m must be a number of metres >= 0");
 
   FieldReader(child(root, "outputs"), path + ": outputs").text("dir", sc.outputs.dir).boolean("fcd", sc.outputs.fcd).reject_unknown();
   sc.outputs.dir = resolve_output_dir(base, sc.outputs.dir);

@@ -53,6 +53,10 @@
 //   road:                             # reference path (SPEC 8.4)
 //     e_max_m: 0.5                    # [m] cap of the band round a kinked centre line the
 //                                     #   reference may use (per lane at most (width - car width) / 4); 0: off
+//     junction_e_max_m: 1.5           # [m] cap, each side, of the band inside a junction whose internal
+//                                     #   lane bends tighter than the car steers: there the band is the
+//                                     #   room the junction's outline leaves the car (its half width +
+//                                     #   0.2 m kept from it); 0: off (such a route is refused)
 //     lane_change_s: 4.0              # [s] a lane change takes this long at the lane's speed limit (>= 2; SPEC 8.3)
 //     lane_change_min_m: 40.0         # [m] and is never shorter (per lane crossed)
 //   outputs:
@@ -114,6 +118,7 @@ struct Scenario {
   } fleet;
   struct Road {
     double e_max_m = 0.5;
+    double junction_e_max_m = 1.5;
     double lane_change_s = 4.0;
     double lane_change_min_m = 40.0;
   } road;

@@ -79,6 +79,9 @@ class SumoApi {
   virtual double lane_max_speed(const std::string& lane) = 0;
   virtual double lane_length(const std::string& lane) = 0;
   virtual std::vector<LaneLink> lane_links(const std::string& lane) = 0;
+  // The outline of junction `junction` (Junction::getShape): the area its internal
+  // lanes cross, a closed polygon (SUMO may repeat the first point at the end).
+  virtual std::vector<Point> junction_shape(const std::string& junction) = 0;
   // The incoming lanes whose links have right of way over the connection from `lane`
   // to `to_lane` (Lane::getFoes: the lanes before the link's foe links), and the
   // internal lanes that cross or merge with the internal lane `lane`

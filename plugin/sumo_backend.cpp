@@ -64,6 +64,13 @@ class ADVROAD_BACKEND_CLASS final : public SumoApi {
       return out;
     });
   }
+  std::vector<Point> junction_shape(const std::string& junction) override {
+    return guarded(("shape of junction " + junction).c_str(), [&] {
+      std::vector<Point> out;
+      for (const auto& p : api::Junction::getShape(junction).value) out.push_back({p.x, p.y});
+      return out;
+    });
+  }
   double lane_width(const std::string& lane) override {
     return guarded(("width of lane " + lane).c_str(), [&] { return api::Lane::getWidth(lane); });
   }

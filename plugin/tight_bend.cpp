@@ -8,28 +8,35 @@
 
 namespace advroad {
 
-std::optional<TightBend> tightest_bend(const sumo::RouteLanes& lanes, double kappa_limit, double until_s, double step) {
+std::vector<TightBend> bends_beyond(const sumo::RouteLanes& lanes, double kappa_limit, double until_s, double step) {
   sumo::RouteLanes copy = lanes;
   const std::vector<PathPoint> points = copy.read_until(std::numeric_limits<double>::infinity());
-  if (points.size() < 2) return std::nullopt;
+  if (points.size() < 2) return {};
   const Road road = Road::from_polyline(points);
-  std::optional<TightBend> tightest;
-  for (double s = road.start(); s <= std::min(road.length(), until_s); s += step) {
-    const double kappa = road.curvature(s).kappa;
-    if (std::abs(kappa) > kappa_limit && (!tightest || std::abs(kappa) > std::abs(tightest->kappa)))
-      tightest = TightBend{.s = s, .kappa = kappa, .lane = {}, .lane_pos = 0.0};
-  }
-  if (!tightest) return std::nullopt;
-  // The lane: the span whose share of the route's polyline length holds s (the
+  // The lane at s: the span whose share of the route's polyline length holds s (the
   // reference's length differs from the centre line's only by the band's shortcuts).
+  const std::vector<sumo::LaneSpan>& spans = lanes.lanes();
+  std::vector<TightBend> bends;
+  std::size_t span = 0;
   double begin = road.start();
-  for (const sumo::LaneSpan& span : lanes.lanes()) {
-    tightest->lane = span.lane;
-    tightest->lane_pos = span.begin + (tightest->s - begin);
-    if (tightest->s < begin + span.length) break;
-    begin += span.length;
+  for (double s = road.start(); s <= std::min(road.length(), until_s); s += step) {
+    while (span + 1 < spans.size() && s >= begin + spans[span].length) begin += spans[span++].length;
+    const double kappa = road.curvature(s).kappa;
+    if (!(std::abs(kappa) > kappa_limit)) continue;
+    const TightBend bend{.s = s, .kappa = kappa, .lane = spans[span].lane, .lane_pos = spans[span].begin + (s - begin)};
+    if (bends.empty() || bends.back().lane != bend.lane || bends.back().s < begin)
+      bends.push_back(bend);
+    else if (std::abs(kappa) > std::abs(bends.back().kappa))
+      bends.back() = bend;
   }
-  return tightest;
+  return bends;
+}
+
+std::optional<TightBend> tightest_bend(const sumo::RouteLanes& lanes, double kappa_limit, double until_s, double step) {
+  const std::vector<TightBend> bends = bends_beyond(lanes, kappa_limit, until_s, step);
+  if (bends.empty()) return std::nullopt;
+  return *std::max_element(bends.begin(), bends.end(),
+                           [](const TightBend& a, const TightBend& b) { return std::abs(a.kappa) < std::abs(b.kappa); });
 }
 
 }  // namespace advroad

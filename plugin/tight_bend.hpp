@@ -12,6 +12,7 @@
 // such bend is, once, when the route is read.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "route_lanes.hpp"
 
@@ -30,5 +31,8 @@ struct TightBend {
 // left unread.
 std::optional<TightBend> tightest_bend(const sumo::RouteLanes& lanes, double kappa_limit, double until_s,
                                        double step = 0.5);
+
+// The same, per lane: each lane's tightest point beyond `kappa_limit`, in route order.
+std::vector<TightBend> bends_beyond(const sumo::RouteLanes& lanes, double kappa_limit, double until_s, double step = 0.5);
 
 }  // namespace advroad

@@ -311,6 +311,10 @@ outputs:
            COMMAND sh -c "${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${ROUTING}/spreewald-loop/metrics.json completed == true road_departures == 0 failsafe_steps == 0 && ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/speed_profile.py ${ROUTING}/spreewald-loop/log.csv --a-max 1.6 --min-ratio 0.85")
   set_tests_properties(run.routing.spreewald_loop PROPERTIES LABELS "sumo;integration;routing" TIMEOUT 600)
   set_tests_properties(run.routing.spreewald_loop.checks PROPERTIES LABELS "sumo;integration;routing" DEPENDS run.routing.spreewald_loop)
+  # The whole link road: its junction 1774846062 bends tighter than the car steers also
+  # within the room its outline leaves (SPEC 8.4): refused, naming it.
+  routing_scenario(spreewald-link ${SPREEWALD} "vclass: vip" "from: 165986119#0" "to: 165986119#3")
+  routing_bad(spreewald-link "spreewald-link\\.yaml: ego\\.from/ego\\.to in .*spreewaldring\\.net\\.xml: junction '1774846062' is tighter than the car steers: the reference bends at [0-9.]+ 1/m on its lane ':1774846062_0_0'")
   routing_scenario(spreewald-passenger ${SPREEWALD} "route: [165986119#0, 165986119#1]")
   routing_bad(spreewald-passenger "spreewald-passenger\\.yaml: ego\\.route in .*spreewaldring\\.net\\.xml: the ego's lane '165986119#0_0' \\(edge '165986119#0', ego\\.lane 0\\) does not allow vehicle class 'passenger', it allows only vip; no lane of edge '165986119#0' does")
   routing_scenario(spreewald-passenger-routed ${SPREEWALD} "from: 165986119#0" "to: 165986119#3")
@@ -393,6 +397,43 @@ outputs:
                    --lanes "1_1,:1_3_1,:1_6_0,204a[0]_1")
   set_tests_properties(run.foreign_net.acosta_split_lane.sync PROPERTIES LABELS "sumo;integration;foreign_net"
                        DEPENDS run.foreign_net.acosta_split_lane)
+  # A right turn through junction 81 (edge 180 to 181, no traffic) whose internal lane
+  # :81_5_0 the reference would bend through at more than the car steers (0.255 1/m):
+  # with the junction's outline as its band (SPEC 8.4, road.junction_e_max_m) the
+  # reference stays below it there and the car drives the route; without that band the
+  # route is refused, naming the junction.
+  foreach(variant IN ITEMS tight_junction tight_junction_off)
+    if(variant STREQUAL "tight_junction_off")
+      set(road "road:\n  junction_e_max_m: 0\n")
+    else()
+      set(road "")
+    endif()
+    file(WRITE ${RUNS}/acosta_${variant}.yaml
+"name: acosta-${variant}
+sumo:
+  net: ${ACOSTA}/acosta_buslanes.net.xml
+ego:
+  route: [\"180\", \"181\"]
+${road}controller:
+  terminal: dd-envelope
+  horizon_s: 2.0
+end:
+  time_limit_s: 60
+outputs:
+  fcd: false
+")
+  endforeach()
+  advroad_foreign_net_run(acosta_tight_junction ${ACOSTA}/acosta_buslanes.net.xml 0 "distance_m > 250")
+  add_test(NAME run.foreign_net.acosta_tight_junction.kappa
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_junction_curvature.py
+                   ${RUNS}/acosta_tight_junction/log.csv 81 0.255)
+  set_tests_properties(run.foreign_net.acosta_tight_junction.kappa PROPERTIES LABELS "sumo;integration;foreign_net"
+                       DEPENDS run.foreign_net.acosta_tight_junction)
+  add_test(NAME bad_input.foreign_net.acosta_tight_junction_off
+           COMMAND ${EXPECT_BAD} ${RUNS}/bad/acosta_tight_junction_off 2
+                   "acosta_tight_junction_off\\.yaml: ego\\.route in .*: junction '81' is tighter than the car steers: the reference bends at [0-9.]+ 1/m on its lane ':81_5_0' .*road\\.junction_e_max_m is 0"
+                   -- $<TARGET_FILE:advroad> run ${RUNS}/acosta_tight_junction_off.yaml --out out)
+  set_tests_properties(bad_input.foreign_net.acosta_tight_junction_off PROPERTIES LABELS "sumo;bad_input;foreign_net")
 endif()
 
 # SUMO's DRT game network (tools/game/DRT: an OpenStreetMap import of a city, with

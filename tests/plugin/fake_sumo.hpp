@@ -41,6 +41,7 @@ class FakeSumo final : public sumo::SumoApi {
   };
   std::map<std::string, Lane> lanes;
   std::map<std::string, int> edges;  // edge id -> lane count
+  std::map<std::string, std::vector<sumo::Point>> junctions;  // junction id -> its outline
   std::map<std::string, Type> types{{"DEFAULT_VEHTYPE", {}}};
   std::map<std::string, std::string> vehicle_types;  // vehicle id -> its type, as added (or placed with one)
   std::map<std::string, std::vector<std::string>> vehicle_routes;  // vehicle id -> its edges
@@ -118,6 +119,11 @@ class FakeSumo final : public sumo::SumoApi {
     return n;
   }
   std::vector<sumo::Point> lane_shape(const std::string& lane) override { return get(lane).shape; }
+  std::vector<sumo::Point> junction_shape(const std::string& junction) override {
+    auto it = junctions.find(junction);
+    if (it == junctions.end()) throw sumo::SumoError("Junction '" + junction + "' is not known");
+    return it->second;
+  }
   double lane_width(const std::string& lane) override { return get(lane).width; }
   double lane_max_speed(const std::string& lane) override { return get(lane).speed; }
   double lane_length(const std::string& lane) override { return sumo::polyline_length(get(lane).shape); }
