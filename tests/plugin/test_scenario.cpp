@@ -105,6 +105,21 @@ TEST_F(ScenarioFiles, FleetSection) {
             std::string::npos);
 }
 
+TEST_F(ScenarioFiles, RoadSection) {
+  Scenario sc = load_scenario(write(kValid));
+  EXPECT_DOUBLE_EQ(sc.road.e_max_m, 0.5);
+  EXPECT_DOUBLE_EQ(sc.road.junction_e_max_m, 1.5);
+  sc = load_scenario(write(std::string(kValid) + "road:\n  junction_e_max_m: 0\n"));
+  EXPECT_DOUBLE_EQ(sc.road.junction_e_max_m, 0.0);
+  for (const char* key : {"e_max_m", "junction_e_max_m"}) {
+    const std::string prefix = std::string(kValid) + "road:\n  " + key + ": ";
+    EXPECT_NE(error_of(prefix + "-1\n").find(std::string("road.") + key + " must be a number of metres >= 0"),
+              std::string::npos) << key;
+    EXPECT_NE(error_of(prefix + "wide\n").find(key), std::string::npos) << key;
+    EXPECT_NE(error_of(prefix + ".inf\n").find(std::string("key '") + key + "' must be finite"), std::string::npos) << key;
+  }
+}
+
 TEST_F(ScenarioFiles, TrafficSection) {
   using LeaderDecel = Scenario::Traffic::LeaderDecel;
   Scenario sc = load_scenario(write(kValid));
