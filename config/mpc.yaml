@@ -195,6 +195,16 @@ mpc:
     # fallback (an acceptable point at the route-end stop) -> 0; the other runs of
     # both roads at 2 s and country dd-envelope at 9 s unchanged.
     acceptable_constr_viol_tol: 1e-6
+    # Ipopt relaxes every bound by this factor times the bound's magnitude and moves
+    # the final point back inside the variables' bounds, leaving the dynamics rows off
+    # by as much (Ipopt 3.11 does not cap the relaxation at constr_viol_tol). The
+    # bounds on s are path coordinates: at the default 1e-8 a stop 1.2 km along the
+    # route (s_{N+1} <= stop_by active) is 1.2e-5 m, above feasibility_tol, and every
+    # solve that ends on it is refused. SUMO's Bologna network, a red light at
+    # s = 1179 m (dd-envelope, 2 s): 652 fallback steps (the car at rest 1.2 m short
+    # of the stop in the fail-safe policy, 30 s) -> 0. 1e-10 keeps the relaxation
+    # within feasibility_tol up to s = 100 km (checked at load).
+    bound_relax_factor: 1e-10
     acceptable_tol: 1e-4
     acceptable_iter: 5
     max_iter: 100

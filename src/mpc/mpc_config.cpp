@@ -31,6 +31,9 @@ double ipopt_number(const std::vector<std::pair<std::string, std::string>>& opti
   return app->RegOptions()->GetOption(name)->DefaultNumber();
 }
 
+// [m] the longest path coordinate s a route is planned for: the scale of the bounds on s.
+constexpr double kLongestPathM = 1e5;
+
 // A point Ipopt calls optimal or acceptable is used only if it also passes the
 // controller's feasibility check (mpc.feasibility_tol); a constraint tolerance above it
 // lets Ipopt stop at points that check refuses, each one a fallback step.
@@ -43,6 +46,19 @@ void check_ipopt_feasibility(const MpcConfig& c, const std::string& origin) {
           << c.feasibility_tol << "): the controller refuses such points";
       throw InputError(msg.str());
     }
+  }
+  // Ipopt relaxes every bound by bound_relax_factor times its magnitude (Ipopt 3.11
+  // does not cap that at constr_viol_tol), and moves the final point back inside the
+  // variables' bounds, off the dynamics rows by as much. The bounds on s are path
+  // coordinates: at the default 1e-8 a stop 1.2 km along the route is 1.2e-5 m, above
+  // the check, and every solve that ends on it is refused.
+  const double relax = ipopt_number(c.ipopt_options, "bound_relax_factor");
+  if (!(relax * kLongestPathM <= c.feasibility_tol)) {
+    std::ostringstream msg;
+    msg << origin << ": mpc.ipopt.bound_relax_factor = " << relax << " must be <= mpc.feasibility_tol / "
+        << kLongestPathM << " m (" << c.feasibility_tol / kLongestPathM
+        << "): Ipopt relaxes a bound on s by that factor times s, and the controller refuses such points";
+    throw InputError(msg.str());
   }
 }
 
@@ -84,6 +100,7 @@ std::vector<std::pair<std::string, std::string>> MpcConfig::default_ipopt_option
           {"tol", "1e-5"},
           {"constr_viol_tol", "1e-8"},
           {"acceptable_constr_viol_tol", "1e-6"},
+          {"bound_relax_factor", "1e-10"},
           {"acceptable_tol", "1e-4"},
           {"acceptable_iter", "5"},
           {"max_iter", "100"},

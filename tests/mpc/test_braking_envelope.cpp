@@ -554,6 +554,30 @@ TEST(EnvelopeTerminal, StopsFromSpeedAtAFixedObstacleWithoutFallbacks) {
   }
 }
 
+// The same stop more than a kilometre along the road (a red light on SUMO's Bologna
+// network at s = 1179 m): the terminal bound s_{N+1} <= stop_by is active there, and
+// Ipopt relaxes a bound by bound_relax_factor times its magnitude and at the end moves
+// the point back inside it, off the dynamics by that much. At Ipopt's default 1e-8 that
+// is 1.2e-5 m at 1200 m, above mpc.feasibility_tol: every converged solve of the
+// approach refused, the car at rest short of the stop in the fail-safe policy.
+TEST(EnvelopeTerminal, StopsAndHoldsAtAFixedObstacleFarAlongTheRoad) {
+  const SegmentRoad road({{1500.0, 0.0}}, 10.0, 15.0);
+  const double obstacle = 1200.0;
+  int holds = 0;
+  const StopRun run = drive_to_obstacle(road, {1150.0, 0.1, 0.0, 8.0}, obstacle, 400, 2.0,
+                                        [&](const PathState<double>&, const MpcStepResult& r) {
+                                          holds += r.status == "Hold_At_Rest";
+                                        });
+  std::printf("at 1.2 km: s_max %.4f m (obstacle %.0f), v_final %.4f m/s, solved %d/%d, %d holds, fallbacks %d\n",
+              run.s_max, obstacle, run.v_final, run.solved, run.steps, holds, run.fallbacks);
+  EXPECT_EQ(run.fallbacks, 0);
+  EXPECT_EQ(run.solved, run.steps);
+  EXPECT_LE(run.s_max, obstacle + 1e-4);
+  EXPECT_GT(run.s_max, obstacle - 0.06);  // at the stop, not short of it
+  EXPECT_LT(run.v_final, 1e-3);
+  EXPECT_GT(holds, 100);  // standing there without solves
+}
+
 // Standing at a stop (SPEC 8.2: "held behind an obstacle for 30 s, then released"):
 // once at rest at the stop, every step's plan is to stay put, taken without a solve;
 // when the obstacle moves on, the car drives up to the new one, every step solved.

@@ -99,6 +99,18 @@ TEST(MpcConfig, IpoptConstraintTolerancesAreWithinTheFeasibilityCheck) {
   EXPECT_THROW(validate(without, "test"), InputError);
 }
 
+// Ipopt's relaxation of the bounds on s (path coordinates, up to 100 km) must stay
+// within the feasibility check: its default 1e-8 is refused.
+TEST(MpcConfig, BoundRelaxationOfThePathCoordinateIsWithinTheFeasibilityCheck) {
+  const std::string loose = error_of(write_temp("mpc_relax.yaml", "mpc:\n  ipopt:\n    bound_relax_factor: 1e-8\n"));
+  EXPECT_NE(loose.find("mpc.ipopt.bound_relax_factor = 1e-08 must be <= mpc.feasibility_tol"), std::string::npos)
+      << loose;
+  EXPECT_EQ(error_of(write_temp("mpc_relax_ok.yaml", "mpc:\n  ipopt:\n    bound_relax_factor: 0\n")), "");
+  MpcConfig without;
+  std::erase_if(without.ipopt_options, [](const auto& o) { return o.first == "bound_relax_factor"; });
+  EXPECT_THROW(validate(without, "test"), InputError);
+}
+
 TEST(MpcConfig, BadBackupGainsNameTheKey) {
   const std::pair<const char*, const char*> cases[] = {
       {"natural_frequency: 0", "natural_frequency"},
