@@ -202,9 +202,10 @@ mpc:
     # route (s_{N+1} <= stop_by active) is 1.2e-5 m, above feasibility_tol, and every
     # solve that ends on it is refused. SUMO's Bologna network, a red light at
     # s = 1179 m (dd-envelope, 2 s): 652 fallback steps (the car at rest 1.2 m short
-    # of the stop in the fail-safe policy, 30 s) -> 0. 1e-10 keeps the relaxation
-    # within feasibility_tol up to s = 100 km (checked at load).
-    bound_relax_factor: 1e-10
+    # of the stop in the fail-safe policy, 30 s) -> 0 (with 1e-10 as well). 0: the
+    # bounds as they are, wherever the car is on its route (a factor above
+    # feasibility_tol / 100 km is refused at load).
+    bound_relax_factor: 0
     acceptable_tol: 1e-4
     acceptable_iter: 5
     max_iter: 100

@@ -100,7 +100,7 @@ std::vector<std::pair<std::string, std::string>> MpcConfig::default_ipopt_option
           {"tol", "1e-5"},
           {"constr_viol_tol", "1e-8"},
           {"acceptable_constr_viol_tol", "1e-6"},
-          {"bound_relax_factor", "1e-10"},
+          {"bound_relax_factor", "0"},
           {"acceptable_tol", "1e-4"},
           {"acceptable_iter", "5"},
           {"max_iter", "100"},
