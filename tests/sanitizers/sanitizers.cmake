@@ -12,13 +12,5 @@ set(ADVROAD_SANITIZER_ENV
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
     LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_LIST_DIR}/lsan.supp:print_suppressions=0)
 
-set(env_file ${PROJECT_BINARY_DIR}/sanitizer_env.cmake)
-set(text "# Generated from tests/sanitizers/sanitizers.cmake.\n")
-foreach(assignment IN LISTS ADVROAD_SANITIZER_ENV)
-  string(REGEX MATCH "^[A-Z_]+" variable "${assignment}")
-  string(LENGTH "${variable}=" skip)
-  string(SUBSTRING "${assignment}" ${skip} -1 value)
-  string(APPEND text "if(NOT DEFINED ENV{${variable}})\n  set(ENV{${variable}} \"${value}\")\nendif()\n")
-endforeach()
-file(WRITE ${env_file} "${text}")
-set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY TEST_INCLUDE_FILES ${env_file})
+include(${CMAKE_CURRENT_LIST_DIR}/env_file.cmake)
+advroad_sanitizer_env_file(${PROJECT_BINARY_DIR}/sanitizer_env.cmake ${ADVROAD_SANITIZER_ENV})

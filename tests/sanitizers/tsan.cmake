@@ -12,13 +12,5 @@
 set(ADVROAD_TSAN_ENV
     TSAN_OPTIONS=suppressions=${CMAKE_CURRENT_LIST_DIR}/tsan.supp:print_suppressions=0:second_deadlock_stack=1:history_size=4)
 
-set(env_file ${PROJECT_BINARY_DIR}/tsan_env.cmake)
-set(text "# Generated from tests/sanitizers/tsan.cmake.\n")
-foreach(assignment IN LISTS ADVROAD_TSAN_ENV)
-  string(REGEX MATCH "^[A-Z_]+" variable "${assignment}")
-  string(LENGTH "${variable}=" skip)
-  string(SUBSTRING "${assignment}" ${skip} -1 value)
-  string(APPEND text "if(NOT DEFINED ENV{${variable}})\n  set(ENV{${variable}} \"${value}\")\nendif()\n")
-endforeach()
-file(WRITE ${env_file} "${text}")
-set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY TEST_INCLUDE_FILES ${env_file})
+include(${CMAKE_CURRENT_LIST_DIR}/env_file.cmake)
+advroad_sanitizer_env_file(${PROJECT_BINARY_DIR}/tsan_env.cmake ${ADVROAD_TSAN_ENV})
