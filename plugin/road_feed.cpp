@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <optional>
 
 #include <fmt/format.h>
@@ -46,31 +47,28 @@ double route_end_s(const sumo::RouteLanes& lanes, const Scenario& sc, const Vehi
 // SPEC 8.4: inside a junction the drivable area is the junction's outline. Where the
 // reference bends tighter than the car steers on an internal lane, the band of those
 // junctions is widened to the room their outlines leave (RouteLanes::use_band); a
-// junction still too tight refuses the route, naming it.
-void fit_junctions(sumo::RouteLanes& lanes, const Scenario& sc, const VehicleParams& car, double end_s) {
-  const double steerable = std::tan(car.delta_max) / car.wheelbase;
-  const auto tight_junctions = [&] {
-    std::vector<TightBend> inside;
-    for (const TightBend& bend : bends_beyond(lanes, steerable, end_s))
-      if (!sumo::junction_of_lane(bend.lane).empty()) inside.push_back(bend);
-    return inside;
-  };
-  std::vector<TightBend> tight = tight_junctions();
-  if (tight.empty()) return;
-  std::vector<std::string> junctions;
-  for (const TightBend& bend : tight) junctions.push_back(sumo::junction_of_lane(bend.lane));
+// junction still too tight refuses the route, naming it. Returns the bends beyond
+// `steerable` left on the route (on normal lanes only), from the last fit.
+std::vector<TightBend> fit_junctions(sumo::RouteLanes& lanes, const Scenario& sc, const VehicleParams& car, double end_s,
+                                     double steerable) {
+  const auto in_junction = [](const TightBend& bend) { return !sumo::junction_of_lane(bend.lane).empty(); };
+  std::vector<TightBend> bends = bends_beyond(lanes, steerable, end_s);
+  if (std::none_of(bends.begin(), bends.end(), in_junction)) return bends;
   if (sc.road.junction_e_max_m > 0) {
+    std::vector<std::string> junctions;
+    for (const TightBend& bend : bends)
+      if (in_junction(bend)) junctions.push_back(sumo::junction_of_lane(bend.lane));
     try {
       lanes.use_band({.e_max = sc.road.e_max_m, .car_width = car.width}, junctions, sc.road.junction_e_max_m);
     } catch (const sumo::SumoError& e) {
       throw InputError(fmt::format("{}: the outline of junction '{}' cannot be read: {}", sc.file, junctions.front(), e.what()));
     }
-    tight = tight_junctions();
+    bends = bends_beyond(lanes, steerable, end_s);
   }
-  if (tight.empty()) return;
-  const TightBend& worst = *std::max_element(tight.begin(), tight.end(), [](const TightBend& a, const TightBend& b) {
-    return std::abs(a.kappa) < std::abs(b.kappa);
-  });
+  std::vector<TightBend> tight;
+  std::copy_if(bends.begin(), bends.end(), std::back_inserter(tight), in_junction);
+  if (tight.empty()) return bends;
+  const TightBend worst = *tightest_bend(tight);
   const std::string key = sc.ego.route.empty() ? "ego.from/ego.to" : "ego.route";
   throw InputError(fmt::format(
       "{}: {} in {}: junction '{}' is tighter than the car steers: the reference bends at {:.3f} 1/m on its lane '{}' "
@@ -82,9 +80,8 @@ void fit_junctions(sumo::RouteLanes& lanes, const Scenario& sc, const VehiclePar
           : std::string("and road.junction_e_max_m is 0")));
 }
 
-void warn_of_tight_bend(const sumo::RouteLanes& lanes, const Scenario& sc, const VehicleParams& car, double end_s) {
-  const double steerable = std::tan(car.delta_max) / car.wheelbase;
-  const std::optional<TightBend> bend = tightest_bend(lanes, steerable, end_s);
+void warn_of_tight_bend(const std::vector<TightBend>& bends, const Scenario& sc, double steerable) {
+  const std::optional<TightBend> bend = tightest_bend(bends);
   if (!bend) return;
   fmt::print(stderr,
              "advroad: warning: {}: {}'s route bends at up to {:.3f} 1/m, {:.0f} m along it (lane '{}', {:.0f} m into "
@@ -102,8 +99,9 @@ RoadFeed::RoadFeed(sumo::SumoApi& api, const Scenario& sc, const EgoVehicle& ego
       horizon_s_(config.horizon_s),
       a_max_(car.a_comb_max * config.planning_accel_fraction),
       stop_distance_factor_(config.adaptive_kmax.stop_distance_factor) {
-  fit_junctions(lanes_, sc, car, end_s_);
-  warn_of_tight_bend(lanes_, sc, car, end_s_);
+  // The car's tightest path curvature: the kinematic bicycle at full steering.
+  const double steerable = std::tan(car.delta_max) / car.wheelbase;
+  warn_of_tight_bend(fit_junctions(lanes_, sc, car, end_s_, steerable), sc, steerable);
 }
 
 double RoadFeed::lookahead(double top_speed) const {

@@ -33,7 +33,10 @@ std::vector<TightBend> bends_beyond(const sumo::RouteLanes& lanes, double kappa_
 }
 
 std::optional<TightBend> tightest_bend(const sumo::RouteLanes& lanes, double kappa_limit, double until_s, double step) {
-  const std::vector<TightBend> bends = bends_beyond(lanes, kappa_limit, until_s, step);
+  return tightest_bend(bends_beyond(lanes, kappa_limit, until_s, step));
+}
+
+std::optional<TightBend> tightest_bend(const std::vector<TightBend>& bends) {
   if (bends.empty()) return std::nullopt;
   return *std::max_element(bends.begin(), bends.end(),
                            [](const TightBend& a, const TightBend& b) { return std::abs(a.kappa) < std::abs(b.kappa); });

@@ -32,6 +32,9 @@ struct TightBend {
 std::optional<TightBend> tightest_bend(const sumo::RouteLanes& lanes, double kappa_limit, double until_s,
                                        double step = 0.5);
 
+// The tightest of `bends` (bends_beyond's), none when it is empty.
+std::optional<TightBend> tightest_bend(const std::vector<TightBend>& bends);
+
 // The same, per lane: each lane's tightest point beyond `kappa_limit`, in route order.
 std::vector<TightBend> bends_beyond(const sumo::RouteLanes& lanes, double kappa_limit, double until_s, double step = 0.5);
 
