@@ -128,6 +128,10 @@ RunResult run_closed_loop(const Road& road, MpcController& mpc, Plant& plant, co
       out.end = RunOutcome::road_departure;
       break;
     }
+    if (options.stop_at_infeasible_start && out.records.size() == 1 && !accepted_with_terminal_set(out.records[0])) {
+      out.end = RunOutcome::start_infeasible;
+      break;
+    }
   }
   out.metrics = compute_metrics(out.records, out.end == RunOutcome::completed);
   return out;

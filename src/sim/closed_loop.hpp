@@ -26,6 +26,12 @@ struct ClosedLoopOptions {
   // does: past a departure the guarantee is already broken, and a controller that has
   // lost the road spends its remaining steps in failing (slow) solves.
   bool stop_at_departure = false;
+  // End the run after its first step when that step's solve was not accepted with
+  // its terminal set (a fallback, or a relaxed terminal set): the start lies outside
+  // the controller's feasible set, where the guarantee promises nothing. The
+  // falsifier does: such a start is never a finding, and its failing solves would
+  // cost more than the valid runs.
+  bool stop_at_infeasible_start = false;
   // Start: Frenet pose of the rear axle and speed.
   double start_s = 0.0, start_d = 0.0, start_mu = 0.0, start_v = 0.0;
   // A road that grows as the car drives (the falsifier reveals it as the look-ahead
@@ -73,7 +79,8 @@ class ClosedLoop {
 struct RunResult {
   std::vector<StepRecord> records;
   RunMetrics metrics;
-  // completed, time_limit, left_road, plant_failed, collision (leader) or (stop_at_departure) road_departure
+  // completed, time_limit, left_road, plant_failed, collision (leader), (stop_at_departure) road_departure
+  // or (stop_at_infeasible_start) start_infeasible
   RunOutcome end = RunOutcome::time_limit;
   // With a leader: the smallest gap from the ego's front bumper to its rear bumper
   // (measured before each step, as the plugin does), and contacts (0 or 1: the run ends).

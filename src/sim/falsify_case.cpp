@@ -83,8 +83,7 @@ FalsifyOutcome outcome_of(const RunResult& run, double run_up_end, double free_r
   if (m.min_edge_margin_m < 0) o.road_margin_m = std::min(o.road_margin_m, m.min_edge_margin_m);
   o.end = outcome_name(run.end);
   o.completed = m.completed;
-  o.start_feasible =
-      !run.records.empty() && run.records.front().fallback == Fallback::none && run.records.front().terminal_relaxed == 0;
+  o.start_feasible = !run.records.empty() && accepted_with_terminal_set(run.records.front());
   o.min_edge_margin_m = m.min_edge_margin_m;
   o.road_departures = m.road_departures;
   o.fallback_steps = m.fallback_steps;
@@ -227,6 +226,7 @@ FalsifyRun run_falsify_case(const FalsifyCase& c, const FalsifyContext& context,
   ClosedLoopOptions options;
   options.time_limit_s = c.time_limit_s;
   options.stop_at_departure = true;
+  options.stop_at_infeasible_start = true;
   options.start_s = c.start_s;
   options.start_d = c.start_d;
   options.start_mu = c.start_mu;

@@ -11,6 +11,7 @@ enum class RunOutcome {
   road_departure,  // a car corner left the lane
   left_road,       // |d| beyond the lane by more than a car width: no point going on
   plant_failed,    // the plant diverged (NaN guard)
+  start_infeasible,  // (stop_at_infeasible_start) the first solve was not accepted with its terminal set
   collision,       // SUMO reported a collision of the ego
   teleport,        // SUMO teleported the ego
   ego_removed,     // the ego is no longer in SUMO

@@ -62,6 +62,12 @@ struct StepRecord {
   double ref_offset = 0.0;
 };
 
+// The step's plan was solved and accepted with its terminal set: no fallback and no
+// relaxed terminal set. At a run's first step this is the guarantee's premise.
+inline bool accepted_with_terminal_set(const StepRecord& r) {
+  return r.fallback == Fallback::none && r.terminal_relaxed == 0;
+}
+
 // Writes the per-step log; throws InputError when the file cannot be written.
 void write_log_csv(const std::string& path, const std::vector<StepRecord>& records);
 

@@ -54,8 +54,7 @@ StressOutcome run_stress_case(const StressSetup& setup, const StressCase& c) {
   o.max_kmax_gap = run.metrics.max_kmax_gap;
   o.candidate_infeasible_steps = run.metrics.candidate_infeasible_steps;
   o.solver_failure_steps = run.metrics.solver_failure_steps;
-  o.start_feasible =
-      !run.records.empty() && run.records.front().fallback == Fallback::none && run.records.front().terminal_relaxed == 0;
+  o.start_feasible = !run.records.empty() && accepted_with_terminal_set(run.records.front());
   o.leader = setup.leader;
   o.min_gap_m = run.min_gap_m.value_or(0.0);
   o.collisions = run.collisions;

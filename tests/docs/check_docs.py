@@ -278,7 +278,7 @@ EXPECTED = {"fleet": ["| 1 | 1 | 8.12 | 5.00 |", "| 5 | 2 | 1.50 | 9.50 | 0.133 
                               "advroad stress --leader"],
             "falsify": ["| road | dd-adaptive | 24 | 2 | 0 | 0 | 1 | 0.123 | completed, exact | 2 / 0 / 0 / 5 | "
                         "2 / 0 / 0 / 5 | n/a |", "| leader | dd-envelope | 24 |", "| 4.500 |",
-                        "had 17 fail-safe steps per run", "advroad falsify --space reactive", "| `abc1234` | 60.5 | 100.0 | 2 | 1.0 / 2.0 / 3.0 | 0 |"],
+                        "Evaluations per second of wall time: 0.03; CPU per evaluation: 50.0 s", "advroad falsify --space reactive", "| `abc1234` | 60.5 | 100.0 | 2 | 1.0 / 2.0 / 3.0 | 0 |"],
             "nndk-model": ["| test (kmax 0.015 and 0.0035, 21 x 17 x 27) | 1,000 | **98.600** | **1.140** | **0.260** | "
                            "99.33 / 0.61 / 0.05 |", "| test, kmax 0.0035 | 400 | 98.000 | 1.500 | 0.500 | |",
                            "| validation (5 % of the training points) | 50 | **99.250** | **0.600** | **0.150** | "

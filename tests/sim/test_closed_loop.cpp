@@ -266,3 +266,35 @@ TEST(ClosedLoop, StopAtDepartureEndsAtTheFirstDeparture) {
     }
   }
 }
+
+// At the limit 5 m before the sharp bend no plan brakes to the bend's speed in time:
+// the first solve is not accepted, the start lies outside the feasible set. With
+// stop_at_infeasible_start the run ends there, after that one step.
+TEST(ClosedLoop, StopAtInfeasibleStartEndsAfterTheFirstStep) {
+  const Road road = sharp_bend_road();
+  const VehicleParams car;
+  for (bool stop : {true, false}) {
+    MpcConfig config = load_mpc_config(default_mpc_file());
+    config.terminal = parse_terminal("dd-envelope");
+    config.horizon_s = 2.0;
+    MpcController mpc(config, car);
+    Plant plant(load_plant(default_plant_file()));
+    ClosedLoopOptions options;
+    options.start_s = 155.0;
+    options.start_v = kLimit;
+    options.time_limit_s = stop ? 10.0 : 0.1;
+    options.stop_at_infeasible_start = stop;
+    const RunResult run = run_closed_loop(road, mpc, plant, car, options);
+    ASSERT_FALSE(run.records.empty());
+    EXPECT_FALSE(accepted_with_terminal_set(run.records.front()));
+    if (stop) {
+      EXPECT_EQ(run.end, RunOutcome::start_infeasible) << outcome_name(run.end);
+      EXPECT_EQ(outcome_name(run.end), "start_infeasible");
+      EXPECT_EQ(run.records.size(), 1u);
+      EXPECT_FALSE(run.metrics.completed);
+    } else {
+      EXPECT_EQ(run.end, RunOutcome::time_limit) << outcome_name(run.end);
+      EXPECT_EQ(run.records.size(), 2u);
+    }
+  }
+}
