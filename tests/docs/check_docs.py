@@ -246,13 +246,15 @@ def product(name, case):
             files[f"{out}/log.csv"] = ("t,s,v,fallback\n0,0.0,5.0,none\n1,1.0,0.05,plan-backup\n"
                                        "2,1.0,0.0,none\n3,1.0,0.0,none\n4,1.5,2.5,plan-backup\n")
         return files
-    space, variant = case.split("-", 1)
+    space, rest = case.split("-", 1)
+    variant, horizon = rest.rsplit("-", 1)
     evaluations = [{"restart": 0, "index": 0, "objective": 0.123, "valid": True,
                     "outcome": outcome(fallback_steps=2, candidate_infeasible_steps=5, min_gap_m=4.5)},
                    {"restart": 1, "index": 0, "objective": 10.0, "valid": False,
                     "outcome": outcome(start_feasible=False, failsafe_steps=17, road_departures=1)}]
     worst = dict(evaluations[0], margin_m=0.123, replay_margin_m=0.123, replay_exact=True, case_file="worst_case.json")
-    return {"falsify.json": json.dumps({"space": space, "variant": variant, "horizon_s": 2.0, "budget": 40, "seed": 1,
+    return {"falsify.json": json.dumps({"space": space, "variant": variant, "horizon_s": float(horizon.rstrip("s")),
+                                        "budget": 40, "seed": 1,
                                         "jobs": 2, "restarts": 2, "dimension": 24, "evaluations": 2,
                                         "departures": 0, "collisions": 0, "start_infeasible": 1,
                                         "failed_evaluations": 0, "worst": worst, "runs": evaluations,
@@ -276,9 +278,13 @@ EXPECTED = {"fleet": ["| 1 | 1 | 8.12 | 5.00 |", "| 5 | 2 | 1.50 | 9.50 | 0.133 
             "leader-stress": ["| dd-envelope | 2 | 2 | 0 | 0 | 3.250 | 7 | 0 | 11 | 5 | 0.404 | 79.8 |",
                               "CPU per road: 50.0 s",
                               "advroad stress --leader"],
-            "falsify": ["| road | dd-adaptive | 24 | 2 | 0 | 0 | 1 | 0.123 | completed, exact | 2 / 0 / 0 / 5 | "
-                        "2 / 0 / 0 / 5 | n/a |", "| leader | dd-envelope | 24 |", "| 4.500 |",
+            "falsify": ["| road | dd-envelope | 2 | 24 | 2 | 0 | 0 | 1 | 0.123 | completed, exact | 2 / 0 / 0 / 5 | "
+                        "2 / 0 / 0 / 5 | n/a |", "| leader | dd-envelope | 2 | 24 |", "| reactive | dd-adaptive | 9 | 24 |",
+                        "| 4.500 |",
                         "Evaluations per second of wall time: 0.03; CPU per evaluation: 50.0 s", "advroad falsify --space reactive", "| `abc1234` | 60.5 | 100.0 | 2 | 1.0 / 2.0 / 3.0 | 0 |"],
+            "falsify-summary": ["| dd-envelope | 2 | road | 2 | 0.123 | completed | fell back in 1 |",
+                                "| dd-adaptive | 9 | reactive | 2 | 0.123 | completed | fell back in 1 |",
+                                "source tree `abc1234`", "(docs/falsify.md#what-it-found)"],
             "nndk-model": ["| test (kmax 0.015 and 0.0035, 21 x 17 x 27) | 1,000 | **98.600** | **1.140** | **0.260** | "
                            "99.33 / 0.61 / 0.05 |", "| test, kmax 0.0035 | 400 | 98.000 | 1.500 | 0.500 | |",
                            "| validation (5 % of the training points) | 50 | **99.250** | **0.600** | **0.150** | "
