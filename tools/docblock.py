@@ -23,8 +23,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 # The docs generators and what they write: a change there changes no run's result, so
 # it does not make the source tree of a run "-dirty".
-GENERATED_PATHS = ["docs", "README.md", "tools/docblock.py", "tools/results", "tools/figures", "tools/speed_profile.py",
-                   "tests/docs"]
+GENERATED_PATHS = ["docs", "README.md", "tools/docblock.py", "tools/results", "tools/figures", "tools/figures_lib",
+                   "tools/speed_profile.py", "tests/docs"]
 
 
 class InputError(Exception):
