@@ -45,6 +45,13 @@ void require_positive(double value, const char* name) {
   throw InputError(message.str());
 }
 
+void require_non_negative(double value, const char* name) {
+  if (std::isfinite(value) && value >= 0.0) return;
+  std::ostringstream message;
+  message << "band option " << name << " must be finite and at least 0, got " << value;
+  throw InputError(message.str());
+}
+
 // Distinct vertices; a duplicate's attributes win, as Road::append does it.
 std::vector<Vertex> distinct_vertices(std::span<const PathPoint> centre, double duplicate_distance) {
   std::vector<Vertex> vertices;
@@ -182,25 +189,13 @@ Eigen::VectorXd solve_band(const std::vector<Sample>& samples, const Eigen::Spar
 }  // namespace
 
 void BandOptions::validate() const {
-  if (!(std::isfinite(e_max) && e_max >= 0.0)) {
-    std::ostringstream message;
-    message << "band option e_max must be finite and at least 0, got " << e_max;
-    throw InputError(message.str());
-  }
-  if (!(std::isfinite(car_width) && car_width >= 0.0)) {
-    std::ostringstream message;
-    message << "band option car_width must be finite and at least 0, got " << car_width;
-    throw InputError(message.str());
-  }
+  require_non_negative(e_max, "e_max");
+  require_non_negative(car_width, "car_width");
   require_positive(coarse_turn, "coarse_turn");
   require_positive(window, "window");
   require_positive(spacing, "spacing");
   require_positive(duplicate_distance, "duplicate_distance");
-  if (!(std::isfinite(area_margin) && area_margin >= 0.0)) {
-    std::ostringstream message;
-    message << "band option area_margin must be finite and at least 0, got " << area_margin;
-    throw InputError(message.str());
-  }
+  require_non_negative(area_margin, "area_margin");
   for (const BandArea& area : areas)
     if (!(std::isfinite(area.e_max) && area.e_max >= 0.0) || area.polygon.size() < 3) {
       std::ostringstream message;

@@ -124,12 +124,12 @@ RunResult run_closed_loop(const Road& road, MpcController& mpc, Plant& plant, co
       options.leader->advance(t, ts);
     }
     if (observer) observer(out.records.back());
-    if (options.stop_at_departure && out.records.back().edge_margin < 0) {
-      out.end = RunOutcome::road_departure;
-      break;
-    }
     if (options.stop_at_infeasible_start && out.records.size() == 1 && !accepted_with_terminal_set(out.records[0])) {
       out.end = RunOutcome::start_infeasible;
+      break;
+    }
+    if (options.stop_at_departure && out.records.back().edge_margin < 0) {
+      out.end = RunOutcome::road_departure;
       break;
     }
   }

@@ -221,17 +221,27 @@ function(routing_bad name pattern)
            COMMAND ${EXPECT_BAD} ${ROUTING}/bad/${name} 2 "${pattern}" -- $<TARGET_FILE:advroad> run ${ROUTING}/${name}.yaml --out out)
   set_tests_properties(bad_input.routing.${name} PROPERTIES LABELS "sumo;bad_input;routing" ${ARGN})
 endfunction()
+# routing_run(TEST SCENARIO CHECK [TIMEOUT SECONDS] [PROPERTIES ...]): run.routing.TEST
+# runs advroad on SCENARIO.yaml into SCENARIO/, run.routing.TEST.checks then runs CHECK,
+# a shell command line (quote its '>': unquoted, the shell reads a redirection).
+function(routing_run test scenario check)
+  cmake_parse_arguments(R "" "TIMEOUT" "PROPERTIES" ${ARGN})
+  if(NOT R_TIMEOUT)
+    set(R_TIMEOUT 600)
+  endif()
+  add_test(NAME run.routing.${test} COMMAND $<TARGET_FILE:advroad> run ${ROUTING}/${scenario}.yaml --out ${ROUTING}/${scenario})
+  add_test(NAME run.routing.${test}.checks COMMAND sh -c "${check}")
+  set_tests_properties(run.routing.${test} PROPERTIES LABELS "sumo;integration;routing" TIMEOUT ${R_TIMEOUT} ${R_PROPERTIES})
+  set_tests_properties(run.routing.${test}.checks PROPERTIES LABELS "sumo;integration;routing" DEPENDS run.routing.${test})
+endfunction()
+set(CHECK_METRICS "${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py")
 
 # SUMO's own grid6 game network, routed by SUMO from its left feeder road to its
 # right one (the route duarouter finds, docs/networks.md), driven to the grid.
 set(GRID6 "${ADVROAD_SUMO_HOME}/tools/game/grid6/grid6.net.xml")
 if(EXISTS "${GRID6}")
   routing_scenario(grid6-routed ${GRID6} "from: left_in" "to: right_out" END "edge: 0/0to1/0")
-  add_test(NAME run.routing.grid6_from_to COMMAND $<TARGET_FILE:advroad> run ${ROUTING}/grid6-routed.yaml --out ${ROUTING}/grid6-routed)
-  add_test(NAME run.routing.grid6_from_to.checks
-           COMMAND sh -c "${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${ROUTING}/grid6-routed/metrics.json completed == true road_departures == 0 distance_m > 200 && grep -q ',gneE16_0' ${ROUTING}/grid6-routed/log.csv && grep -q ',0/0to1/0_0' ${ROUTING}/grid6-routed/log.csv")
-  set_tests_properties(run.routing.grid6_from_to PROPERTIES LABELS "sumo;integration;routing" TIMEOUT 600)
-  set_tests_properties(run.routing.grid6_from_to.checks PROPERTIES LABELS "sumo;integration;routing" DEPENDS run.routing.grid6_from_to)
+  routing_run(grid6_from_to grid6-routed "${CHECK_METRICS} ${ROUTING}/grid6-routed/metrics.json completed == true road_departures == 0 distance_m '>' 200 && grep -q ',gneE16_0' ${ROUTING}/grid6-routed/log.csv && grep -q ',0/0to1/0_0' ${ROUTING}/grid6-routed/log.csv")
   routing_scenario(grid6-no-route ${GRID6} "from: left0to0/0" "to: 2/1toright1")
   routing_bad(grid6-no-route "grid6-no-route\\.yaml: ego\\.from/ego\\.to in .*grid6\\.net\\.xml: SUMO's router finds no route for vehicle class 'passenger' from edge 'left0to0/0' to edge '2/1toright1'")
   # The route of docs/networks.md from the feeder road's left lane: only its right
@@ -261,11 +271,7 @@ end:
 outputs:
   fcd: false
 ")
-  add_test(NAME run.routing.a10kw_exit COMMAND $<TARGET_FILE:advroad> run ${ROUTING}/a10kw-exit.yaml --out ${ROUTING}/a10kw-exit)
-  add_test(NAME run.routing.a10kw_exit.checks
-           COMMAND sh -c "${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${ROUTING}/a10kw-exit/metrics.json completed == true road_departures == 0 collisions == 0 background_vehicles > 50 && grep -q ',290296351_1,' ${ROUTING}/a10kw-exit/log.csv && grep -q ',290296351_0,' ${ROUTING}/a10kw-exit/log.csv && grep -q ',151495018_0,' ${ROUTING}/a10kw-exit/log.csv")
-  set_tests_properties(run.routing.a10kw_exit PROPERTIES LABELS "sumo;integration;routing" TIMEOUT 900)
-  set_tests_properties(run.routing.a10kw_exit.checks PROPERTIES LABELS "sumo;integration;routing" DEPENDS run.routing.a10kw_exit)
+  routing_run(a10kw_exit a10kw-exit "${CHECK_METRICS} ${ROUTING}/a10kw-exit/metrics.json completed == true road_departures == 0 collisions == 0 background_vehicles '>' 50 && grep -q ',290296351_1,' ${ROUTING}/a10kw-exit/log.csv && grep -q ',290296351_0,' ${ROUTING}/a10kw-exit/log.csv && grep -q ',151495018_0,' ${ROUTING}/a10kw-exit/log.csv" TIMEOUT 900)
   # No lane of the first edge leads to an edge that does not follow it; the last
   # carriageway edge before the exit is too short to cross three lanes on.
   routing_scenario(a10kw-disconnected ${A10KW}/osm.net.xml "route: [290296351, 151495018]" "lane: 2")
@@ -282,12 +288,7 @@ endif()
 set(SPREEWALD "${ADVROAD_SUMO_HOME}/tools/game/racing/spreewaldring.net.xml")
 if(EXISTS "${SPREEWALD}")
   routing_scenario(spreewald-vip ${SPREEWALD} "vclass: vip" "from: 165986119#0" "to: 165986119#3" END "edge: 165986119#0" "pos: 10" "time_limit_s: 40")
-  add_test(NAME run.routing.spreewald_vip COMMAND $<TARGET_FILE:advroad> run ${ROUTING}/spreewald-vip.yaml --out ${ROUTING}/spreewald-vip)
-  add_test(NAME run.routing.spreewald_vip.checks
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${ROUTING}/spreewald-vip/metrics.json
-                   completed == true road_departures == 0 collisions == 0 distance_m > 5)
-  set_tests_properties(run.routing.spreewald_vip PROPERTIES LABELS "sumo;integration;routing" TIMEOUT 600)
-  set_tests_properties(run.routing.spreewald_vip.checks PROPERTIES LABELS "sumo;integration;routing" DEPENDS run.routing.spreewald_vip)
+  routing_run(spreewald_vip spreewald-vip "${CHECK_METRICS} ${ROUTING}/spreewald-vip/metrics.json completed == true road_departures == 0 collisions == 0 distance_m '>' 5")
   # The circuit's 2.5 km main loop (coarse OSM polylines: the reference is smoothed inside
   # the lane, SPEC 8.4) with dd-envelope: completed, and its mean speed at least 85 % of
   # the fastest speed profile of the road it drove at the car's a_max (config/vehicle.yaml's
@@ -306,11 +307,7 @@ end:
 outputs:
   fcd: false
 ")
-  add_test(NAME run.routing.spreewald_loop COMMAND $<TARGET_FILE:advroad> run ${ROUTING}/spreewald-loop.yaml --out ${ROUTING}/spreewald-loop)
-  add_test(NAME run.routing.spreewald_loop.checks
-           COMMAND sh -c "${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${ROUTING}/spreewald-loop/metrics.json completed == true road_departures == 0 failsafe_steps == 0 && ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/speed_profile.py ${ROUTING}/spreewald-loop/log.csv --a-max 1.6 --min-ratio 0.85")
-  set_tests_properties(run.routing.spreewald_loop PROPERTIES LABELS "sumo;integration;routing" TIMEOUT 600)
-  set_tests_properties(run.routing.spreewald_loop.checks PROPERTIES LABELS "sumo;integration;routing" DEPENDS run.routing.spreewald_loop)
+  routing_run(spreewald_loop spreewald-loop "${CHECK_METRICS} ${ROUTING}/spreewald-loop/metrics.json completed == true road_departures == 0 failsafe_steps == 0 && ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/speed_profile.py ${ROUTING}/spreewald-loop/log.csv --a-max 1.6 --min-ratio 0.85")
   # The whole link road: its junction 1774846062 bends tighter than the car steers also
   # within the room its outline leaves (SPEC 8.4): refused, naming it.
   routing_scenario(spreewald-link ${SPREEWALD} "vclass: vip" "from: 165986119#0" "to: 165986119#3")
@@ -363,7 +360,7 @@ end:
 outputs:
   fcd: false
 ")
-  advroad_foreign_net_run(acosta ${ACOSTA}/acosta_buslanes.net.xml 4 "distance_m > 1700 background_vehicles > 100")
+  advroad_foreign_net_run(acosta ${ACOSTA}/acosta_buslanes.net.xml 4 "distance_m '>' 1700 background_vehicles '>' 100")
   # The left turn at junction 1 from the left lane of edge 1 through the split
   # internal lane :1_3_1 then :1_6_0 (the route from 78[1][1] to 125 SUMO's router
   # gives, cut to the 65 m edge before the junction and 20 m after it; no traffic, SUMO
@@ -389,7 +386,7 @@ end:
 outputs:
   fcd: true
 ")
-  advroad_foreign_net_run(acosta_split_lane ${ACOSTA}/acosta_buslanes.net.xml 0 "distance_m > 100")
+  advroad_foreign_net_run(acosta_split_lane ${ACOSTA}/acosta_buslanes.net.xml 0 "distance_m '>' 100")
   # --length: the car of config/vehicle.yaml.
   add_test(NAME run.foreign_net.acosta_split_lane.sync
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_ego_sync.py ${ACOSTA}/acosta_buslanes.net.xml
@@ -423,7 +420,7 @@ outputs:
   fcd: false
 ")
   endforeach()
-  advroad_foreign_net_run(acosta_tight_junction ${ACOSTA}/acosta_buslanes.net.xml 0 "distance_m > 250")
+  advroad_foreign_net_run(acosta_tight_junction ${ACOSTA}/acosta_buslanes.net.xml 0 "distance_m '>' 250")
   add_test(NAME run.foreign_net.acosta_tight_junction.kappa
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_junction_curvature.py
                    ${RUNS}/acosta_tight_junction/log.csv 81 0.255)
@@ -468,7 +465,7 @@ end:
 outputs:
   fcd: false
 ")
-  advroad_foreign_net_run(drt ${DRT} 5 "distance_m > 900 background_vehicles > 100")
+  advroad_foreign_net_run(drt ${DRT} 5 "distance_m '>' 900 background_vehicles '>' 100")
   set_tests_properties(run.foreign_net.drt PROPERTIES FIXTURES_REQUIRED drt_trips)
 endif()
 
@@ -490,17 +487,14 @@ if(ADVROAD_NETCONVERT)
     else()  # the vType of the routes file, routed by SUMO
       routing_scenario(${case} ${BUSNET} "type: ego_bus" "from: road_in" "to: road_out" "lane: 1")
     endif()
-    add_test(NAME run.routing.${case} COMMAND $<TARGET_FILE:advroad> run ${ROUTING}/${case}.yaml --out ${ROUTING}/${case})
-    add_test(NAME run.routing.${case}.checks
-             COMMAND sh -c "${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${ROUTING}/${case}/metrics.json completed == true road_departures == 0 distance_m > 550 && grep -q ',busway_0' ${ROUTING}/${case}/log.csv")
-    set_tests_properties(run.routing.${case} PROPERTIES LABELS "sumo;integration;routing" TIMEOUT 600 FIXTURES_REQUIRED buslane_net)
-    set_tests_properties(run.routing.${case}.checks PROPERTIES LABELS "sumo;integration;routing" DEPENDS run.routing.${case})
+    routing_run(${case} ${case} "${CHECK_METRICS} ${ROUTING}/${case}/metrics.json completed == true road_departures == 0 distance_m '>' 550 && grep -q ',busway_0' ${ROUTING}/${case}/log.csv"
+                PROPERTIES FIXTURES_REQUIRED buslane_net)
   endforeach()
   # The vType, the lanes' classes and the router through TraCI (an external sumo).
   add_test(NAME run.routing.bus-type.traci
            COMMAND $<TARGET_FILE:advroad> run ${ROUTING}/bus-type.yaml --sumo-mode traci --out ${ROUTING}/bus-type-traci)
   add_test(NAME run.routing.bus-type.traci.checks
-           COMMAND sh -c "${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${ROUTING}/bus-type-traci/metrics.json completed == true distance_m > 550 && grep -q ',busway_0' ${ROUTING}/bus-type-traci/log.csv")
+           COMMAND sh -c "${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.py ${ROUTING}/bus-type-traci/metrics.json completed == true distance_m '>' 550 && grep -q ',busway_0' ${ROUTING}/bus-type-traci/log.csv")
   set_tests_properties(run.routing.bus-type.traci PROPERTIES LABELS "sumo;integration;routing;traci" TIMEOUT 600
                        FIXTURES_REQUIRED buslane_net)
   set_tests_properties(run.routing.bus-type.traci.checks PROPERTIES LABELS "sumo;integration;routing;traci"

@@ -14,10 +14,16 @@ def parse(text):
 
 
 def main(argv):
+    args = argv[2:]
+    # A check lost to the shell (an unquoted '>' in `sh -c` is a redirection) must not
+    # pass silently: every check is a whole KEY OP VALUE triple with a known OP.
+    if len(argv) < 2 or len(args) % 3 or any(op not in OPS for op in args[1::3]):
+        print(f"check_metrics.py: expected METRICS.json and KEY OP VALUE triples (OP one of {' '.join(OPS)}), "
+              f"got {argv[1:]}", file=sys.stderr)
+        return 2
     with open(argv[1]) as f:
         metrics = json.load(f)
     failed = 0
-    args = argv[2:]
     for key, op, value in zip(args[0::3], args[1::3], args[2::3]):
         got = metrics.get(key)
         ok = got is not None and OPS[op](got, parse(value))

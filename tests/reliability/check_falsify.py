@@ -7,7 +7,8 @@
   restart), dd-adaptive at 2 s on short roads: falsify.json has its fields, counts
   that add up, the worst no better than the best-so-far curve's last value, and the
   worst case file replayed by `advroad stress --replay` gives the worst's margin
-  exactly (the JSON numbers round-trip every bit);
+  exactly (the JSON numbers round-trip every bit); an infeasible start ends after
+  its first step;
 - leader space (6 evaluations, 1 restart): the same, and its collisions counted;
 - bad input (unknown space or variant, budget or jobs <= 0, a leader deceleration 0): one error line, exit 2,
   and no output folder.
@@ -52,6 +53,10 @@ def falsify(advroad, out, space, budget, jobs, problems, extra=()):
     departures = sum(1 for r in valid if r["outcome"]["road_departures"] > 0)
     if departures != data["departures"]:
         problems.append(f"{space}: {data['departures']} departures reported, {departures} in the runs")
+    # An infeasible start ends after its first step: never driven on.
+    for r in data["runs"]:
+        if not r["valid"] and "outcome" in r and r["outcome"]["end"] != "start_infeasible":
+            problems.append(f"{space}: an infeasible start ran on to {r['outcome']['end']}")
     collisions = sum(1 for r in valid if r["outcome"]["collisions"] > 0)
     if collisions != data["collisions"]:
         problems.append(f"{space}: {data['collisions']} collisions reported, {collisions} in the runs")
