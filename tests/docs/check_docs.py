@@ -68,10 +68,10 @@ def expect_one_line_error(code, err, needle, what, problems):
 
 def demo_fixture(demo):
     """Two runs of the city road, as advroad compare writes them."""
-    variants = ["none@2", "dd-adaptive@2"]
+    variants = ["none@2", "dd-adaptive@2", "dd-envelope@2"]
     write(os.path.join(demo, "compare", "table.csv"),
           "road,long_horizon_s,metric," + ",".join(variants) + "\n"
-          "city,9,horizon_s,2,2\ncity,9,solve_time_mean_s,0.0128,0.0025\n")
+          "city,9,horizon_s,2,2,2\ncity,9,solve_time_mean_s,0.0128,0.0025,0.0026\n")
     write(os.path.join(demo, "compare", "table.md"),
           "| road | metric | none@2 | dd-adaptive@2 |\n|---|---|---|---|\n"
           "| city (long horizon 9 s) | mean solve time [s] | 0.0128 | 0.0025 (paper 0.0368) |\n"
@@ -84,7 +84,11 @@ def demo_fixture(demo):
             "dd-adaptive-2s": {"completed": True, "outcome": "completed", "distance_m": 776.5, "road_departures": 0,
                                "min_edge_margin_m": 0.475, "v_max_mps": 13.8889, "fallback_steps": 0,
                                "failsafe_steps": 0, "terminal_relaxed_steps": 351, "solve_time_mean_s": 0.0025,
-                               "comb_acc_mean": 0.7317, "iterations_mean": 3.426}}
+                               "comb_acc_mean": 0.7317, "iterations_mean": 3.426, "sim_time_s": 80.0},
+            "dd-envelope-2s": {"completed": True, "outcome": "completed", "distance_m": 776.5, "road_departures": 0,
+                               "min_edge_margin_m": 0.496, "v_max_mps": 13.8889, "fallback_steps": 0,
+                               "failsafe_steps": 0, "terminal_relaxed_steps": 0, "solve_time_mean_s": 0.0026,
+                               "comb_acc_mean": 0.72, "iterations_mean": 3.5, "sim_time_s": 81.0}}
     for folder, metrics in runs.items():
         write(os.path.join(demo, "compare", "city", folder, "metrics.json"), json.dumps(metrics))
         end = metrics["distance_m"]
@@ -116,6 +120,8 @@ def check_results(source, work, problems):
             problems.append(f"the README's block lacks {needle!r}")
     if "| city | distance [m] |" in b:
         problems.append("the README's block has a row it leaves to results.md (distance)")
+    if "| city | 2 | yes | 81.0 | 80.0 | +1.2 % | 0 / 0 / 0 | 0 / 0 / 351 | 2.6 |" not in read(out):
+        problems.append("tools/results: results.md lacks dd-envelope beside dd-adaptive")
     if "| 0.475 |" not in read(out) or not os.path.isfile(os.path.join(work, "docs", "img", "city_speed.svg")):
         problems.append("tools/results: results.md or img/city_speed.svg not written from the fixture")
     code, _, _ = run([tool, demo, "--out", out, "--readme", readme])
