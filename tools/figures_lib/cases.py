@@ -17,6 +17,7 @@ FALSIFY_LEADER = ["--time-limit", "30", "--braking-window", "20"]
 # (space, variant, horizon [s], budget): the braking envelope with the full
 # budget at 2 s (about 7 to 20 min each on two free cores), the paper's variants with a
 # tenth of it, and 9 s (about 1.2 evaluations per second) with less; about an hour in all.
+NETWORK = ["--network", "models/nndk_elu_3x16.json"]  # nndk-adaptive's model (none in config/mpc.yaml)
 PAPER_VARIANTS = ["none", "zero-velocity", "dd-fixed", "dd-adaptive", "nndk-adaptive"]
 FALSIFY_RUNS = ([(space, "dd-envelope", 2, 2000) for space in ("road", "reactive", "leader")]
                 + [(space, v, 2, 200) for v in PAPER_VARIANTS for space in ("road", "reactive")]
@@ -34,7 +35,8 @@ CASES = {
     "falsify": {
         f"{space}-{variant}-{horizon:g}s": ["advroad", "falsify", "--space", space, "--variant", variant,
                                             "--budget", str(budget), "--horizon-s", f"{horizon:g}", *FALSIFY_COMMON,
-                                            *(FALSIFY_LEADER if space == "leader" else FALSIFY_ROADS), "--out", "{out}"]
+                                            *(FALSIFY_LEADER if space == "leader" else FALSIFY_ROADS),
+                                            *(NETWORK if variant == "nndk-adaptive" else []), "--out", "{out}"]
         for space, variant, horizon, budget in FALSIFY_RUNS
     },
 }
