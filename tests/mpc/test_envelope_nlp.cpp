@@ -29,6 +29,17 @@ using mpc_test::SegmentRoad;
 struct EnvelopeNlp {
   std::unique_ptr<mpc::TerminalSet> set;
   Ipopt::SmartPtr<mpc::PathFollowingNlp> nlp;
+
+  // The set's choice for a car measured at `measured` on `road`, applied to the NLP's
+  // data (its x0 left as it is).
+  mpc::TerminalChoice apply_choice(const PathState<double>& measured, const RoadView& road) const {
+    mpc::TerminalContext ctx;
+    ctx.measured = measured;
+    ctx.road = &road;
+    mpc::TerminalChoice choice = set->choose(ctx);
+    set->apply(choice, nlp->data());
+    return choice;
+  }
 };
 
 EnvelopeNlp envelope_nlp(int N, const MpcConfig& config, const RoadView& road) {
@@ -47,13 +58,8 @@ TEST(EnvelopeTerminal, RowDerivativesMatchCentralDifferencesThroughTheAssembler)
   MpcConfig config;
   const auto road = mpc_test::straight_then_bend(14.0, 10.0, 1.0, 100.0, 12.0);
   const EnvelopeNlp envelope = envelope_nlp(N, config, road);
-  const auto& set = envelope.set;
   const auto& nlp = envelope.nlp;
-  auto& data = nlp->data();
-  mpc::TerminalContext ctx;
-  ctx.measured = {5.0, 0.0, 0.0, 6.0};
-  ctx.road = &road;
-  set->apply(set->choose(ctx), data);
+  envelope.apply_choice({5.0, 0.0, 0.0, 6.0}, road);
   Ipopt::Index n, m, nj, nh;
   Ipopt::TNLP::IndexStyleEnum style;
   nlp->get_nlp_info(n, m, nj, nh, style);
@@ -119,14 +125,10 @@ TEST(EnvelopeTerminal, StopLineRowsMatchCentralDifferencesThroughTheAssembler) {
   config.envelope.inner_stop_line = true;
   const SegmentRoad road({{60.0, 0.0}}, 10.0, 12.0);
   const EnvelopeNlp envelope = envelope_nlp(N, config, road);
-  const auto& set = envelope.set;
   const auto& nlp = envelope.nlp;
   auto& data = nlp->data();
-  mpc::TerminalContext ctx;
-  ctx.measured = {30.0, 0.0, 0.0, 8.0};
-  ctx.road = &road;
-  set->apply(set->choose(ctx), data);
-  data.x0 = ctx.measured;
+  data.x0 = {30.0, 0.0, 0.0, 8.0};
+  envelope.apply_choice(data.x0, road);
   const double b = config.feasibility_brake_fraction * planning_car(VehicleParams{}, config).a_comb_max;
   EXPECT_DOUBLE_EQ(data.stop_line_s, 60.0);
   EXPECT_DOUBLE_EQ(data.stop_line_brake, b);
@@ -250,12 +252,8 @@ TEST(EnvelopeTerminal, RestProgressPenaltyIsOnlyACostOfTheRestSet) {
   const auto& set = envelope.set;
   const auto& nlp = envelope.nlp;
   auto& data = nlp->data();
-  mpc::TerminalContext ctx;
-  ctx.measured = {55.0, 0.0, 0.0, 0.6};
-  ctx.road = &road;
-  mpc::TerminalChoice choice = set->choose(ctx);
-  set->apply(choice, data);
-  data.x0 = ctx.measured;
+  data.x0 = {55.0, 0.0, 0.0, 0.6};
+  mpc::TerminalChoice choice = envelope.apply_choice(data.x0, road);
   EXPECT_EQ(data.rest_progress_penalty, 0.0) << choice.form;  // the moving set: off
   choice.form = "envelope-rest";
   data.clear_terminal();
