@@ -72,6 +72,14 @@ mpc:
   # N = 180 3.7 -> 5.5, N = 280 3.7 -> 4.8 (hence the limit).
   warm_start_insertion_max_horizon_s: 4.0
 
+  # When the start is the model rolled out (the first step; after a fail-safe episode
+  # at a long horizon), not a previous optimum, a failed first solve is repeated with
+  # Ipopt's mu_init at this value before the full-a_max retry (ipopt.mu_init below suits
+  # warm starts). Neither alone converges everywhere: falsifier, road space at 9 s
+  # (dd-envelope, 60 evaluations), starts whose first solve failed: 26 with 1e-6 only,
+  # 7 with 1e-3 only; 1e-3 alone never started a car at rest at 14 s on a 55 m road.
+  cold_start_mu_init: 1e-3
+
   # Road rows of nodes whose car corners keep more than this margin [m] to the lane
   # edges at the warm start are left out of the NLP; at the solution they must still
   # hold with 1 cm to spare, else they are added and the solve repeated (exact: an
@@ -159,6 +167,14 @@ mpc:
     # long horizon. Off: country road, dd-envelope at 9 s, 164 -> 513 fallback steps
     # (Ipopt's iteration limit with a feasible candidate; docs/design/guarantee.md).
     inner_stop_line: false
+    # [s] every node of a plan later than this along the horizon lies within V too, not
+    # only x_{N+1} (the node's speed bound, evaluated at the warm start's s_k like the
+    # speed limits): from there on the backup manoeuvre is a safe continuation of the
+    # plan, so the fallback after a failed solve has one. Without it a 9 s plan crossed
+    # a slalom at twice V, cutting across the lane, and the plant's mismatch left the
+    # fallback no way back (falsifier, road space at 9 s: 15 of 222 evaluations left the
+    # road; docs/falsify.md). 0: off; horizons up to it are not changed.
+    inner_from_s: 2.0
     # [1/m] per node: w (s_1 + ... + s_{N+1}) added to the cost while the rest set
     # (v_{N+1} = 0) is the terminal set, small against q_progress: v_k >= 0 at the
     # plan's resting nodes then has a clear multiplier (src/mpc/rest_progress_piece.hpp);

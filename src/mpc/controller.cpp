@@ -86,6 +86,7 @@ struct MpcController::Impl {
   std::optional<mpc::IpoptSession> ipopt;
   mpc::Plan plan;
   mpc::PrimalDual retry_start;  // the warm start, kept for the retries of a failed solve
+  bool cold_start = false;      // this step's start is the rollout (solve_attempts' cold retry)
   mpc::PrimalDual hold_point;   // hold_at_rest's plan
   MpcCounters counters;
   FaultInjection fault;
@@ -111,7 +112,7 @@ struct MpcController::Impl {
     warm_start.emplace(layout, config, car);
     fallback.emplace(layout, config, car);
     if (config.malloc_top_pad_mb > 0) tune_malloc(config.malloc_top_pad_mb);
-    ipopt.emplace(config.ipopt_options, config.linear_solver);
+    ipopt.emplace(config.ipopt_options, config.linear_solver, config.cold_start_mu_init);
   }
 
   int N() const { return layout.N; }
@@ -123,7 +124,7 @@ struct MpcController::Impl {
     // before the warm start is built.
     const TerminalChoice terminal = choose_terminal(measured, road);
     mpc::PrimalDual& start = nlp->start();
-    warm_start->build(start, plan, measured, road, *terminal_set, terminal);
+    cold_start = warm_start->build(start, plan, measured, road, *terminal_set, terminal);
     result.kmax_ahead = terminal.kmax_ahead;
     result.kmax_used = terminal.kmax_used;
     result.v_bar = terminal.v_bar;
@@ -236,6 +237,7 @@ struct MpcController::Impl {
     // the country road, with the recovery bounds: without this 5 fallback steps.
     in.try_margin = !in.after_full || measured.v <= margin_curve_speed(road, measured.s);
     in.plan_duals = start.has_duals && plan.valid && plan.form == terminal.form;
+    in.cold_start = cold_start;
     in.injected = step_index >= fault.first_step && step_index <= fault.last_step;
     in.injected_max_iter = fault.max_iter;
     in.configured_max_iter = ipopt->configured_max_iter();
@@ -266,7 +268,8 @@ struct MpcController::Impl {
       retry_start = start;
     }
     const Ipopt::ApplicationReturnStatus status =
-        solve_screened(attempt.terminal.form, attempt.max_iter, attempt.warm_duals, same_structure, result);
+        solve_screened(attempt.terminal.form, attempt.max_iter, attempt.warm_duals, same_structure, result,
+                       attempt.cold_barrier);
     counters.terminal_retries += attempt.kind == mpc::SolveAttempt::Kind::terminal_retry;
     counters.full_accel_retries += attempt.kind == mpc::SolveAttempt::Kind::full_accel_retry;
     result.full_accel = attempt.reported_full_accel;
@@ -275,10 +278,12 @@ struct MpcController::Impl {
 
   // One solve with the current data, then, while screened-out road rows are hit at the
   // solution, those rows join the NLP and the solve is repeated from its solution.
+  // cold_barrier: Ipopt's barrier starts at mpc.cold_start_mu_init (a retry from the
+  // rollout, solve_attempts.cpp).
   Ipopt::ApplicationReturnStatus solve_screened(std::string_view form, int max_iter, bool warm_duals,
-                                                bool same_structure, MpcStepResult& result) {
+                                                bool same_structure, MpcStepResult& result, bool cold_barrier) {
     const Ipopt::SmartPtr<Ipopt::TNLP> tnlp(GetRawPtr(nlp));
-    Ipopt::ApplicationReturnStatus status = ipopt->solve(tnlp, max_iter, warm_duals, same_structure);
+    Ipopt::ApplicationReturnStatus status = ipopt->solve(tnlp, max_iter, warm_duals, same_structure, cold_barrier);
     last_form = form;
     result.iterations += ipopt->iteration_count();
     for (int repeat = 0; repeat < kMaxScreeningRepeats && mpc::converged(status); ++repeat) {
@@ -327,6 +332,17 @@ struct MpcController::Impl {
       // Never below what braking at b from v_0 reaches: a limit drop inside the horizon
       // or an overspeed measurement keeps the NLP feasible (and forces braking now).
       data.speed_limit[k] = std::max(road.speed_limit(s), measured.v - brake_decel() * config.ts * k);
+      // The terminal set's bound on inner nodes has that floor only from a rollout, where
+      // no plan met the bound before: the nodes before it are free to accelerate, and a
+      // floor from v_0 would rise with them step after step (measured: 9 s plans 0.2 m/s
+      // above V after 14 steps, braking at b from the accelerated v_0). The previous
+      // plan met it, and braking harder than the envelope does (up to a_plan) absorbs a
+      // small mismatch.
+      if (k >= 1 && k <= N()) {
+        double inner = terminal_set->inner_speed_bound(terminal, k, s);
+        if (cold_start) inner = std::max(inner, measured.v - brake_decel() * config.ts * k);
+        data.speed_limit[k] = std::min(data.speed_limit[k], inner);
+      }
       if (full_accel) data.speed_limit[k] = std::min(data.speed_limit[k], recovery_speed(measured.v, road, s, k));
       data.lanes[k] = road.widths(s);
     }

@@ -52,8 +52,9 @@ bool converged(Ipopt::ApplicationReturnStatus status) {
   return status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
 }
 
-IpoptSession::IpoptSession(std::vector<std::pair<std::string, std::string>> options, LinearSolver linear_solver)
-    : options_(std::move(options)), linear_solver_(linear_solver) {
+IpoptSession::IpoptSession(std::vector<std::pair<std::string, std::string>> options, LinearSolver linear_solver,
+                           double cold_mu_init)
+    : options_(std::move(options)), linear_solver_(linear_solver), cold_mu_init_(cold_mu_init) {
   make_application();
 }
 
@@ -63,6 +64,7 @@ void IpoptSession::make_application() {
   for (const auto& [name, value] : options_) {
     apply_option(*app_, name, value);
     if (name == "max_iter") configured_max_iter_ = std::stoi(value);
+    if (name == "mu_init") configured_mu_init_ = std::stod(value);
   }
   apply_linear_solver(*app_, linear_solver_);  // mumps, with a warning, if ldlt is not bound
   if (app_->Initialize() != Ipopt::Solve_Succeeded) throw InputError("Ipopt could not be initialised");
@@ -70,8 +72,11 @@ void IpoptSession::make_application() {
 }
 
 Ipopt::ApplicationReturnStatus IpoptSession::solve(const Ipopt::SmartPtr<Ipopt::TNLP>& nlp, int max_iter,
-                                                   bool warm_duals, bool same_structure) {
+                                                   bool warm_duals, bool same_structure, bool cold) {
   Ipopt::OptionsList& options = *app_->Options();
+  // The configured mu_init (1e-6) suits a warm start near the last optimum; from a
+  // rollout the controller also tries mpc.cold_start_mu_init (solve_attempts.cpp).
+  options.SetNumericValue("mu_init", cold ? cold_mu_init_ : configured_mu_init_);
   options.SetIntegerValue("max_iter", max_iter >= 0 ? max_iter : configured_max_iter_);
   options.SetStringValue("warm_start_init_point", warm_duals ? "yes" : "no");
   // Ipopt reports most failures by status, but some (e.g. INVALID_WARMSTART) escape

@@ -149,6 +149,8 @@ void validate(const MpcConfig& c, const std::string& origin) {
          "is above the steering-limit bound tan(delta_max) / (L + d_max tan(delta_max)) of SPEC 4");
   if (!(c.envelope.grid_spacing_m > 0 && c.envelope.grid_spacing_m <= 1))
     fail("envelope.grid_spacing_m", c.envelope.grid_spacing_m, "must be in (0, 1]");
+  if (!(c.envelope.inner_from_s >= 0 && std::isfinite(c.envelope.inner_from_s)))
+    fail("envelope.inner_from_s", c.envelope.inner_from_s, "must be >= 0 (0: off)");
   if (!(c.envelope.rest_progress_penalty >= 0 && std::isfinite(c.envelope.rest_progress_penalty)))
     fail("envelope.rest_progress_penalty", c.envelope.rest_progress_penalty, "must be >= 0 (0: off)");
   if (!(c.feasibility_tol > 0)) fail("feasibility_tol", c.feasibility_tol, "must be > 0");
@@ -156,6 +158,8 @@ void validate(const MpcConfig& c, const std::string& origin) {
     fail("road_screening_margin", c.road_screening_margin, "must be >= 0 (0: keep all road rows)");
   if (c.malloc_top_pad_mb < 0 || c.malloc_top_pad_mb > 4096)
     fail("malloc_top_pad_mb", c.malloc_top_pad_mb, "must be in [0, 4096]");
+  if (!(c.cold_start_mu_init > 0 && std::isfinite(c.cold_start_mu_init)))
+    fail("cold_start_mu_init", c.cold_start_mu_init, "must be > 0");
   if (!(c.warm_start_insertion_max_horizon_s >= 0))
     fail("warm_start_insertion_max_horizon_s", c.warm_start_insertion_max_horizon_s, "must be >= 0");
   if (!(c.feasibility_brake_fraction > 0 && c.feasibility_brake_fraction <= 1))
@@ -232,6 +236,7 @@ MpcConfig load_mpc_config(const std::string& path) {
       .number("planning_accel_fraction", c.planning_accel_fraction)
       .number("recovery_brake_fraction", c.recovery_brake_fraction)
       .number("warm_start_insertion_max_horizon_s", c.warm_start_insertion_max_horizon_s)
+      .number("cold_start_mu_init", c.cold_start_mu_init)
       .integer("malloc_top_pad_mb", c.malloc_top_pad_mb)
       .number("road_screening_margin", c.road_screening_margin)
       .section("weights")
@@ -285,6 +290,7 @@ MpcConfig load_mpc_config(const std::string& path) {
       .number("kmax_unknown", c.envelope.kmax_unknown)
       .number("grid_spacing_m", c.envelope.grid_spacing_m)
       .boolean("inner_stop_line", c.envelope.inner_stop_line)
+      .number("inner_from_s", c.envelope.inner_from_s)
       .number("rest_progress_penalty", c.envelope.rest_progress_penalty)
       .reject_unknown();
   FieldReader(mpc["backup"], path + ": mpc.backup")

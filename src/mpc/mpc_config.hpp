@@ -98,6 +98,12 @@ struct EnvelopeConfig {
   // 9 s it kept the car inside the envelope but Ipopt failed more often
   // (docs/design/guarantee.md).
   bool inner_stop_line = false;
+  // [s] every node of the moving set's plan later than this along the horizon lies
+  // within V as well, not only x_{N+1} (the node's speed bound, at the warm start's
+  // s_k): from anywhere on the plan after that time the backup manoeuvre is a safe
+  // continuation, so a failed solve there has one (mpc/terminal_envelope.cpp). 0: off;
+  // at horizons up to it, x_{N+1} alone.
+  double inner_from_s = 2.0;
   // [1/m] per node: w sum_{k=1..N+1} s_k added to the cost while the rest set is the
   // terminal set (mpc/rest_progress_piece.hpp), so that v_k >= 0 at the plan's resting
   // nodes has a clear multiplier; a cost term only (the feasible set is unchanged).
@@ -152,6 +158,10 @@ struct MpcConfig {
   // braking phase (which the terminal set shapes) instead of appending it at the end;
   // longer horizons end on road-driven braking and do better with the plain shift.
   double warm_start_insertion_max_horizon_s = 4.0;
+  // Ipopt's initial barrier parameter of the retry when the start is the model rolled
+  // out (no plan to move on: the first step, after a fail-safe episode) and the first
+  // solve, with ipopt.mu_init (which suits a start at the last optimum), failed.
+  double cold_start_mu_init = 1e-3;
   // Road rows of nodes whose car corners keep more than this margin [m] to the lane
   // edges at the warm start are left out of the NLP (checked at the solution, re-solved
   // with them if violated: exact). 0 keeps all rows.

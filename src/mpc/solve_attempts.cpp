@@ -17,6 +17,15 @@ std::vector<SolveAttempt> solve_attempts(const AttemptInputs& in) {
                                 : -1;
   attempts.push_back(first);
   if (in.injected) return attempts;
+  if (in.cold_start) {
+    // From a rollout neither barrier start converges everywhere: ipopt.mu_init (1e-6)
+    // failed on 26 of 60 of the falsifier's 9 s starts, cold_start_mu_init (1e-3) on 7,
+    // and 1e-3 alone never left a car at rest at 14 s on a short road. Both, in turn.
+    SolveAttempt cold = first;
+    cold.kind = SolveAttempt::Kind::cold_barrier_retry;
+    cold.cold_barrier = true;
+    attempts.push_back(cold);
+  }
 
   TerminalChoice last_tried = in.terminal;
   if (in.terminal_retry) {

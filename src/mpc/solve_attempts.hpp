@@ -24,7 +24,7 @@ namespace advroad::mpc {
 inline constexpr int kMarginTryIterations = 15;
 
 struct SolveAttempt {
-  enum class Kind { first, terminal_retry, full_accel_retry };
+  enum class Kind { first, cold_barrier_retry, terminal_retry, full_accel_retry };
   Kind kind = Kind::first;
   TerminalChoice terminal;
   bool full_accel = false;  // U(v) and Z_DD at the car's a_max, not the planning margin's
@@ -35,6 +35,7 @@ struct SolveAttempt {
   bool primal_only = false;         // the warm start's duals are dropped
   bool may_reuse_structure = false; // Ipopt may keep its structure (same form and rows)
   int max_iter = -1;                // < 0: the configured max_iter
+  bool cold_barrier = false;        // Ipopt's barrier starts at mpc.cold_start_mu_init
 };
 
 struct AttemptInputs {
@@ -43,6 +44,7 @@ struct AttemptInputs {
   bool try_margin = true;   // plan with the margin (false: the car is too fast for it)
   bool after_full = false;  // the previous step's plan needed the full a_max
   bool plan_duals = false;  // the warm start has duals of a plan with the same form
+  bool cold_start = false;  // the warm start is the model rolled out (no plan)
   bool injected = false;    // FaultInjection: this step's solve fails on purpose
   int injected_max_iter = 0;
   int configured_max_iter = 3000;

@@ -5,8 +5,24 @@
 // behind it (steady-state steering, braking within U(v)) respects everything known
 // ahead, so the set needs no smoothing filter and is never relaxed; a step without a
 // solution is a solver failure or a model mismatch. No retry rule.
+//
+// The inner nodes after mpc.envelope.inner_from_s lie within V of the road's bends and
+// limits too (inner_speed_bound; the stops stay with the x_{N+1} row).
+// With x_{N+1} alone bound, a long horizon's optimum may run far above V in between:
+// at 9 s it crosses a slalom of +-0.05 1/m at 10.8 m/s, cutting across the lane at the
+// planning a_lat, where V (following the road at mu = 0) is 5.7 m/s. Such a plan is a
+// safe plan of the kinematic model, but from its inner states the backup manoeuvre is
+// not: when the plant's mismatch makes the next solve infeasible, the fallback has
+// nothing sound to follow (falsifier, road space at 9 s: 15 of 222 evaluations left
+// the road, by up to 6 cm; docs/falsify.md). With the bound from 2 s on, a plan may
+// cut corners only within its first 2 s, as the 2 s horizon's plans do. The tightening
+// keeps the recursion: old node k + 1 (within V, or old x_{N+1}) is new node k, and V
+// of a stretch does not fall as more road is known (a new stop, e.g. an obstacle, is
+// not covered, as for x_{N+1}). A measured state above a node's bound leaves the NLP
+// feasible through the controller's floor v_0 - b t_k under every speed bound.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "model/error.hpp"
@@ -51,6 +67,8 @@ class EnvelopeRow final : public SmoothPiece<EnvelopeRow, 2, 1> {
 // grid stays a few hundred points, and a point that recedes with the car is as sound
 // an end as s_known.
 constexpr double kExtentMarginM = 50.0;
+// [1/m] the bends envelope's curvature beyond the known road (nothing there).
+constexpr double kNoCurvature = 1e-9;
 
 class EnvelopeTerminal final : public TerminalSet {
  public:
@@ -67,6 +85,10 @@ class EnvelopeTerminal final : public TerminalSet {
 
   explicit EnvelopeTerminal(const TerminalSetup& setup) : setup_(setup) {
     const EnvelopeConfig& env = setup.config->envelope;
+    // The first node strictly after inner_from_s (a 2 s horizon's N = 40 is then
+    // untouched by inner_from_s = 2).
+    if (env.inner_from_s > 0)
+      inner_from_node_ = static_cast<int>(std::floor(env.inner_from_s / setup.config->ts + 1e-9)) + 1;
     const double bound = dd_kmax_bound(setup.car, LaneWidths{1.25, 1.25});
     if (env.beyond_known == BeyondKnown::adversarial_road && env.kmax_unknown > bound)
       throw InputError("mpc.envelope.kmax_unknown = " + std::to_string(env.kmax_unknown) +
@@ -110,6 +132,20 @@ class EnvelopeTerminal final : public TerminalSet {
     in.spacing = config.envelope.grid_spacing_m;
     in.brake_fraction = config.feasibility_brake_fraction;
     envelope_ = BrakingEnvelope::compute(in);
+    if (inner_from_node_ <= config.horizon_steps()) {
+      // The inner nodes' bound: the bends and limits of the road known, not its stops
+      // (obstacles, the route's end, the end of the stretch loaded): the x_{N+1} row
+      // holds those. Near a stop V falls steeply with s, and a bound evaluated at the
+      // warm start's s_k was off by the step's change of s_k there (a 6 s horizon
+      // braking for a road's end: 193 fallback steps in 700, Ipopt's iteration limit).
+      // Beyond the known road nothing: an adversarial road of vanishing curvature, whose
+      // speed is the last interval's cap.
+      EnvelopeInput bends = in;
+      bends.obstacles_s = {};
+      bends.beyond = BeyondKnown::adversarial_road;
+      bends.kmax_unknown = kNoCurvature;
+      bends_ = BrakingEnvelope::compute(bends);
+    }
     // The stop line of the inner nodes only for a stop that is one: an obstacle, or the
     // end of a road that is known to its end. Not for the end of the stretch loaded so
     // far or of the extent, which recede with the car (the look-ahead is measured with
@@ -158,6 +194,10 @@ class EnvelopeTerminal final : public TerminalSet {
   }
 
   double speed_bound(const TerminalChoice& choice, double, const LaneWidths&) const override { return choice.v_bar; }
+  double inner_speed_bound(const TerminalChoice& choice, int node, double s) const override {
+    if (node < inner_from_node_ || choice.form != kForm) return std::numeric_limits<double>::infinity();
+    return bends_.smooth(s);
+  }
   double speed_bound_at(const TerminalChoice&, double s, double, const LaneWidths&) const override {
     return envelope_.smooth(s);
   }
@@ -165,8 +205,10 @@ class EnvelopeTerminal final : public TerminalSet {
  private:
   TerminalSetup setup_;
   BrakingEnvelope envelope_;
+  BrakingEnvelope bends_;  // V of the road's bends and limits alone (inner_speed_bound)
   bool retry_at_rest_ = false;
   bool stop_line_ = false;  // the inner nodes' stop line is on (envelope_stop_piece.hpp)
+  int inner_from_node_ = std::numeric_limits<int>::max();  // first node within V (inner_speed_bound)
   OffsetBand band_;  // Z_DD's band of the narrowest lane in the window ahead of the plan's end
 };
 

@@ -7,6 +7,7 @@
 // variant switches: adding a terminal set is one file and one registration (see
 // docs/extending.md).
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -71,6 +72,12 @@ class TerminalSet {
   // The same at arc length s, for sets whose bound depends on s (dd-envelope).
   virtual double speed_bound_at(const TerminalChoice& choice, double /*s*/, double d, const LaneWidths& lane) const {
     return speed_bound(choice, d, lane);
+  }
+  // Upper bound the set puts on v_k at an inner node k (1..N) at arc length s, a
+  // tightening along the horizon (infinite if none): the controller takes it into the
+  // node's speed bound like a speed limit, at the warm start's s_k.
+  virtual double inner_speed_bound(const TerminalChoice& /*choice*/, int /*node*/, double /*s*/) const {
+    return std::numeric_limits<double>::infinity();
   }
   // The retry rule: the set to solve the same step with after `failed` did not converge.
   virtual std::optional<TerminalChoice> retry(const TerminalChoice& /*failed*/) const { return std::nullopt; }

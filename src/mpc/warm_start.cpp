@@ -1,6 +1,9 @@
 #include "mpc/warm_start.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
 
 #include "mpc/admissible.hpp"
 #include "safeset/discriminating_domain.hpp"  // steady_state_policy
@@ -65,6 +68,7 @@ void WarmStart::from_plan(PrimalDual& start, const Plan& plan, bool with_duals, 
     const PathState<double> x{start.x[prev + kS], start.x[prev + kD], start.x[prev + kMu], start.x[prev + kV]};
     double v_high = road.speed_limit(x.s);
     if (k == N() + 1) v_high = std::min(v_high, terminal_set.speed_bound_at(terminal, x.s, x.d, road.widths(x.s)));
+    else v_high = std::min(v_high, terminal_set.inner_speed_bound(terminal, k, x.s));
     const double a = std::clamp(start.x[prev + kA], -x.v / config_.ts, (v_high - x.v) / config_.ts);
     const Input<double> u = project_to_admissible(
         {steady_state_policy(x.d, road.curvature(x.s).kappa, car_).delta, a}, x.v, car_);
@@ -187,23 +191,48 @@ void WarmStart::set_initial_state(PrimalDual& point, const PathState<double>& me
   point.x[b + kV] = measured.v;
 }
 
-// No plan: roll the model out with steady-state steering at constant speed.
-void WarmStart::cold(PrimalDual& start, const PathState<double>& measured, const RoadView& road) const {
-  PathState<double> x = measured;
-  x.v = std::max(0.0, std::min(x.v, road.speed_limit(x.s)));
-  for (int k = 0; k <= N() + 1; ++k) {
-    const int b = layout_.var(k, 0);
-    start.x[b + kS] = x.s;
-    start.x[b + kD] = x.d;
-    start.x[b + kMu] = x.mu;
-    start.x[b + kV] = x.v;
-    if (k > N()) break;
-    const Input<double> u =
-        project_to_admissible(steady_state_policy(x.d, road.curvature(x.s).kappa, car_), x.v, car_);
-    start.x[b + kDelta] = u.delta;
-    start.x[b + kA] = 0.0;
-    x = rk4_path_step(x, {u.delta, 0.0}, road, car_.wheelbase, config_.ts);
+// No plan: roll the model out with the backup's steering law (mpc/backup_tracker.hpp),
+// holding the measured offset with mu -> 0, at constant speed, inside the planning
+// margin's U(v), and braking at b = feasibility_brake_fraction * a_plan where the terminal set bounds inner nodes'
+// speeds below it (dd-envelope's V from mpc.envelope.inner_from_s on): a first pass at
+// constant speed gives each node's s_j, and node k's speed is kept at or below
+// min over j >= k of (bound_j + b (t_j - t_k)), which braking at b reaches (braking
+// moves the nodes back along s, where V of an approaching bend is higher). Steering
+// that only held the start's heading left the start's rollout 2.1 m off the lane at
+// 9 s from mu = 0.05 rad, and a start at constant speed lay far above V: Ipopt ran out
+// of iterations on the first solve.
+void WarmStart::cold(PrimalDual& start, const PathState<double>& measured, const RoadView& road,
+                     const TerminalSet& terminal_set, const TerminalChoice& terminal) const {
+  PathState<double> x0 = measured;
+  x0.v = std::max(0.0, std::min(x0.v, road.speed_limit(x0.s)));
+  const double d_b = steering_.held_offset(x0.d, road.widths(x0.s));
+  const double brake = config_.feasibility_brake_fraction * plan_car_.a_comb_max;
+  // cap[k]: the speed node k may have (infinite: no bound ahead).
+  std::vector<double> cap(N() + 2, std::numeric_limits<double>::infinity());
+  auto rollout = [&](bool braking) {
+    PathState<double> x = x0;
+    for (int k = 0; k <= N() + 1; ++k) {
+      const int b = layout_.var(k, 0);
+      start.x[b + kS] = x.s;
+      start.x[b + kD] = x.d;
+      start.x[b + kMu] = x.mu;
+      start.x[b + kV] = x.v;
+      if (k > N()) break;
+      const double a = braking ? std::clamp((cap[k + 1] - x.v) / config_.ts, -brake, 0.0) : 0.0;
+      const Input<double> u = project_to_admissible({steering_.input(x, d_b, road).delta, a}, x.v, plan_car_);
+      start.x[b + kDelta] = u.delta;
+      start.x[b + kA] = u.a;
+      x = rk4_path_step(x, u, road, car_.wheelbase, config_.ts);
+    }
+  };
+  rollout(false);
+  bool bounded = false;
+  for (int k = N(); k >= 1; --k) {
+    const double here = terminal_set.inner_speed_bound(terminal, k, start.x[layout_.var(k, kS)]);
+    cap[k] = std::min(here, k < N() ? cap[k + 1] + brake * config_.ts : here);
+    bounded |= std::isfinite(here);
   }
+  if (bounded) rollout(true);
   start.has_duals = false;
 }
 
@@ -223,17 +252,20 @@ void WarmStart::from_backup(PrimalDual& start, const Plan& plan) const {
   start.has_duals = false;
 }
 
-void WarmStart::build(PrimalDual& start, const Plan& plan, const PathState<double>& measured, const RoadView& road,
+bool WarmStart::build(PrimalDual& start, const Plan& plan, const PathState<double>& measured, const RoadView& road,
                       const TerminalSet& terminal_set, const TerminalChoice& terminal) const {
+  const bool after_fallback = !plan.backup_x.empty() && config_.horizon_s <= kBackupWarmStartMaxHorizonS;
   if (plan.valid && plan.age == 0)
     inserting(start, plan, road, terminal_set, terminal);
-  else if (!plan.backup_x.empty() && config_.horizon_s <= kBackupWarmStartMaxHorizonS)
+  else if (after_fallback)
     from_backup(start, plan);
   else if (plan.valid)
     from_plan(start, plan, true, road, terminal_set, terminal);
   else
-    cold(start, measured, road);
+    cold(start, measured, road, terminal_set, terminal);
+  const bool rolled_out = !plan.valid && !after_fallback;
   set_initial_state(start, measured);
+  return rolled_out;
 }
 
 }  // namespace advroad::mpc

@@ -4,6 +4,7 @@
 // it shares with the fail-safe extension of a plan.
 #include <string_view>
 
+#include "mpc/backup_tracker.hpp"
 #include "mpc/nlp.hpp"
 #include "mpc/terminal_set.hpp"
 
@@ -33,21 +34,27 @@ PathState<double> rk4_path_step(const PathState<double>& x, const Input<double>&
 class WarmStart {
  public:
   WarmStart(const OcpLayout& layout, const MpcConfig& config, const VehicleParams& car)
-      : layout_(layout), config_(config), car_(car) {}
+      : layout_(layout),
+        config_(config),
+        car_(car),
+        plan_car_(planning_car(car, config)),
+        steering_(car, config.backup, plan_car_.a_comb_max, config.feasibility_brake_fraction, config.ts) {}
 
   // The start of the next solve, x_0 = measured: the plan of the previous step with one
   // stage inserted (inserting), after a fallback the backup manoeuvre it predicted
   // shifted by one step (from_backup; horizons up to 4 s, warm_start.cpp says why) or
   // the older plan shifted by its age + 1 (from_plan), or without either the model
   // rolled out (cold).
-  void build(PrimalDual& start, const Plan& plan, const PathState<double>& measured, const RoadView& road,
+  // Returns whether the start is the rollout (no plan to move on).
+  bool build(PrimalDual& start, const Plan& plan, const PathState<double>& measured, const RoadView& road,
              const TerminalSet& terminal_set, const TerminalChoice& terminal) const;
 
   void from_plan(PrimalDual& start, const Plan& plan, bool with_duals, const RoadView& road,
                  const TerminalSet& terminal_set, const TerminalChoice& terminal) const;
   void inserting(PrimalDual& start, const Plan& plan, const RoadView& road, const TerminalSet& terminal_set,
                  const TerminalChoice& terminal) const;
-  void cold(PrimalDual& start, const PathState<double>& measured, const RoadView& road) const;
+  void cold(PrimalDual& start, const PathState<double>& measured, const RoadView& road,
+            const TerminalSet& terminal_set, const TerminalChoice& terminal) const;
   void from_backup(PrimalDual& start, const Plan& plan) const;
   // Where inserting() puts its new stage.
   int insertion_node(const Plan& plan) const;
@@ -61,6 +68,8 @@ class WarmStart {
   OcpLayout layout_;
   const MpcConfig& config_;
   VehicleParams car_;
+  VehicleParams plan_car_;  // U(v) of the planning margin: the cold rollout stays inside it
+  BackupTracker steering_;  // the cold rollout's lateral feedback (the backup's law)
 };
 
 }  // namespace advroad::mpc

@@ -1,5 +1,5 @@
 advroad_add_test(test_mpc
-  SOURCES test_mpc_derivatives.cpp test_terminal_recipe.cpp test_mpc_parts.cpp test_mpc_closed_loop.cpp test_mpc_config.cpp test_mpc_adaptive_kmax.cpp test_braking_envelope.cpp test_envelope_nlp.cpp test_envelope_closed_loop.cpp test_candidate_check.cpp
+  SOURCES test_mpc_derivatives.cpp test_terminal_recipe.cpp test_mpc_parts.cpp test_mpc_closed_loop.cpp test_mpc_config.cpp test_mpc_adaptive_kmax.cpp test_braking_envelope.cpp test_envelope_nlp.cpp test_envelope_inner.cpp test_envelope_closed_loop.cpp test_candidate_check.cpp
           test_ipopt_clock.cpp test_ipopt_ldlt.cpp test_sparse_ldlt.cpp test_mpc_threads.cpp
   LIBS advroad_mpc
   LABELS mpc)

@@ -44,6 +44,25 @@ TEST(SolveAttempts, MarginSolveThenFullAccelRetry) {
   EXPECT_FALSE(attempts[1].warm_duals || attempts[1].may_reuse_structure);
 }
 
+// From a rollout the first solve is repeated with the cold barrier before the
+// full-a_max retry; warm starts never use it.
+TEST(SolveAttempts, AColdStartIsRetriedWithTheColdBarrier) {
+  mpc::AttemptInputs in;
+  in.terminal = choice("envelope");
+  in.cold_start = true;
+  const auto attempts = mpc::solve_attempts(in);
+  ASSERT_EQ(attempts.size(), 3u);
+  EXPECT_EQ(attempts[0].kind, SolveAttempt::Kind::first);
+  EXPECT_FALSE(attempts[0].cold_barrier);
+  EXPECT_EQ(attempts[1].kind, SolveAttempt::Kind::cold_barrier_retry);
+  EXPECT_TRUE(attempts[1].cold_barrier);
+  EXPECT_FALSE(attempts[1].full_accel);
+  EXPECT_EQ(attempts[2].kind, SolveAttempt::Kind::full_accel_retry);
+  EXPECT_FALSE(attempts[2].cold_barrier);
+  in.cold_start = false;
+  for (const SolveAttempt& a : mpc::solve_attempts(in)) EXPECT_FALSE(a.cold_barrier);
+}
+
 TEST(SolveAttempts, TerminalRetryComesFirstAndTheFullRetryUsesItsSet) {
   mpc::AttemptInputs in;
   in.terminal = choice("network", true);

@@ -3,6 +3,8 @@ advroad_add_test(test_closed_loop SOURCES test_closed_loop.cpp LIBS advroad_sim 
 target_compile_definitions(test_closed_loop PRIVATE ADVROAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 advroad_add_test(test_step_record SOURCES test_step_record.cpp LIBS advroad_sim LABELS sim)
 advroad_add_test(test_falsify SOURCES test_falsify.cpp LIBS advroad_sim LABELS sim)
+advroad_add_test(test_falsify_findings SOURCES test_falsify_findings.cpp LIBS advroad_sim LABELS sim)
+target_compile_definitions(test_falsify_findings PRIVATE ADVROAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 advroad_add_test(test_scripted_leader SOURCES test_scripted_leader.cpp LIBS advroad_sim LABELS sim)
 advroad_add_test(test_stress_families SOURCES test_stress_families.cpp LIBS advroad_sim LABELS sim)
 # The fault-injection sweep: 32 closed-loop runs through a bend, minutes. One label
