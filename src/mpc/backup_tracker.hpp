@@ -62,9 +62,10 @@
 // speed stays below V(s) and the car stops inside the known road and the lane band,
 // before s_known or an obstacle. Started from the measured state instead of the plan's
 // end, it brakes earlier than the plan did.
-// What it does not prove: the measured state need not lie in the envelope (the plan's
-// inner nodes are bound by the speed limits, not by V, and may brake harder than the
-// backup), and the dynamic plant is not the model (tyre slip, the front tyres' drag,
+// What it does not prove: the measured state need not lie in the envelope (a plan's
+// first mpc.envelope.inner_from_s seconds are bound by the speed limits, not by V, its
+// later nodes by V of the bends alone, and either may brake harder than the backup),
+// and the dynamic plant is not the model (tyre slip, the front tyres' drag,
 // the steering held over a period): the feedback on d and mu absorbs that mismatch
 // instead of accumulating it like stored inputs driven open loop, but no bound on it
 // is proven. The fault-injection sweep (tests/sim) measures it. Where the lane narrows

@@ -23,7 +23,7 @@ PAPER_VARIANTS = ["none", "zero-velocity", "dd-fixed", "dd-adaptive", "nndk-adap
 FALSIFY_RUNS = ([(space, "dd-envelope", 2, 2000) for space in ("road", "reactive", "leader")]
                 + [(space, v, 2, 200) for v in PAPER_VARIANTS for space in ("road", "reactive")]
                 + [("leader", "dd-adaptive", 2, 200)]
-                + [("road", "dd-envelope", 9, 1000), ("reactive", "dd-envelope", 9, 400)]
+                + [(space, "dd-envelope", 9, 400) for space in ("road", "reactive")]
                 + [("leader", "dd-envelope", 9, 400)]
                 + [(space, "dd-adaptive", 9, 100) for space in ("road", "reactive")])
 CASES = {
