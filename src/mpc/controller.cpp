@@ -332,17 +332,17 @@ struct MpcController::Impl {
       // Never below what braking at b from v_0 reaches: a limit drop inside the horizon
       // or an overspeed measurement keeps the NLP feasible (and forces braking now).
       data.speed_limit[k] = std::max(road.speed_limit(s), measured.v - brake_decel() * config.ts * k);
-      // The terminal set's bound on inner nodes has that floor only from a rollout, where
-      // no plan met the bound before: the nodes before it are free to accelerate, and a
-      // floor from v_0 would rise with them step after step (measured: 9 s plans 0.2 m/s
-      // above V after 14 steps, braking at b from the accelerated v_0). The previous
-      // plan met it, and braking harder than the envelope does (up to a_plan) absorbs a
-      // small mismatch.
-      if (k >= 1 && k <= N()) {
-        double inner = terminal_set->inner_speed_bound(terminal, k, s);
-        if (cold_start) inner = std::max(inner, measured.v - brake_decel() * config.ts * k);
-        data.speed_limit[k] = std::min(data.speed_limit[k], inner);
-      }
+      // The terminal set's bound on inner nodes has no such floor, like its bound on
+      // x_{N+1}: the nodes before it are free to accelerate, and a floor from v_0 would
+      // rise with them step after step (measured: 9 s plans 0.2 m/s above V after 14
+      // steps, braking at b from the accelerated v_0). The previous plan met it, and
+      // braking harder than the envelope does (up to a_plan) absorbs a small mismatch.
+      // Not even at a cold start: a first plan above V there left every later solve
+      // infeasible (falsifier, road space at 9 s: 42 of 288 evaluations departed, 92
+      // fallback steps from the start in the worst; without the floor that start is
+      // refused).
+      if (k >= 1 && k <= N())
+        data.speed_limit[k] = std::min(data.speed_limit[k], terminal_set->inner_speed_bound(terminal, k, s));
       if (full_accel) data.speed_limit[k] = std::min(data.speed_limit[k], recovery_speed(measured.v, road, s, k));
       data.lanes[k] = road.widths(s);
     }
