@@ -24,7 +24,7 @@ FALSIFY_RUNS = ([(space, "dd-envelope", 2, 2000) for space in ("road", "reactive
                 + [(space, v, 2, 200) for v in PAPER_VARIANTS for space in ("road", "reactive")]
                 + [("leader", "dd-adaptive", 2, 200)]
                 + [(space, "dd-envelope", 9, 400) for space in ("road", "reactive")]
-                + [("leader", "dd-envelope", 9, 200)]
+                + [("leader", "dd-envelope", 9, 400)]
                 + [(space, "dd-adaptive", 9, 100) for space in ("road", "reactive")])
 CASES = {
     "fleet": {
