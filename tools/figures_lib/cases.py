@@ -15,16 +15,15 @@ FALSIFY_COMMON = ["--seed", "1", "--jobs", "2"]
 FALSIFY_ROADS = ["--hold-min", "3", "--hold-max", "12", "--time-limit", "25"]
 FALSIFY_LEADER = ["--time-limit", "30", "--braking-window", "20"]
 # (space, variant, horizon [s], budget): the braking envelope with the full
-# budget at 2 s (about 7 to 20 min each on two free cores), the paper's variants with a
-# tenth of it, and 9 s (about 1.2 evaluations per second, the leader fewer) with less;
-# about 70 min in all.
+# budget at 2 s (about 7 to 20 min each on two free cores) and at 9 s (about 1.2
+# evaluations per second, the leader fewer: about 30 min each), the paper's variants with
+# a tenth of it at 2 s and dd-adaptive with less at 9 s; about 2.5 h in all.
 NETWORK = ["--network", "models/nndk_elu_3x16.json"]  # nndk-adaptive's model (none in config/mpc.yaml)
 PAPER_VARIANTS = ["none", "zero-velocity", "dd-fixed", "dd-adaptive", "nndk-adaptive"]
 FALSIFY_RUNS = ([(space, "dd-envelope", 2, 2000) for space in ("road", "reactive", "leader")]
                 + [(space, v, 2, 200) for v in PAPER_VARIANTS for space in ("road", "reactive")]
                 + [("leader", "dd-adaptive", 2, 200)]
-                + [(space, "dd-envelope", 9, 400) for space in ("road", "reactive")]
-                + [("leader", "dd-envelope", 9, 400)]
+                + [(space, "dd-envelope", 9, 2000) for space in ("road", "reactive", "leader")]
                 + [(space, "dd-adaptive", 9, 100) for space in ("road", "reactive")])
 CASES = {
     "fleet": {
