@@ -69,10 +69,11 @@ BrakingEnvelope BrakingEnvelope::compute(const EnvelopeInput& in) {
   env.values_.assign(n, 0.0);
   env.brake_.assign(n, 0.0);
   if (!stop_at_end) {
-    // adversarial road beyond s_known: its speed, held over the known rest
+    // adversarial road beyond s_known: its speed (open: none), held over the known rest
     // [s_last, s_known] within that rest's caps.
     const double k = in.kmax_unknown;
-    double v = std::sqrt(in.a_max * std::max(0.0, 1.0 - in.d_max * k) / k);
+    double v = in.beyond == BeyondKnown::adversarial_road ? std::sqrt(in.a_max * std::max(0.0, 1.0 - in.d_max * k) / k)
+                                                          : std::numeric_limits<double>::infinity();
     const double rest_k = road.max_abs_curvature(last * h, s_end);
     v = std::min(v, interval_cap(rest_k, road.speed_limit(last * h), in));
     env.values_[n - 1] = v;

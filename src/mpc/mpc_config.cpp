@@ -284,7 +284,7 @@ MpcConfig load_mpc_config(const std::string& path) {
   FieldReader(mpc["nndk"], path + ": mpc.nndk")
       .text("network_file", c.nndk.network_file)
       .reject_unknown();
-  std::string beyond = c.envelope.beyond_known == BeyondKnown::stop ? "stop" : "adversarial-road";
+  std::string beyond = c.envelope.beyond_known == BeyondKnown::adversarial_road ? "adversarial-road" : "stop";
   FieldReader(mpc["envelope"], path + ": mpc.envelope")
       .text("beyond_known", beyond)
       .number("kmax_unknown", c.envelope.kmax_unknown)

@@ -85,7 +85,11 @@ struct NndkConfig {
 //                    no lower speed limit beyond s_known, V(s_known) =
 //                    sqrt(a_max (1 - d_max kmax_unknown) / kmax_unknown). Sound only
 //                    under that assumption.
-enum class BeyondKnown { stop, adversarial_road };
+//  open:             nothing beyond s_known binds: V(s_known) is the cap of the last
+//                    interval known (the inner nodes' bound of the bends and limits,
+//                    mpc/terminal_envelope.cpp). Not a configuration value: sound for
+//                    no terminal state on its own.
+enum class BeyondKnown { stop, adversarial_road, open };
 
 struct EnvelopeConfig {
   BeyondKnown beyond_known = BeyondKnown::stop;

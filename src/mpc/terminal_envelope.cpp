@@ -67,8 +67,6 @@ class EnvelopeRow final : public SmoothPiece<EnvelopeRow, 2, 1> {
 // grid stays a few hundred points, and a point that recedes with the car is as sound
 // an end as s_known.
 constexpr double kExtentMarginM = 50.0;
-// [1/m] the bends envelope's curvature beyond the known road (nothing there).
-constexpr double kNoCurvature = 1e-9;
 
 class EnvelopeTerminal final : public TerminalSet {
  public:
@@ -132,20 +130,6 @@ class EnvelopeTerminal final : public TerminalSet {
     in.spacing = config.envelope.grid_spacing_m;
     in.brake_fraction = config.feasibility_brake_fraction;
     envelope_ = BrakingEnvelope::compute(in);
-    if (inner_from_node_ <= config.horizon_steps()) {
-      // The inner nodes' bound: the bends and limits of the road known, not its stops
-      // (obstacles, the route's end, the end of the stretch loaded): the x_{N+1} row
-      // holds those. Near a stop V falls steeply with s, and a bound evaluated at the
-      // warm start's s_k was off by the step's change of s_k there (a 6 s horizon
-      // braking for a road's end: 193 fallback steps in 700, Ipopt's iteration limit).
-      // Beyond the known road nothing: an adversarial road of vanishing curvature, whose
-      // speed is the last interval's cap.
-      EnvelopeInput bends = in;
-      bends.obstacles_s = {};
-      bends.beyond = BeyondKnown::adversarial_road;
-      bends.kmax_unknown = kNoCurvature;
-      bends_ = BrakingEnvelope::compute(bends);
-    }
     // The stop line of the inner nodes only for a stop that is one: an obstacle, or the
     // end of a road that is known to its end. Not for the end of the stretch loaded so
     // far or of the extent, which recede with the car (the look-ahead is measured with
@@ -161,6 +145,19 @@ class EnvelopeTerminal final : public TerminalSet {
     retry_at_rest_ = plan_rests && !near_rest;
     TerminalChoice c;
     c.form = plan_rests && near_rest ? kRestForm : kForm;
+    // The rest form bounds no inner node (inner_speed_bound), and a retry only goes
+    // from the moving form to the rest form.
+    if (c.form == kForm && inner_from_node_ <= config.horizon_steps()) {
+      // The inner nodes' bound: the bends and limits of the road known, not its stops
+      // (obstacles, the route's end, the end of the stretch loaded): the x_{N+1} row
+      // holds those. Near a stop V falls steeply with s, and a bound evaluated at the
+      // warm start's s_k was off by the step's change of s_k there (a 6 s horizon
+      // braking for a road's end: 193 fallback steps in 700, Ipopt's iteration limit).
+      EnvelopeInput bends = in;
+      bends.obstacles_s = {};
+      bends.beyond = BeyondKnown::open;
+      bends_ = BrakingEnvelope::compute(bends);
+    }
     c.kmax_ahead = road.max_abs_curvature(window.begin, window.end);
     c.v_bar = envelope_.smooth(window.begin);
     return c;

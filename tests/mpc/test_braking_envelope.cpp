@@ -121,6 +121,29 @@ TEST(BrakingEnvelope, AdversarialRoadBeyondEndsAtTheZddSpeedOfKmaxUnknown) {
   EXPECT_TRUE(std::isinf(env.stop_by()));
 }
 
+// Open beyond s_known (the inner nodes' bound of the bends and limits): nothing there
+// binds, so V is the known road's caps and what braking for them needs, never a stop.
+TEST(BrakingEnvelope, OpenBeyondIsTheCapsOfTheKnownRoadAlone) {
+  const auto road = mpc_test::straight_then_bend(100.0, 25.0, 1.2, 300.0, 20.0);
+  EnvelopeInput in = input_on(road, 120.0);
+  in.beyond = BeyondKnown::open;
+  in.kmax_unknown = 0.0;  // not read: an open road assumes no curvature
+  const BrakingEnvelope env = BrakingEnvelope::compute(in);
+  EXPECT_TRUE(std::isinf(env.stop_by()));
+  EXPECT_TRUE(std::isinf(env.rest_from()));
+  const double bend_cap = std::sqrt(kAPlan * (1.0 - 0.3 / 25.0) * 25.0);
+  EXPECT_NEAR(env.grid_value(env.grid_points() - 1), bend_cap, 1e-9);
+  // Before the bend: braking for it, below the limit, falling towards it.
+  EXPECT_LT(env.grid_value(0), 20.0);
+  for (int i = 1; i < env.grid_points(); ++i) EXPECT_LE(env.grid_value(i), env.grid_value(i - 1) + 1e-12) << i;
+
+  const SegmentRoad straight({{500.0, 0.0}}, 10.0, 30.0);
+  EnvelopeInput on_straight = input_on(straight, 200.0);
+  on_straight.beyond = BeyondKnown::open;
+  const BrakingEnvelope flat = BrakingEnvelope::compute(on_straight);
+  for (int i = 0; i < flat.grid_points(); ++i) EXPECT_EQ(flat.grid_value(i), 30.0) << i;
+}
+
 // The smooth envelope never lies above the grid values: on [s_i, s_{i+1}] it is below
 // both; on the approach to the bend (braking, V falls by < 0.5 m/s per metre) it lags
 // them by about two grid spacings of braking.
