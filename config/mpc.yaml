@@ -75,9 +75,9 @@ mpc:
   # When the start is the model rolled out (the first step; after a fail-safe episode
   # at a long horizon), not a previous optimum, a failed first solve is repeated with
   # Ipopt's mu_init at this value before the full-a_max retry (ipopt.mu_init below suits
-  # warm starts). Neither alone converges everywhere: falsifier, road space at 9 s
-  # (dd-envelope, 60 evaluations), starts whose first solve failed: 26 with 1e-6 only,
-  # 7 with 1e-3 only; 1e-3 alone never started a car at rest at 14 s on a 55 m road.
+  # warm starts). Neither alone converges everywhere (docs/design/tried.md, measured on
+  # a development version of the cold start): each refused some of the falsifier's 9 s
+  # starts, and 1e-3 alone never started a car at rest at 14 s on a 55 m road.
   cold_start_mu_init: 1e-3
 
   # Road rows of nodes whose car corners keep more than this margin [m] to the lane

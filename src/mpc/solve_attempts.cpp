@@ -18,9 +18,10 @@ std::vector<SolveAttempt> solve_attempts(const AttemptInputs& in) {
   attempts.push_back(first);
   if (in.injected) return attempts;
   if (in.cold_start) {
-    // From a rollout neither barrier start converges everywhere: ipopt.mu_init (1e-6)
-    // failed on 26 of 60 of the falsifier's 9 s starts, cold_start_mu_init (1e-3) on 7,
-    // and 1e-3 alone never left a car at rest at 14 s on a short road. Both, in turn.
+    // From a rollout neither barrier start converges everywhere (docs/design/tried.md:
+    // on a development version of the cold start, each alone refused some of the
+    // falsifier's 9 s starts that the other took, and 1e-3 alone never started a car at
+    // rest at 14 s on a short road). Both, in turn.
     SolveAttempt cold = first;
     cold.kind = SolveAttempt::Kind::cold_barrier_retry;
     cold.cold_barrier = true;
