@@ -175,6 +175,13 @@ mpc:
     # fallback no way back (falsifier, road space at 9 s: 15 of 222 evaluations left the
     # road; docs/falsify.md). 0: off; horizons up to it are not changed.
     inner_from_s: 2.0
+    # From that node on, the plan brakes at most at feasibility_brake_fraction * a_plan
+    # (the envelope's braking on a straight; a bound on a_k): with x_{N+1} within V the
+    # nodes before it lie within V of the stops too, and the first inner_from_s seconds
+    # keep the rest of U(v) for the plant's mismatch. Off: it halves the country road's
+    # fallbacks at 14 s, but the falsifier's spaces at 9 s are not searched with it yet,
+    # and a leader's slalom came within 2.4 cm of the lane's edge (docs/design/guarantee.md).
+    inner_brake_cap: false
     # [1/m] per node: w (s_1 + ... + s_{N+1}) added to the cost while the rest set
     # (v_{N+1} = 0) is the terminal set, small against q_progress: v_k >= 0 at the
     # plan's resting nodes then has a clear multiplier (src/mpc/rest_progress_piece.hpp);

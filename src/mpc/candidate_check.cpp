@@ -80,7 +80,8 @@ PathState<double> trapezoid_step(const PathState<double>& x, const Input<double>
   return next;
 }
 
-BackupStep backup_step(const PathState<double>& x, const RoadView& road, const VehicleParams& accel_car, double ts) {
+BackupStep backup_step(const PathState<double>& x, const RoadView& road, const VehicleParams& accel_car, double ts,
+                       double max_brake) {
   const double L = accel_car.wheelbase, h = ts / 2.0;
   const double kappa = road.curvature(x.s).kappa;
   const double turn_here = kappa * x.v * std::cos(x.mu) / (1.0 - x.d * kappa);  // the path's heading rate at x
@@ -92,7 +93,7 @@ BackupStep backup_step(const PathState<double>& x, const RoadView& road, const V
   BackupStep step;
   double tan_delta = kappa * L / (1.0 - x.d * kappa);
   for (int i = 0; i < kBackupIterations; ++i) {
-    step.input = project_to_admissible({std::atan(tan_delta), -accel_car.a_comb_max}, x.v, accel_car);
+    step.input = project_to_admissible({std::atan(tan_delta), -std::min(accel_car.a_comb_max, max_brake)}, x.v, accel_car);
     step.input.a = std::max(step.input.a, -std::max(0.0, x.v) / ts);  // brake to a standstill, not beyond
     step.next = trapezoid_step(x, step.input, road, L, ts);
     const double v_sum = x.v + step.next.v;
@@ -106,7 +107,7 @@ BackupStep backup_step(const PathState<double>& x, const RoadView& road, const V
 
 void build_candidate(const Plan& plan, const FallbackPolicy& fallback, const OcpLayout& layout,
                      const PathState<double>& measured, const RoadView& road, const VehicleParams& accel_car,
-                     double ts, std::vector<double>& x) {
+                     double ts, std::vector<double>& x, int brake_cap_from, double brake_cap) {
   const int N = layout.N;
   const int first = plan.age + 1;  // the plan's node that becomes node 0
   MpcStepResult shifted;
@@ -126,7 +127,8 @@ void build_candidate(const Plan& plan, const FallbackPolicy& fallback, const Ocp
       u = shifted.plan_inputs[k];
       state = trapezoid_step(state, u, road, accel_car.wheelbase, ts);
     } else {
-      const BackupStep backup = backup_step(state, road, accel_car, ts);
+      const double max_brake = k >= brake_cap_from ? brake_cap : std::numeric_limits<double>::infinity();
+      const BackupStep backup = backup_step(state, road, accel_car, ts, max_brake);
       u = backup.input;
       state = backup.next;
     }

@@ -21,6 +21,7 @@
 // count would charge the construction, not the plant. (The earlier fail-safe policy,
 // which steered back to the centre line, left mu_{N+1} = 0 by up to 1.8e-3 rad where
 // d_{N+1} != 0, with the model as plant, dd-envelope, at every bend exit.)
+#include <limits>
 #include <string_view>
 #include <vector>
 
@@ -61,18 +62,23 @@ PathState<double> trapezoid_step(const PathState<double>& x, const Input<double>
 // the steering that brings the trapezoid to mu = 0 at the next node (the discrete
 // form of steady-state steering delta = atan(kappa L / (1 - d kappa)), exact where
 // kappa varies along the step), and full braking inside accel_car's U(v), no further
-// than a standstill. Steering has priority in U(v) (project_to_admissible).
+// than a standstill, and no harder than max_brake (the NLP's bound on a at the node).
+// Steering has priority in U(v) (project_to_admissible).
 struct BackupStep {
   Input<double> input{0.0, 0.0};
   PathState<double> next{0.0, 0.0, 0.0, 0.0};
 };
-BackupStep backup_step(const PathState<double>& x, const RoadView& road, const VehicleParams& accel_car, double ts);
+BackupStep backup_step(const PathState<double>& x, const RoadView& road, const VehicleParams& accel_car, double ts,
+                       double max_brake = std::numeric_limits<double>::infinity());
 
 // The candidate as an NLP point (layout of `nlp`), from a valid plan. accel_car: the
-// car whose U(v) this NLP has (the planning margin's or the full a_max).
+// car whose U(v) this NLP has (the planning margin's or the full a_max); the backup's
+// inputs from node brake_cap_from on brake at most at brake_cap (SolveData's
+// inner_brake_from and inner_brake_cap).
 void build_candidate(const Plan& plan, const FallbackPolicy& fallback, const OcpLayout& layout,
                      const PathState<double>& measured, const RoadView& road, const VehicleParams& accel_car,
-                     double ts, std::vector<double>& x);
+                     double ts, std::vector<double>& x, int brake_cap_from = std::numeric_limits<int>::max(),
+                     double brake_cap = 0.0);
 
 // x against the bounds and every row of the NLP with its current data (all road rows,
 // screened or not).

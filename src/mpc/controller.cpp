@@ -197,8 +197,15 @@ struct MpcController::Impl {
   void check_candidate(const PathState<double>& measured, const Input<double>& last_applied, const RoadView& road,
                        const TerminalChoice& terminal, MpcStepResult& result) {
     if (!plan.valid) return;
-    mpc::build_candidate(plan, *fallback, layout, measured, road, plan.full_accel ? car : plan_car, config.ts, candidate);
+    const VehicleParams& accel_car = plan.full_accel ? car : plan_car;
+    mpc::build_candidate(plan, *fallback, layout, measured, road, accel_car, config.ts, candidate);
     fill_solve_data(measured, last_applied, road, terminal, plan.full_accel, &candidate);
+    if (const mpc::SolveData& data = nlp->data(); data.inner_brake_from <= N()) {
+      // The terminal set caps the braking of the inner inputs: the backup's too.
+      mpc::build_candidate(plan, *fallback, layout, measured, road, accel_car, config.ts, candidate,
+                           data.inner_brake_from, data.inner_brake_cap);
+      fill_solve_data(measured, last_applied, road, terminal, plan.full_accel, &candidate);
+    }
     const mpc::CandidateVerdict verdict = mpc::check_candidate(*nlp, candidate, mpc::kCandidateTolerance);
     result.candidate_checked = true;
     if (verdict.infeasible()) {

@@ -291,6 +291,7 @@ MpcConfig load_mpc_config(const std::string& path) {
       .number("grid_spacing_m", c.envelope.grid_spacing_m)
       .boolean("inner_stop_line", c.envelope.inner_stop_line)
       .number("inner_from_s", c.envelope.inner_from_s)
+      .boolean("inner_brake_cap", c.envelope.inner_brake_cap)
       .number("rest_progress_penalty", c.envelope.rest_progress_penalty)
       .reject_unknown();
   FieldReader(mpc["backup"], path + ": mpc.backup")

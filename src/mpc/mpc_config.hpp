@@ -108,6 +108,12 @@ struct EnvelopeConfig {
   // continuation, so a failed solve there has one (mpc/terminal_envelope.cpp). 0: off;
   // at horizons up to it, x_{N+1} alone.
   double inner_from_s = 2.0;
+  // From the first node bound by inner_from_s on, the plan brakes at most at the
+  // envelope's rate on a straight, f a_plan (a box bound on a_k): with x_{N+1} within V
+  // the nodes before it then lie within V of the stops too, by the envelope's
+  // comparison argument, and the first inner_from_s seconds keep U(v)'s rest to absorb
+  // the plant's mismatch.
+  bool inner_brake_cap = false;
   // [1/m] per node: w sum_{k=1..N+1} s_k added to the cost while the rest set is the
   // terminal set (mpc/rest_progress_piece.hpp), so that v_k >= 0 at the plan's resting
   // nodes has a clear multiplier; a cost term only (the feasible set is unchanged).

@@ -1,6 +1,7 @@
 #pragma once
 // What changes from one solve of the path-following NLP to the next.
 #include <array>
+#include <limits>
 #include <vector>
 
 #include "mpc/ocp.hpp"
@@ -34,6 +35,10 @@ struct SolveData {
   // dd-envelope's penalty on every node's progress in its rest set
   // (rest_progress_piece.hpp; 0: off).
   double rest_progress_penalty = 0.0;
+  // dd-envelope's cap on braking at the inner inputs u_k, k >= inner_brake_from:
+  // a_k >= -inner_brake_cap (mpc.envelope.inner_brake_cap; from N + 1: off).
+  int inner_brake_from = std::numeric_limits<int>::max();
+  double inner_brake_cap = 0.0;
   std::array<double, 4> terminal_lower{-2e19, -2e19, -2e19, -2e19};
   std::array<double, 4> terminal_upper{2e19, 2e19, 2e19, 2e19};
   // Radius of U(v) and a_max of Z_DD's speed rows in this solve [m/s^2]; 0: the car's
@@ -52,6 +57,8 @@ struct SolveData {
     envelope = nullptr;
     stop_line_s = stop_line_brake = 0.0;
     rest_progress_penalty = 0.0;
+    inner_brake_from = std::numeric_limits<int>::max();
+    inner_brake_cap = 0.0;
     terminal_lower.fill(-2e19);
     terminal_upper.fill(2e19);
   }

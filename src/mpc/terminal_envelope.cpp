@@ -175,6 +175,11 @@ class EnvelopeTerminal final : public TerminalSet {
     data.terminal_lower[kD] = std::min(0.0, band_.lower);
     data.terminal_upper[kD] = std::max(0.0, band_.upper);
     data.terminal_upper[kS] = std::min(data.terminal_upper[kS], envelope_.stop_by());
+    if (!at_rest && setup_.config->envelope.inner_brake_cap) {
+      data.inner_brake_from = inner_from_node_;
+      data.inner_brake_cap =
+          envelope_backup_brake(0.0, setup_.plan_car.a_comb_max, setup_.config->feasibility_brake_fraction);
+    }
     if (!at_rest && stop_line_ && std::isfinite(envelope_.stop_by())) {
       data.stop_line_s = envelope_.stop_by();
       data.stop_line_brake = envelope_backup_brake(0.0, setup_.plan_car.a_comb_max, setup_.config->feasibility_brake_fraction);

@@ -147,5 +147,50 @@ TEST(EnvelopeInnerNodes, LongHorizonPlansStayWithinTheEnvelopeAfterInnerFromS) {
   }
 }
 
+// mpc.envelope.inner_brake_cap: 9 s plans towards a road's end (a stop the inner
+// nodes' bound leaves to x_{N+1}) brake from node 41 on at most at f a_plan, and so lie
+// within V of the stop there, not only at x_{N+1}; without the cap they cruise longer
+// and brake harder, above V.
+TEST(EnvelopeInnerNodes, BrakeCapKeepsTheInnerNodesWithinTheStopsEnvelope) {
+  static const mpc_test::SegmentRoad to_the_end({{260.0, 0.0}}, 10.0, 20.0);
+  const int first = 41;
+  for (const bool cap : {true, false}) {
+    MpcConfig config = envelope_config(9.0);
+    config.envelope.inner_brake_cap = cap;
+    const VehicleParams car;
+    const double brake = config.feasibility_brake_fraction * planning_car(car, config).a_comb_max;
+    MpcController mpc(config, car);
+    PathState<double> x{0.0, 0.0, 0.0, 18.0};
+    Input<double> u{0.0, 0.0};
+    double worst_excess = -kInf, hardest = 0.0;
+    int solved = 0;
+    for (int step = 0; step < 60; ++step) {
+      const MpcStepResult r = mpc.step(x, u, to_the_end);
+      if (r.solved && step >= 3) {
+        const auto set = mpc::make_terminal_set("dd-envelope", {&config, car, planning_car(car, config), nullptr});
+        const mpc::TerminalChoice choice = set->choose({r.plan_states[0], &to_the_end});
+        for (int k = first; k <= config.horizon_steps(); ++k) {
+          const PathState<double>& node = r.plan_states[k];
+          worst_excess = std::max(worst_excess, node.v - set->speed_bound_at(choice, node.s, node.d, {1.75, 1.75}));
+          hardest = std::max(hardest, -r.plan_inputs[k].a);
+        }
+        ++solved;
+      }
+      x = r.plan_states[1];
+      u = r.input;
+    }
+    std::printf("inner_brake_cap %d: %d plans, hardest braking after node %d %.3f m/s^2 (cap %.3f), largest v - V %+.4f m/s\n",
+                cap, solved, first - 1, hardest, brake, worst_excess);
+    EXPECT_GE(solved, 50) << cap;
+    if (cap) {
+      EXPECT_LE(hardest, brake + 1e-6);
+      EXPECT_LT(worst_excess, 0.05);
+    } else {
+      EXPECT_GT(hardest, brake + 0.1);
+      EXPECT_GT(worst_excess, 0.5);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace advroad
