@@ -167,21 +167,26 @@ mpc:
     # long horizon. Off: country road, dd-envelope at 9 s, 164 -> 513 fallback steps
     # (Ipopt's iteration limit with a feasible candidate; docs/design/guarantee.md).
     inner_stop_line: false
-    # [s] every node of a plan later than this along the horizon lies within V too, not
-    # only x_{N+1} (the node's speed bound, evaluated at the warm start's s_k like the
-    # speed limits): from there on the backup manoeuvre is a safe continuation of the
-    # plan, so the fallback after a failed solve has one. Without it a 9 s plan crossed
-    # a slalom at twice V, cutting across the lane, and the plant's mismatch left the
-    # fallback no way back (falsifier, road space at 9 s: 15 of 222 evaluations left the
-    # road; docs/falsify.md). 0: off; horizons up to it are not changed.
+    # [s] every node of a plan later than this along the horizon lies within V of the
+    # road's bends and limits too, not only x_{N+1} (the node's speed bound, evaluated at
+    # the warm start's s_k like the speed limits): from there on the backup manoeuvre is
+    # a safe continuation of the plan, so the fallback after a failed solve has one.
+    # Without it a 9 s plan crossed a slalom at twice V, cutting across the lane, and the
+    # plant's mismatch left the fallback no way back (falsifier, road space at 9 s: 15 of
+    # 222 evaluations left the road; docs/falsify.md). 0: off; horizons up to it are not
+    # changed.
     inner_from_s: 2.0
-    # From that node on, the plan brakes at most at feasibility_brake_fraction * a_plan
-    # (the envelope's braking on a straight; a bound on a_k): with x_{N+1} within V the
-    # nodes before it lie within V of the stops too, and the first inner_from_s seconds
-    # keep the rest of U(v) for the plant's mismatch. Off: it halves the country road's
-    # fallbacks at 14 s, but the falsifier's spaces at 9 s are not searched with it yet,
-    # and a leader's slalom came within 2.4 cm of the lane's edge (docs/design/guarantee.md).
-    inner_brake_cap: false
+    # [s] from the first input later than this along the horizon, the plan brakes at
+    # most at feasibility_brake_fraction * a_plan (the envelope's braking on a straight;
+    # a bound on a_k): with x_{N+1} within V the nodes before it lie within V of the stops
+    # too (the envelope's comparison argument), and the first inner_brake_from_s seconds
+    # keep the rest of U(v) for the plant's mismatch. Without it the plans of long
+    # horizons brake for a stop with all of a_plan, above V: country road at 14 s, 164
+    # fallback steps at the route's end; with it from 2 s 77, from 0.5 s 4
+    # (docs/design/guarantee.md). 0: off. Not on yet: the plans then brake harder in
+    # their first 0.5 s, harder than the fallback's law, and after failed solves the
+    # candidates leave the envelope (tests/mpc/test_candidate_check.cpp).
+    inner_brake_from_s: 0.0
     # [1/m] per node: w (s_1 + ... + s_{N+1}) added to the cost while the rest set
     # (v_{N+1} = 0) is the terminal set, small against q_progress: v_k >= 0 at the
     # plan's resting nodes then has a clear multiplier (src/mpc/rest_progress_piece.hpp);

@@ -151,6 +151,8 @@ void validate(const MpcConfig& c, const std::string& origin) {
     fail("envelope.grid_spacing_m", c.envelope.grid_spacing_m, "must be in (0, 1]");
   if (!(c.envelope.inner_from_s >= 0 && std::isfinite(c.envelope.inner_from_s)))
     fail("envelope.inner_from_s", c.envelope.inner_from_s, "must be >= 0 (0: off)");
+  if (!(c.envelope.inner_brake_from_s >= 0 && std::isfinite(c.envelope.inner_brake_from_s)))
+    fail("envelope.inner_brake_from_s", c.envelope.inner_brake_from_s, "must be >= 0 (0: off)");
   if (!(c.envelope.rest_progress_penalty >= 0 && std::isfinite(c.envelope.rest_progress_penalty)))
     fail("envelope.rest_progress_penalty", c.envelope.rest_progress_penalty, "must be >= 0 (0: off)");
   if (!(c.feasibility_tol > 0)) fail("feasibility_tol", c.feasibility_tol, "must be > 0");
@@ -291,7 +293,7 @@ MpcConfig load_mpc_config(const std::string& path) {
       .number("grid_spacing_m", c.envelope.grid_spacing_m)
       .boolean("inner_stop_line", c.envelope.inner_stop_line)
       .number("inner_from_s", c.envelope.inner_from_s)
-      .boolean("inner_brake_cap", c.envelope.inner_brake_cap)
+      .number("inner_brake_from_s", c.envelope.inner_brake_from_s)
       .number("rest_progress_penalty", c.envelope.rest_progress_penalty)
       .reject_unknown();
   FieldReader(mpc["backup"], path + ": mpc.backup")

@@ -103,17 +103,18 @@ struct EnvelopeConfig {
   // (docs/design/guarantee.md).
   bool inner_stop_line = false;
   // [s] every node of the moving set's plan later than this along the horizon lies
-  // within V as well, not only x_{N+1} (the node's speed bound, at the warm start's
-  // s_k): from anywhere on the plan after that time the backup manoeuvre is a safe
-  // continuation, so a failed solve there has one (mpc/terminal_envelope.cpp). 0: off;
-  // at horizons up to it, x_{N+1} alone.
+  // within V of the bends and limits as well, not only x_{N+1} (the node's speed bound,
+  // at the warm start's s_k): from anywhere on the plan after that time (and
+  // inner_brake_from_s) the backup manoeuvre is a safe continuation, so a failed solve
+  // there has one (mpc/terminal_envelope.cpp). 0: off; at horizons up to it, x_{N+1}
+  // alone.
   double inner_from_s = 2.0;
-  // From the first node bound by inner_from_s on, the plan brakes at most at the
-  // envelope's rate on a straight, f a_plan (a box bound on a_k): with x_{N+1} within V
-  // the nodes before it then lie within V of the stops too, by the envelope's
-  // comparison argument, and the first inner_from_s seconds keep U(v)'s rest to absorb
-  // the plant's mismatch.
-  bool inner_brake_cap = false;
+  // [s] from the first node later than this along the horizon, the plan brakes at most
+  // at the envelope's rate on a straight, f a_plan (a box bound on a_k): with x_{N+1}
+  // within V the nodes before it then lie within V of the stops too, by the envelope's
+  // comparison argument, and the first inner_brake_from_s seconds keep U(v)'s rest to
+  // absorb the plant's mismatch. 0: off (config/mpc.yaml says why it is not on yet).
+  double inner_brake_from_s = 0.0;
   // [1/m] per node: w sum_{k=1..N+1} s_k added to the cost while the rest set is the
   // terminal set (mpc/rest_progress_piece.hpp), so that v_k >= 0 at the plan's resting
   // nodes has a clear multiplier; a cost term only (the feasible set is unchanged).

@@ -7,19 +7,26 @@
 // solution is a solver failure or a model mismatch. No retry rule.
 //
 // The inner nodes after mpc.envelope.inner_from_s lie within V of the road's bends and
-// limits too (inner_speed_bound; the stops stay with the x_{N+1} row).
-// With x_{N+1} alone bound, a long horizon's optimum may run far above V in between:
-// at 9 s it crosses a slalom of +-0.05 1/m at 10.8 m/s, cutting across the lane at the
-// planning a_lat, where V (following the road at mu = 0) is 5.7 m/s. Such a plan is a
-// safe plan of the kinematic model, but from its inner states the backup manoeuvre is
-// not: when the plant's mismatch makes the next solve infeasible, the fallback has
-// nothing sound to follow (falsifier, road space at 9 s: 15 of 222 evaluations left
-// the road, by up to 6 cm; docs/falsify.md). With the bound from 2 s on, a plan may
-// cut corners only within its first 2 s, as the 2 s horizon's plans do. The tightening
-// keeps the recursion: old node k + 1 (within V, or old x_{N+1}) is new node k, and V
-// of a stretch does not fall as more road is known (a new stop, e.g. an obstacle, is
-// not covered, as for x_{N+1}). A measured state above a node's bound leaves the NLP
-// feasible through the controller's floor v_0 - b t_k under every speed bound.
+// limits too (inner_speed_bound), and those after mpc.envelope.inner_brake_from_s brake
+// at most at f a_plan, which puts them within V of the stops as well (by the envelope's
+// comparison argument backwards from x_{N+1}; the stops themselves stay with the
+// x_{N+1} row). With x_{N+1} alone bound, a long horizon's optimum may run far above V
+// in between: at 9 s it crosses a slalom of +-0.05 1/m at 10.8 m/s, cutting across the
+// lane at the planning a_lat, where V (following the road at mu = 0) is 5.7 m/s, and
+// it brakes for a stop with all of a_plan, above V. Such a plan is a safe plan of the
+// kinematic model, but from its inner states the backup manoeuvre is not: when the
+// plant's mismatch makes the next solve infeasible, the fallback has nothing sound to
+// follow (falsifier, road space at 9 s: 15 of 222 evaluations left the road, by up to
+// 6 cm; country road at 14 s: 164 fallback steps braking for the route's end;
+// docs/falsify.md, docs/design/guarantee.md). With the bound from 2 s (and the cap, off
+// by default, from 0.5 s), a plan may cut corners only within its first 2 s, as a 2 s
+// plan does (and brake harder than the backup only within its first 0.5 s). The tightening
+// keeps the recursion: old node k + 1 (within V, or old x_{N+1}) is new node k, the
+// backup's step brakes within the cap, and V of a stretch does not fall as more road
+// is known (a new stop, e.g. an obstacle, is not covered, as for x_{N+1}). The speed
+// bound has no floor v_0 - b t_k (controller.cpp says why): a measured state above it
+// leaves the first inner_brake_from_s seconds, which may brake with all of a_plan, to
+// get back under it.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -83,10 +90,12 @@ class EnvelopeTerminal final : public TerminalSet {
 
   explicit EnvelopeTerminal(const TerminalSetup& setup) : setup_(setup) {
     const EnvelopeConfig& env = setup.config->envelope;
-    // The first node strictly after inner_from_s (a 2 s horizon's N = 40 is then
-    // untouched by inner_from_s = 2).
+    // The first node strictly after inner_from_s (inner_from_s = 2 leaves a 2 s
+    // horizon's N = 40 nodes untouched).
     if (env.inner_from_s > 0)
       inner_from_node_ = static_cast<int>(std::floor(env.inner_from_s / setup.config->ts + 1e-9)) + 1;
+    if (env.inner_brake_from_s > 0)
+      inner_brake_from_node_ = static_cast<int>(std::floor(env.inner_brake_from_s / setup.config->ts + 1e-9)) + 1;
     const double bound = dd_kmax_bound(setup.car, LaneWidths{1.25, 1.25});
     if (env.beyond_known == BeyondKnown::adversarial_road && env.kmax_unknown > bound)
       throw InputError("mpc.envelope.kmax_unknown = " + std::to_string(env.kmax_unknown) +
@@ -175,8 +184,8 @@ class EnvelopeTerminal final : public TerminalSet {
     data.terminal_lower[kD] = std::min(0.0, band_.lower);
     data.terminal_upper[kD] = std::max(0.0, band_.upper);
     data.terminal_upper[kS] = std::min(data.terminal_upper[kS], envelope_.stop_by());
-    if (!at_rest && setup_.config->envelope.inner_brake_cap) {
-      data.inner_brake_from = inner_from_node_;
+    if (!at_rest && inner_brake_from_node_ <= setup_.config->horizon_steps()) {
+      data.inner_brake_from = inner_brake_from_node_;
       data.inner_brake_cap =
           envelope_backup_brake(0.0, setup_.plan_car.a_comb_max, setup_.config->feasibility_brake_fraction);
     }
@@ -211,6 +220,7 @@ class EnvelopeTerminal final : public TerminalSet {
   bool retry_at_rest_ = false;
   bool stop_line_ = false;  // the inner nodes' stop line is on (envelope_stop_piece.hpp)
   int inner_from_node_ = std::numeric_limits<int>::max();  // first node within V (inner_speed_bound)
+  int inner_brake_from_node_ = std::numeric_limits<int>::max();  // first input the cap bounds
   OffsetBand band_;  // Z_DD's band of the narrowest lane in the window ahead of the plan's end
 };
 

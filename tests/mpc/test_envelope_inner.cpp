@@ -147,16 +147,17 @@ TEST(EnvelopeInnerNodes, LongHorizonPlansStayWithinTheEnvelopeAfterInnerFromS) {
   }
 }
 
-// mpc.envelope.inner_brake_cap: 9 s plans towards a road's end (a stop the inner
-// nodes' bound leaves to x_{N+1}) brake from node 41 on at most at f a_plan, and so lie
-// within V of the stop there, not only at x_{N+1}; without the cap they cruise longer
-// and brake harder, above V.
+// mpc.envelope.inner_brake_from_s: 9 s plans towards a road's end (a stop the inner
+// nodes' speed bound leaves to x_{N+1}) brake from the first input after it on at most
+// at f a_plan, and so lie within V of the stop there, not only at x_{N+1};
+// without the cap they cruise longer and brake harder, above V.
 TEST(EnvelopeInnerNodes, BrakeCapKeepsTheInnerNodesWithinTheStopsEnvelope) {
   static const mpc_test::SegmentRoad to_the_end({{260.0, 0.0}}, 10.0, 20.0);
-  const int first = 41;
   for (const bool cap : {true, false}) {
     MpcConfig config = envelope_config(9.0);
-    config.envelope.inner_brake_cap = cap;
+    config.envelope.inner_brake_from_s = cap ? 0.5 : 0.0;
+    // The first node within V of the bends (2 s) and after the cap's start (0.5 s).
+    const int first = static_cast<int>(std::round(config.envelope.inner_from_s / config.ts)) + 1;
     const VehicleParams car;
     const double brake = config.feasibility_brake_fraction * planning_car(car, config).a_comb_max;
     MpcController mpc(config, car);
@@ -179,7 +180,7 @@ TEST(EnvelopeInnerNodes, BrakeCapKeepsTheInnerNodesWithinTheStopsEnvelope) {
       x = r.plan_states[1];
       u = r.input;
     }
-    std::printf("inner_brake_cap %d: %d plans, hardest braking after node %d %.3f m/s^2 (cap %.3f), largest v - V %+.4f m/s\n",
+    std::printf("brake cap %d: %d plans, hardest braking after node %d %.3f m/s^2 (cap %.3f), largest v - V %+.4f m/s\n",
                 cap, solved, first - 1, hardest, brake, worst_excess);
     EXPECT_GE(solved, 50) << cap;
     if (cap) {

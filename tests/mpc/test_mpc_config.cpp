@@ -59,6 +59,9 @@ TEST(MpcConfig, BundledFileMatchesTheDocumentedDefaults) {
   EXPECT_EQ(file.envelope.kmax_unknown, defaults.envelope.kmax_unknown);
   EXPECT_EQ(file.envelope.grid_spacing_m, defaults.envelope.grid_spacing_m);
   EXPECT_EQ(file.envelope.rest_progress_penalty, defaults.envelope.rest_progress_penalty);
+  EXPECT_EQ(file.envelope.inner_stop_line, defaults.envelope.inner_stop_line);
+  EXPECT_EQ(file.envelope.inner_from_s, defaults.envelope.inner_from_s);
+  EXPECT_EQ(file.envelope.inner_brake_from_s, defaults.envelope.inner_brake_from_s);
   EXPECT_EQ(file.backup.natural_frequency, defaults.backup.natural_frequency);
   EXPECT_EQ(file.backup.damping, defaults.backup.damping);
   EXPECT_EQ(file.backup.min_speed, defaults.backup.min_speed);

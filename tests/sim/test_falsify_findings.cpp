@@ -1,9 +1,11 @@
 // The falsifier's findings against dd-envelope, replayed (tests/sim/cases/, the worst
 // cases of `advroad falsify` at 9 s, docs/falsify.md): each left the road before
-// mpc.envelope.inner_from_s bound the long horizon's inner nodes by the envelope. With
-// the bound each stays on the road. Without it the leader case still departs; the road
-// case's start is now refused instead (the cold start brakes under V since the bound
-// came in, and from there, without the bound, the first solve does not converge).
+// mpc.envelope.inner_from_s bound the long horizon's inner nodes by the envelope
+// (inner_brake_from_s, when on, caps their braking as well). With the configuration's
+// bounds each stays on the road.
+// Without them the leader case still departs; the road case's start is now refused
+// instead (the cold start brakes under V since the bound came in, and from there,
+// without the bounds, the first solve does not converge).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -18,22 +20,26 @@ using namespace advroad;
 
 namespace {
 
-FalsifyOutcome replay(const std::string& name, double inner_from_s) {
+// The case with the configuration's inner-node bounds, or with both off (the version
+// the falsifier found it against).
+FalsifyOutcome replay(const std::string& name, bool inner_bounds) {
   FalsifyCase c = read_falsify_case(std::string(ADVROAD_SOURCE_DIR) + "/tests/sim/cases/" + name);
   c.mpc_file = default_mpc_file();
   c.vehicle_file = default_vehicle_file();
   c.plant_file = default_plant_file();
   FalsifyContext context = load_falsify_context(c);
-  context.mpc.envelope.inner_from_s = inner_from_s;
+  if (!inner_bounds) context.mpc.envelope.inner_from_s = context.mpc.envelope.inner_brake_from_s = 0.0;
+  const EnvelopeConfig& env = context.mpc.envelope;
   const FalsifyOutcome o = replay_falsify_case(c, context).outcome;
-  std::printf("%s, inner_from_s %.0f s: %s, min edge margin %+.3f m, min gap %.3f m, fallback %d, fail-safe %d\n",
-              name.c_str(), inner_from_s, o.end.c_str(), o.min_edge_margin_m, o.min_gap_m, o.fallback_steps,
-              o.failsafe_steps);
+  std::printf("%s, inner_from_s %.1f s, inner_brake_from_s %.1f s: %s, min edge margin %+.3f m, min gap %.3f m, "
+              "fallback %d, fail-safe %d\n",
+              name.c_str(), env.inner_from_s, env.inner_brake_from_s, o.end.c_str(), o.min_edge_margin_m, o.min_gap_m,
+              o.fallback_steps, o.failsafe_steps);
   return o;
 }
 
 void expect_fixed(const std::string& name, bool departs_without_bound) {
-  const FalsifyOutcome fixed = replay(name, MpcConfig{}.envelope.inner_from_s);
+  const FalsifyOutcome fixed = replay(name, true);
   EXPECT_TRUE(fixed.start_feasible) << name;
   EXPECT_EQ(fixed.road_departures, 0) << name;
   EXPECT_GT(fixed.min_edge_margin_m, 0.1) << name;
@@ -41,7 +47,7 @@ void expect_fixed(const std::string& name, bool departs_without_bound) {
   EXPECT_EQ(fixed.failsafe_steps, 0) << name;
   EXPECT_EQ(fixed.terminal_relaxed_steps, 0) << name;
   if (!departs_without_bound) return;
-  const FalsifyOutcome before = replay(name, 0.0);
+  const FalsifyOutcome before = replay(name, false);
   EXPECT_TRUE(before.start_feasible) << name;
   EXPECT_EQ(before.road_departures, 1) << name;
 }
