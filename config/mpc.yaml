@@ -183,10 +183,10 @@ mpc:
     # keep the rest of U(v) for the plant's mismatch. Without it the plans of long
     # horizons brake for a stop with all of a_plan, above V: country road at 14 s, 164
     # fallback steps at the route's end; with it from 2 s 77, from 0.5 s 4
-    # (docs/design/guarantee.md). 0: off. Not on yet: the plans then brake harder in
-    # their first 0.5 s, harder than the fallback's law, and after failed solves the
-    # candidates leave the envelope (tests/mpc/test_candidate_check.cpp).
-    inner_brake_from_s: 0.0
+    # (docs/design/guarantee.md). The plans then brake harder in their first seconds
+    # (up to a_plan), and the fallback brakes at least as the plan did at the same node
+    # (mpc/fallback_policy.hpp). 0: off.
+    inner_brake_from_s: 0.5
     # [1/m] per node: w (s_1 + ... + s_{N+1}) added to the cost while the rest set
     # (v_{N+1} = 0) is the terminal set, small against q_progress: v_k >= 0 at the
     # plan's resting nodes then has a clear multiplier (src/mpc/rest_progress_piece.hpp);

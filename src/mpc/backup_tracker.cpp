@@ -46,7 +46,8 @@ double BackupTracker::braking_at(double steady) const {
   return brake_fraction_ * std::min(excess, reserve);
 }
 
-Input<double> BackupTracker::input(const PathState<double>& x, double d_b, const RoadView& road) const {
+Input<double> BackupTracker::input(const PathState<double>& x, double d_b, const RoadView& road,
+                                   double min_brake) const {
   const double kappa = road.curvature(x.s).kappa;
   const double L = car_.wheelbase;
   const double w = gains_.natural_frequency;
@@ -61,7 +62,9 @@ Input<double> BackupTracker::input(const PathState<double>& x, double d_b, const
   double delta = std::atan(steady - k_d * e - k_mu * std::sin(x.mu));
   const double v = std::max(0.0, x.v);
   const double a_lat = steady_lateral(x, kappa);
-  double brake = std::min(braking_at(a_lat), v / ts_);
+  double brake = braking_at(a_lat);
+  if (a_lat <= brake_a_max_) brake = std::max(brake, min_brake);
+  brake = std::min(brake, v / ts_);
   if (v > 0.0 && std::isfinite(delta)) {
     const double a_max = car_.a_comb_max;
     if (a_lat <= brake_a_max_) {

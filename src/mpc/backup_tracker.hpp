@@ -89,7 +89,11 @@ class BackupTracker {
 
   // The input at state x that holds the lateral offset d_b (clamped into the band of
   // the lane at x.s, a no-op for a d_b from held_offset while the car is in its window).
-  Input<double> input(const PathState<double>& x, double d_b, const RoadView& road) const;
+  // min_brake: braking [m/s^2] to keep at least where the steady state is within the
+  // margin (the previous plan's braking at this node, FallbackPolicy): a plan may brake
+  // harder than the profile in its first nodes, and a fallback that brakes less leaves
+  // the car faster than the plan, whose later nodes then no longer fit.
+  Input<double> input(const PathState<double>& x, double d_b, const RoadView& road, double min_brake = 0.0) const;
 
   // d_b clamped into Z_DD's band of `lane` (dd_offset_band; the lane's middle when the
   // car does not fit); 0 when d_b is not finite. For the backup's offset, `lane` is the

@@ -27,7 +27,15 @@ void FallbackPolicy::apply(Plan& plan, const PathState<double>& measured, const 
   const double d_b = plan.backup_d;
   result.plan_states.assign(1, measured);
   result.plan_inputs.clear();
-  extend_with_backup(result, d_b, road);
+  // Within the plan's horizon the manoeuvre brakes at least as the plan did at the same
+  // node: the plan may brake harder than the backup's profile in its first nodes (up to
+  // a_plan; mpc.envelope.inner_brake_from_s caps only the later ones), and its later
+  // nodes, which the candidate and the next warm start rest on, assume that braking.
+  std::vector<double> min_brakes;
+  if (plan.valid)
+    for (int k = plan.age; k <= N(); ++k)
+      min_brakes.push_back(std::max(0.0, -plan.point.x[layout_.var(k, kA)]));
+  extend_with_backup(result, d_b, road, min_brakes);
   result.input = result.plan_inputs.front();
   plan.backup_x.assign(layout_.num_vars(), 0.0);
   for (int k = 0; k <= N() + 1; ++k) {
@@ -50,12 +58,13 @@ void FallbackPolicy::copy_plan(const std::vector<double>& x, int first_node, Mpc
   }
 }
 
-void FallbackPolicy::extend_with_backup(MpcStepResult& result, double d_b, const RoadView& road) const {
+void FallbackPolicy::extend_with_backup(MpcStepResult& result, double d_b, const RoadView& road,
+                                        const std::vector<double>& min_brakes) const {
   if (result.plan_states.empty()) return;
   result.plan_states.resize(result.plan_inputs.size() + 1);
-  while (static_cast<int>(result.plan_inputs.size()) < N() + 1) {
+  for (std::size_t i = 0; static_cast<int>(result.plan_inputs.size()) < N() + 1; ++i) {
     const PathState<double> x = result.plan_states.back();
-    const Input<double> u = tracker_.input(x, d_b, road);
+    const Input<double> u = tracker_.input(x, d_b, road, i < min_brakes.size() ? min_brakes[i] : 0.0);
     result.plan_inputs.push_back(u);
     result.plan_states.push_back(rk4_path_step(x, u, road, car_.wheelbase, config_.ts));
   }

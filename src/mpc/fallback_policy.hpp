@@ -17,6 +17,15 @@
 // car by 0.1 m across the lane during one episode on the country road, dd-envelope
 // at 2 s.)
 //
+// Within the previous plan's horizon the manoeuvre brakes at least as the plan did at
+// the same node (BackupTracker::input's min_brake, where the steady state is within the
+// planning margin): a plan may brake harder than the backup's profile in its first
+// nodes (up to a_plan; mpc.envelope.inner_brake_from_s caps only the later ones), and
+// its later nodes, on which the next step's candidate and warm start rest, assume that
+// braking. (Braking only at the profile's rate, five injected failures on a bends road
+// left the car faster than the plan and 4 candidates outside the envelope,
+// tests/mpc/test_candidate_check.cpp.)
+//
 // Which fallback a step counts as (the manoeuvre is the same):
 //  plan_backup: within N steps of the last accepted plan.
 //  failsafe:    no accepted plan since the start, or older than N steps (the car is
@@ -38,8 +47,9 @@ class FallbackPolicy {
   // The plan's states and inputs from first_node on, into result.
   void copy_plan(const std::vector<double>& x, int first_node, MpcStepResult& result) const;
   // Extends the predicted plan to N+2 states and N+1 inputs with the backup manoeuvre
-  // holding the offset d_b.
-  void extend_with_backup(MpcStepResult& result, double d_b, const RoadView& road) const;
+  // holding the offset d_b; its step i brakes at least min_brakes[i] where given.
+  void extend_with_backup(MpcStepResult& result, double d_b, const RoadView& road,
+                          const std::vector<double>& min_brakes = {}) const;
 
   const BackupTracker& tracker() const { return tracker_; }
 

@@ -113,8 +113,8 @@ struct EnvelopeConfig {
   // at the envelope's rate on a straight, f a_plan (a box bound on a_k): with x_{N+1}
   // within V the nodes before it then lie within V of the stops too, by the envelope's
   // comparison argument, and the first inner_brake_from_s seconds keep U(v)'s rest to
-  // absorb the plant's mismatch. 0: off (config/mpc.yaml says why it is not on yet).
-  double inner_brake_from_s = 0.0;
+  // absorb the plant's mismatch. 0: off.
+  double inner_brake_from_s = 0.5;
   // [1/m] per node: w sum_{k=1..N+1} s_k added to the cost while the rest set is the
   // terminal set (mpc/rest_progress_piece.hpp), so that v_k >= 0 at the plan's resting
   // nodes has a clear multiplier; a cost term only (the feasible set is unchanged).

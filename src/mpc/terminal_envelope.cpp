@@ -18,9 +18,9 @@
 // plant's mismatch makes the next solve infeasible, the fallback has nothing sound to
 // follow (falsifier, road space at 9 s: 15 of 222 evaluations left the road, by up to
 // 6 cm; country road at 14 s: 164 fallback steps braking for the route's end;
-// docs/falsify.md, docs/design/guarantee.md). With the bound from 2 s (and the cap, off
-// by default, from 0.5 s), a plan may cut corners only within its first 2 s, as a 2 s
-// plan does (and brake harder than the backup only within its first 0.5 s). The tightening
+// docs/falsify.md, docs/design/guarantee.md). With the bound from 2 s and the cap from
+// 0.5 s, a plan may cut corners only within its first 2 s, as a 2 s plan does, and
+// brake harder than the backup only within its first 0.5 s. The tightening
 // keeps the recursion: old node k + 1 (within V, or old x_{N+1}) is new node k, the
 // backup's step brakes within the cap, and V of a stretch does not fall as more road
 // is known (a new stop, e.g. an obstacle, is not covered, as for x_{N+1}). The speed

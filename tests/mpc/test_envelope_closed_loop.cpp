@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <optional>
 
 #include "mpc/controller.hpp"
 #include "mpc_test_support.hpp"
@@ -34,11 +35,12 @@ struct StopRun {
 StopRun drive_to_obstacle(const RoadView& road, PathState<double> x, double s_obstacle, int steps,
                           double horizon_s = 2.0,
                           const std::function<void(const PathState<double>&, const MpcStepResult&)>& observe = {},
-                          bool inner_stop_line = false) {
+                          bool inner_stop_line = false, std::optional<double> inner_brake_from_s = {}) {
   MpcConfig config;
   config.terminal = parse_terminal("dd-envelope");
   config.horizon_s = horizon_s;
   config.envelope.inner_stop_line = inner_stop_line;
+  if (inner_brake_from_s) config.envelope.inner_brake_from_s = *inner_brake_from_s;
   const VehicleParams car;
   MpcController controller(config, car);
   controller.set_obstacles({s_obstacle});
@@ -207,38 +209,47 @@ TEST(EnvelopeTerminal, DrivesABendWithoutFallbacks) {
 }
 
 // A road's end (the route's end in SUMO) at a long horizon (here 6 s), the model as the
-// plant. By default only x_{N+1} is bound by V: the optimum cruises and then brakes for
-// the stop at U(v)'s full planning a_max over the horizon, so the measured state runs
-// above the envelope (which brakes at f a_plan), and a fallback's braking could not
-// take over there (the country road's fallbacks at 9 s before the route's end,
-// docs/design/guarantee.md). With mpc.envelope.inner_stop_line every node stays within
-// braking at f a_plan of the end, and so does the car at every step whose plan is still
-// moving (a plan that ends at rest, the rest set, is its own backup: the rows are off).
-TEST(EnvelopeTerminal, InnerStopLineKeepsTheCarInsideTheEnvelopeBeforeTheRoadsEnd) {
+// plant. With only x_{N+1} bound by V (no braking cap, no stop line) the optimum
+// cruises and then brakes for the stop at U(v)'s full planning a_max over the horizon,
+// so the measured state runs above the envelope (which brakes at f a_plan), and a
+// fallback's braking could not take over there (the country road's fallbacks before
+// the route's end, docs/design/guarantee.md). With the braking cap
+// (mpc.envelope.inner_brake_from_s) or the stop line (mpc.envelope.inner_stop_line)
+// every node after the cap's start stays within braking at f a_plan of the end, and so
+// does the car at every step whose plan is still moving (a plan that ends at rest, the
+// rest set, is its own backup: the rows are off).
+TEST(EnvelopeTerminal, BrakingCapOrStopLineKeepsTheCarInsideTheEnvelopeBeforeTheRoadsEnd) {
   const double end = 330.0;
   const SegmentRoad road({{end, 0.0}}, 10.0, 22.22);
   const double b = MpcConfig{}.feasibility_brake_fraction * kPlanningAccel;
-  for (bool line : {false, true}) {
+  struct Case {
+    const char* name;
+    bool line;
+    double cap_from_s;
+    bool inside;
+  };
+  for (const Case& c : {Case{"neither", false, 0.0, false}, Case{"the braking cap", false, 0.5, true},
+                        Case{"the stop line", true, 0.0, true}}) {
     double worst_excess = -1e9;  // max over the moving steps of v^2 - 2 b (end - s)
     const StopRun run = drive_to_obstacle(
         road, {0.0, 0.1, 0.0, 22.0}, 1e9, 700, 6.0,
         [&](const PathState<double>& x, const MpcStepResult& r) {
           if (r.plan_states.back().v > 0.0) worst_excess = std::max(worst_excess, x.v * x.v - 2.0 * b * (end - x.s));
         },
-        line);
-    std::printf("road end at 6 s, inner stop line %s: s_max %.2f m (end %.0f), v_final %.4f m/s, solved %d/%d, "
+        c.line, c.cap_from_s);
+    std::printf("road end at 6 s, %s: s_max %.2f m (end %.0f), v_final %.4f m/s, solved %d/%d, "
                 "largest v^2 - 2 b (end - s) %.4f m^2/s^2, Ipopt iterations per step %.2f, mean solve %.2f ms\n",
-                line ? "on" : "off", run.s_max, end, run.v_final, run.solved, run.steps, worst_excess,
+                c.name, run.s_max, end, run.v_final, run.solved, run.steps, worst_excess,
                 double(run.iterations) / run.steps, 1e3 * run.solve_time_s / run.steps);
-    EXPECT_EQ(run.fallbacks, 0);
-    EXPECT_EQ(run.solved, run.steps);
-    EXPECT_LE(run.s_max, end + 1e-4);
-    EXPECT_GT(run.s_max, end - 1.0);
-    EXPECT_LT(run.v_final, 1e-3);
-    if (line)
-      EXPECT_LE(worst_excess, 1e-3);
+    EXPECT_EQ(run.fallbacks, 0) << c.name;
+    EXPECT_EQ(run.solved, run.steps) << c.name;
+    EXPECT_LE(run.s_max, end + 1e-4) << c.name;
+    EXPECT_GT(run.s_max, end - 1.0) << c.name;
+    EXPECT_LT(run.v_final, 1e-3) << c.name;
+    if (c.inside)
+      EXPECT_LE(worst_excess, 1e-3) << c.name;
     else
-      EXPECT_GT(worst_excess, 10.0);  // braking at 1.44 instead of 1.152 m/s^2 for seconds
+      EXPECT_GT(worst_excess, 10.0) << c.name;  // braking at 1.44 instead of 1.152 m/s^2 for seconds
   }
 }
 

@@ -269,6 +269,7 @@ TEST_F(PlanParts, FallbackFollowsTheBackupManoeuvreFromTheMeasuredState) {
     plan.point.x[layout_.var(k, mpc::kS)] = 5.0 + 0.4 * k;
     plan.point.x[layout_.var(k, mpc::kD)] = 0.1;
     plan.point.x[layout_.var(k, mpc::kV)] = 8.0;
+    if (k <= N()) plan.point.x[layout_.var(k, mpc::kA)] = 0.0;  // cruising: the profile's braking decides
   }
   for (int step = 1; step <= N() + 2; ++step) {
     // From the second step on the car is 0.1 m further left: the backup steers back.
@@ -308,6 +309,33 @@ TEST_F(PlanParts, FallbackFollowsTheBackupManoeuvreFromTheMeasuredState) {
   EXPECT_EQ(r.fallback, Fallback::failsafe);
   EXPECT_LT(r.input.delta, 0.0);
   ASSERT_EQ(r.plan_states.size(), static_cast<std::size_t>(N() + 2));
+}
+
+// Where the plan braked harder than the backup's profile (its first nodes may brake
+// with all of a_plan), the fallback brakes as the plan did at the same node, and
+// beyond the plan's horizon at the profile's rate.
+TEST_F(PlanParts, FallbackBrakesAtLeastAsThePlanDid) {
+  const mpc::FallbackPolicy fallback(layout_, config_, car_);
+  const double a_plan = planning_car(car_, config_).a_comb_max;
+  mpc::Plan plan;
+  plan.valid = true;
+  plan.point = start_;
+  for (int k = 0; k <= N() + 1; ++k) {
+    plan.point.x[layout_.var(k, mpc::kS)] = 5.0 + 0.4 * k;
+    plan.point.x[layout_.var(k, mpc::kV)] = 8.0;
+    if (k <= N()) plan.point.x[layout_.var(k, mpc::kA)] = k < 10 ? -a_plan : 0.0;
+  }
+  const PathState<double> measured{5.4, 0.0, 0.0, 8.0};
+  const double profile = fallback.tracker().braking(measured, 0.0);
+  ASSERT_LT(profile, a_plan - 0.1);
+  MpcStepResult r;
+  fallback.apply(plan, measured, road_, r);  // age 1: node 1 of the plan
+  EXPECT_NEAR(r.input.a, -a_plan, 1e-9);
+  for (int i = 0; i + 1 < 9; ++i) EXPECT_NEAR(r.plan_inputs[i].a, -a_plan, 1e-9) << i;  // the plan's nodes 1..8
+  EXPECT_NEAR(r.plan_inputs[9].a, -fallback.tracker().braking(r.plan_states[9], 0.0), 1e-9);  // node 10: the profile
+  mpc::Plan none;
+  fallback.apply(none, measured, road_, r);  // no plan: the profile
+  EXPECT_NEAR(r.input.a, -profile, 1e-9);
 }
 
 // extend_with_backup keeps the given part and fills in the backup holding d_b: from
