@@ -319,6 +319,7 @@ TEST_F(PlanParts, FallbackBrakesAtLeastAsThePlanDid) {
   const double a_plan = planning_car(car_, config_).a_comb_max;
   mpc::Plan plan;
   plan.valid = true;
+  plan.form = "envelope";  // dd-envelope's moving set, whose later nodes the cap bounds
   plan.point = start_;
   for (int k = 0; k <= N() + 1; ++k) {
     plan.point.x[layout_.var(k, mpc::kS)] = 5.0 + 0.4 * k;
@@ -335,6 +336,10 @@ TEST_F(PlanParts, FallbackBrakesAtLeastAsThePlanDid) {
   EXPECT_NEAR(r.plan_inputs[9].a, -fallback.tracker().braking(r.plan_states[9], 0.0), 1e-9);  // node 10: the profile
   mpc::Plan none;
   fallback.apply(none, measured, road_, r);  // no plan: the profile
+  EXPECT_NEAR(r.input.a, -profile, 1e-9);
+  plan.form = "zdd";  // another set's plan: the profile
+  plan.age = 0;
+  fallback.apply(plan, measured, road_, r);
   EXPECT_NEAR(r.input.a, -profile, 1e-9);
 }
 
