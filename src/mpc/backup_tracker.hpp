@@ -63,8 +63,8 @@
 // before s_known or an obstacle. Started from the measured state instead of the plan's
 // end, it brakes earlier than the plan did.
 // What it does not prove: the measured state need not lie in the envelope (a plan's
-// first mpc.envelope.inner_from_s seconds are bound by the speed limits, not by V, its
-// later nodes by V of the bends alone, and either may brake harder than the backup),
+// first mpc.envelope.inner_from_s seconds are bound by the speed limits, not by V of
+// the bends, and its first inner_brake_from_s seconds may brake harder than the backup),
 // and the dynamic plant is not the model (tyre slip, the front tyres' drag,
 // the steering held over a period): the feedback on d and mu absorbs that mismatch
 // instead of accumulating it like stored inputs driven open loop, but no bound on it

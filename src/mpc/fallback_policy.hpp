@@ -18,8 +18,9 @@
 // at 2 s.)
 //
 // After a plan of dd-envelope's moving set with the braking cap, the manoeuvre brakes,
-// within the plan's horizon, at least as the plan did at the same node (BackupTracker::input's min_brake, where the steady state is within the
-// planning margin): a plan may brake harder than the backup's profile in its first
+// within the plan's horizon, at least as the plan did at the same node
+// (BackupTracker::input's min_brake, where the steady state is within the planning
+// margin): a plan may brake harder than the backup's profile in its first
 // nodes (up to a_plan; mpc.envelope.inner_brake_from_s caps only the later ones), and
 // its later nodes, on which the next step's candidate and warm start rest, assume that
 // braking. (Braking only at the profile's rate, five injected failures on a bends road

@@ -36,7 +36,7 @@ struct SolveData {
   // (rest_progress_piece.hpp; 0: off).
   double rest_progress_penalty = 0.0;
   // dd-envelope's cap on braking at the inner inputs u_k, k >= inner_brake_from:
-  // a_k >= -inner_brake_cap (mpc.envelope.inner_brake_cap; from N + 1: off).
+  // a_k >= -inner_brake_cap (mpc.envelope.inner_brake_from_s; from N + 1: off).
   int inner_brake_from = std::numeric_limits<int>::max();
   double inner_brake_cap = 0.0;
   std::array<double, 4> terminal_lower{-2e19, -2e19, -2e19, -2e19};
