@@ -107,7 +107,7 @@ BackupStep backup_step(const PathState<double>& x, const RoadView& road, const V
 
 void build_candidate(const Plan& plan, const FallbackPolicy& fallback, const OcpLayout& layout,
                      const PathState<double>& measured, const RoadView& road, const VehicleParams& accel_car,
-                     double ts, std::vector<double>& x, int brake_cap_from, double brake_cap) {
+                     double ts, std::vector<double>& x, const BrakeCap& brake_cap) {
   const int N = layout.N;
   const int first = plan.age + 1;  // the plan's node that becomes node 0
   MpcStepResult shifted;
@@ -127,8 +127,7 @@ void build_candidate(const Plan& plan, const FallbackPolicy& fallback, const Ocp
       u = shifted.plan_inputs[k];
       state = trapezoid_step(state, u, road, accel_car.wheelbase, ts);
     } else {
-      const double max_brake = k >= brake_cap_from ? brake_cap : std::numeric_limits<double>::infinity();
-      const BackupStep backup = backup_step(state, road, accel_car, ts, max_brake);
+      const BackupStep backup = backup_step(state, road, accel_car, ts, brake_cap.max_brake(k));
       u = backup.input;
       state = backup.next;
     }

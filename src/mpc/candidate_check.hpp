@@ -73,12 +73,10 @@ BackupStep backup_step(const PathState<double>& x, const RoadView& road, const V
 
 // The candidate as an NLP point (layout of `nlp`), from a valid plan. accel_car: the
 // car whose U(v) this NLP has (the planning margin's or the full a_max); the backup's
-// inputs from node brake_cap_from on brake at most at brake_cap (SolveData's
-// inner_brake_from and inner_brake_cap).
+// inputs brake within the NLP's cap (SolveData::brake_cap).
 void build_candidate(const Plan& plan, const FallbackPolicy& fallback, const OcpLayout& layout,
                      const PathState<double>& measured, const RoadView& road, const VehicleParams& accel_car,
-                     double ts, std::vector<double>& x, int brake_cap_from = std::numeric_limits<int>::max(),
-                     double brake_cap = 0.0);
+                     double ts, std::vector<double>& x, const BrakeCap& brake_cap = {});
 
 // x against the bounds and every row of the NLP with its current data (all road rows,
 // screened or not).

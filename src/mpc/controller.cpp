@@ -198,14 +198,10 @@ struct MpcController::Impl {
                        const TerminalChoice& terminal, MpcStepResult& result) {
     if (!plan.valid) return;
     const VehicleParams& accel_car = plan.full_accel ? car : plan_car;
-    mpc::build_candidate(plan, *fallback, layout, measured, road, accel_car, config.ts, candidate);
+    // The backup's steps brake within the cap this NLP puts on the inner inputs.
+    mpc::build_candidate(plan, *fallback, layout, measured, road, accel_car, config.ts, candidate,
+                         terminal_set->brake_cap(terminal));
     fill_solve_data(measured, last_applied, road, terminal, plan.full_accel, &candidate);
-    if (const mpc::SolveData& data = nlp->data(); data.inner_brake_from <= N()) {
-      // The terminal set caps the braking of the inner inputs: the backup's too.
-      mpc::build_candidate(plan, *fallback, layout, measured, road, accel_car, config.ts, candidate,
-                           data.inner_brake_from, data.inner_brake_cap);
-      fill_solve_data(measured, last_applied, road, terminal, plan.full_accel, &candidate);
-    }
     const mpc::CandidateVerdict verdict = mpc::check_candidate(*nlp, candidate, mpc::kCandidateTolerance);
     result.candidate_checked = true;
     if (verdict.infeasible()) {
@@ -308,6 +304,7 @@ struct MpcController::Impl {
               MpcStepResult& result) {
     plan.point = solution;
     plan.form = terminal.form;
+    plan.brake_cap = terminal_set->brake_cap(terminal);
     plan.full_accel = result.full_accel;
     plan.age = 0;
     plan.valid = true;

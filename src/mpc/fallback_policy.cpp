@@ -31,11 +31,12 @@ void FallbackPolicy::apply(Plan& plan, const PathState<double>& measured, const 
   // node: the plan may brake harder than the backup's profile in its first nodes (up to
   // a_plan; mpc.envelope.inner_brake_from_s caps only the later ones), and its later
   // nodes, which the candidate and the next warm start rest on, assume that braking.
-  // Only for dd-envelope's moving set with the cap: the other sets' plans brake at
-  // most at a_plan anywhere, and braking as they did took the lane's room from the
-  // steering (dd-adaptive at 2 s on the country road: min edge margin 0.456 -> 0.342 m).
+  // Only after a plan solved within a braking cap (dd-envelope's moving set): the
+  // other plans brake at most at a_plan anywhere, and braking as they did took the
+  // lane's room from the steering (dd-adaptive at 2 s on the country road: min edge
+  // margin 0.456 -> 0.342 m).
   std::vector<double> min_brakes;
-  if (plan.valid && plan.form == "envelope" && config_.envelope.inner_brake_from_s > 0)
+  if (plan.valid && plan.brake_cap.active(N()))
     for (int k = plan.age; k <= N(); ++k)
       min_brakes.push_back(std::max(0.0, -plan.point.x[layout_.var(k, kA)]));
   extend_with_backup(result, d_b, road, min_brakes);

@@ -234,7 +234,7 @@ void PathFollowingNlp::bounds(double* x_l, double* x_u, double* g_l, double* g_u
     if (k <= L.N) {
       x_l[b + kDelta] = -car_.delta_max;
       x_u[b + kDelta] = car_.delta_max;
-      x_l[b + kA] = k >= data_.inner_brake_from ? std::max(accel_lower, -data_.inner_brake_cap) : accel_lower;
+      x_l[b + kA] = std::max(accel_lower, -data_.brake_cap.max_brake(k));
       x_u[b + kA] = accel_upper;
     }
   }

@@ -9,6 +9,18 @@
 
 namespace advroad::mpc {
 
+// A cap on the braking of the inputs u_k from node from_node on: a_k >= -cap. A box
+// bound, not a row (dd-envelope's mpc.envelope.inner_brake_from_s; from N + 1: off).
+struct BrakeCap {
+  int from_node = std::numeric_limits<int>::max();
+  double cap = 0.0;  // [m/s^2]
+
+  // Whether it bounds any input of a horizon of N + 1 inputs.
+  bool active(int horizon_steps) const { return from_node <= horizon_steps; }
+  // The largest braking it allows at input k.
+  double max_brake(int k) const { return k >= from_node ? cap : std::numeric_limits<double>::infinity(); }
+};
+
 class BrakingEnvelope;
 
 // Speed limits and lane widths are piecewise constant in s (not differentiable), so
@@ -35,10 +47,8 @@ struct SolveData {
   // dd-envelope's penalty on every node's progress in its rest set
   // (rest_progress_piece.hpp; 0: off).
   double rest_progress_penalty = 0.0;
-  // dd-envelope's cap on braking at the inner inputs u_k, k >= inner_brake_from:
-  // a_k >= -inner_brake_cap (mpc.envelope.inner_brake_from_s; from N + 1: off).
-  int inner_brake_from = std::numeric_limits<int>::max();
-  double inner_brake_cap = 0.0;
+  // dd-envelope's cap on braking at the inner inputs (TerminalSet::brake_cap).
+  BrakeCap brake_cap;
   std::array<double, 4> terminal_lower{-2e19, -2e19, -2e19, -2e19};
   std::array<double, 4> terminal_upper{2e19, 2e19, 2e19, 2e19};
   // Radius of U(v) and a_max of Z_DD's speed rows in this solve [m/s^2]; 0: the car's
@@ -57,8 +67,7 @@ struct SolveData {
     envelope = nullptr;
     stop_line_s = stop_line_brake = 0.0;
     rest_progress_penalty = 0.0;
-    inner_brake_from = std::numeric_limits<int>::max();
-    inner_brake_cap = 0.0;
+    brake_cap = BrakeCap{};
     terminal_lower.fill(-2e19);
     terminal_upper.fill(2e19);
   }

@@ -184,15 +184,19 @@ class EnvelopeTerminal final : public TerminalSet {
     data.terminal_lower[kD] = std::min(0.0, band_.lower);
     data.terminal_upper[kD] = std::max(0.0, band_.upper);
     data.terminal_upper[kS] = std::min(data.terminal_upper[kS], envelope_.stop_by());
-    if (!at_rest && inner_brake_from_node_ <= setup_.config->horizon_steps()) {
-      data.inner_brake_from = inner_brake_from_node_;
-      data.inner_brake_cap =
-          envelope_backup_brake(0.0, setup_.plan_car.a_comb_max, setup_.config->feasibility_brake_fraction);
-    }
+    data.brake_cap = brake_cap(choice);
     if (!at_rest && stop_line_ && std::isfinite(envelope_.stop_by())) {
       data.stop_line_s = envelope_.stop_by();
       data.stop_line_brake = envelope_backup_brake(0.0, setup_.plan_car.a_comb_max, setup_.config->feasibility_brake_fraction);
     }
+  }
+
+  // The moving set's inputs from inner_brake_from_s on brake at most as V does,
+  // f a_plan; the rest set's are free (the car is stopping where it is).
+  BrakeCap brake_cap(const TerminalChoice& choice) const override {
+    if (choice.form == kRestForm || inner_brake_from_node_ > setup_.config->horizon_steps()) return {};
+    return {inner_brake_from_node_,
+            envelope_backup_brake(0.0, setup_.plan_car.a_comb_max, setup_.config->feasibility_brake_fraction)};
   }
 
   // Stopped short of the envelope's 0 (the limit has moved on): the moving set first,

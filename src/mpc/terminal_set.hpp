@@ -79,6 +79,10 @@ class TerminalSet {
   virtual double inner_speed_bound(const TerminalChoice& /*choice*/, int /*node*/, double /*s*/) const {
     return std::numeric_limits<double>::infinity();
   }
+  // The cap the set puts on the braking of the inner inputs (none by default): apply()
+  // writes it into SolveData::brake_cap; the previous plan's candidate and the fallback
+  // brake within it too.
+  virtual BrakeCap brake_cap(const TerminalChoice& /*choice*/) const { return {}; }
   // The retry rule: the set to solve the same step with after `failed` did not converge.
   virtual std::optional<TerminalChoice> retry(const TerminalChoice& /*failed*/) const { return std::nullopt; }
   // Forgets the history (kmax filter).

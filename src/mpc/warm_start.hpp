@@ -17,6 +17,7 @@ struct Plan {
   int age = 0;                     // steps since it was computed
   bool valid = false;
   bool full_accel = false;  // solved with the full a_max (the planning margin's retry)
+  BrakeCap brake_cap;        // the cap its inputs were solved within (TerminalSet::brake_cap)
   // The backup manoeuvre the last fallback step predicted (states and inputs in the
   // NLP's layout, no multipliers), empty after an accepted solve: the warm start
   // after a fallback at short horizons, since the car followed it and not the plan.

@@ -65,6 +65,40 @@ TEST(EnvelopeInnerNodes, BoundFromTheFirstNodeAfterInnerFromS) {
   for (int k = 1; k <= off.horizon_steps(); ++k) EXPECT_EQ(unbound->inner_speed_bound(c, k, 70.0), kInf) << k;
 }
 
+// The moving set caps the braking of the inputs from the first node after
+// inner_brake_from_s on at V's braking f a_plan, and says so to the controller (the
+// candidate's and the fallback's braking follow it); the rest set, a horizon shorter
+// than that time and the other terminal sets cap nothing.
+TEST(EnvelopeInnerNodes, BrakeCapFromTheFirstNodeAfterInnerBrakeFromS) {
+  const MpcConfig config = envelope_config(9.0);
+  const VehicleParams car;
+  const VehicleParams plan_car = planning_car(car, config);
+  const auto set = mpc::make_terminal_set("dd-envelope", {&config, car, plan_car, nullptr});
+  const mpc::TerminalChoice choice = set->choose({kFast, &bend_road()});
+  ASSERT_EQ(choice.form, "envelope");
+  const mpc::BrakeCap cap = set->brake_cap(choice);
+  EXPECT_EQ(cap.from_node, static_cast<int>(std::round(config.envelope.inner_brake_from_s / config.ts)) + 1);
+  EXPECT_NEAR(cap.cap, config.feasibility_brake_fraction * plan_car.a_comb_max, 1e-12);
+  EXPECT_TRUE(cap.active(config.horizon_steps()));
+  EXPECT_EQ(cap.max_brake(cap.from_node - 1), kInf);
+  EXPECT_EQ(cap.max_brake(cap.from_node), cap.cap);
+  mpc::SolveData data;
+  set->apply(choice, data);
+  EXPECT_EQ(data.brake_cap.from_node, cap.from_node);
+  EXPECT_EQ(data.brake_cap.cap, cap.cap);
+
+  mpc::TerminalChoice rest = choice;
+  rest.form = "envelope-rest";
+  EXPECT_FALSE(set->brake_cap(rest).active(config.horizon_steps()));
+  MpcConfig short_horizon = envelope_config(0.5);
+  const auto short_set = mpc::make_terminal_set("dd-envelope", {&short_horizon, car, plan_car, nullptr});
+  EXPECT_FALSE(short_set->brake_cap(short_set->choose({kFast, &bend_road()})).active(short_horizon.horizon_steps()));
+  MpcConfig adaptive = config;
+  adaptive.terminal = parse_terminal("dd-adaptive");
+  const auto zdd = mpc::make_terminal_set("dd-adaptive", {&adaptive, car, plan_car, nullptr});
+  EXPECT_FALSE(zdd->brake_cap(zdd->choose({kFast, &bend_road()})).active(adaptive.horizon_steps()));
+}
+
 // The rollout brakes at feasibility_brake_fraction * a_plan ahead of the nodes V bounds,
 // and steers back towards the measured offset from a heading pointing out of the lane.
 TEST(EnvelopeInnerNodes, ColdStartBrakesUnderTheBoundAndHoldsTheLane) {

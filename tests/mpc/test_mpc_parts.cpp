@@ -320,6 +320,7 @@ TEST_F(PlanParts, FallbackBrakesAtLeastAsThePlanDid) {
   mpc::Plan plan;
   plan.valid = true;
   plan.form = "envelope";  // dd-envelope's moving set, whose later nodes the cap bounds
+  plan.brake_cap = {N(), config_.feasibility_brake_fraction * a_plan};  // solved within a cap
   plan.point = start_;
   for (int k = 0; k <= N() + 1; ++k) {
     plan.point.x[layout_.var(k, mpc::kS)] = 5.0 + 0.4 * k;
@@ -337,7 +338,8 @@ TEST_F(PlanParts, FallbackBrakesAtLeastAsThePlanDid) {
   mpc::Plan none;
   fallback.apply(none, measured, road_, r);  // no plan: the profile
   EXPECT_NEAR(r.input.a, -profile, 1e-9);
-  plan.form = "zdd";  // another set's plan: the profile
+  plan.form = "zdd";  // another set's plan, without a cap: the profile
+  plan.brake_cap = {};
   plan.age = 0;
   fallback.apply(plan, measured, road_, r);
   EXPECT_NEAR(r.input.a, -profile, 1e-9);
