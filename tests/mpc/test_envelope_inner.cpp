@@ -227,5 +227,52 @@ TEST(EnvelopeInnerNodes, BrakeCapKeepsTheInnerNodesWithinTheStopsEnvelope) {
   }
 }
 
+// The cap's comparison argument is exact only where V brakes at f a_plan, on straights.
+// A bend right before the road's end, where V brakes with what the steering leaves,
+// puts the plan's capped nodes above V of the stop (docs/design/guarantee.md, the
+// braking cap, gives the figures this prints). What holds: x_{N+1} within V, no
+// fail-safe step, and the car stops before the end.
+TEST(EnvelopeInnerNodes, BendBeforeTheRoadsEndStopsWithTheTerminalStateWithinV) {
+  static const mpc_test::SegmentRoad bend_then_end({{120.0, 0.0}, {45.0, 1.0 / 50.0}, {6.0, 0.0}}, 10.0, 20.0);
+  const MpcConfig config = envelope_config(9.0);
+  const VehicleParams car;
+  const int N = config.horizon_steps();
+  const int cap_from = static_cast<int>(std::round(config.envelope.inner_brake_from_s / config.ts)) + 1;
+  const auto set = mpc::make_terminal_set("dd-envelope", {&config, car, planning_car(car, config), nullptr});
+  MpcController mpc(config, car);
+  PathState<double> x{0.0, 0.0, 0.0, 14.0};
+  Input<double> u{0.0, 0.0};
+  double worst_inner = -kInf, worst_terminal = -kInf, worst_s = 0.0;
+  int moving_plans = 0, fallbacks = 0, failsafe = 0, candidates_infeasible = 0;
+  for (int step = 0; step < 800 && !(step > 10 && x.v < 1e-3); ++step) {
+    const MpcStepResult r = mpc.step(x, u, bend_then_end);
+    fallbacks += r.fallback != Fallback::none;
+    failsafe += r.fallback == Fallback::failsafe;
+    candidates_infeasible += !r.candidate_violated.empty();
+    // Plans of the moving set (a plan ending at rest is its own backup).
+    if (r.solved && step >= 3 && r.plan_states.back().v > 1e-3) {
+      const mpc::TerminalChoice choice = set->choose({r.plan_states[0], &bend_then_end});
+      for (int k = cap_from; k <= N + 1; ++k) {
+        const PathState<double>& node = r.plan_states[k];
+        const double excess = node.v - set->speed_bound_at(choice, node.s, node.d, {1.75, 1.75});
+        if (k > N) worst_terminal = std::max(worst_terminal, excess);
+        else if (excess > worst_inner) worst_inner = excess, worst_s = node.s;
+      }
+      ++moving_plans;
+    }
+    x = r.plan_states[1];
+    u = r.input;
+  }
+  std::printf("bend before the end: %d moving plans, %d fallback steps, %d candidate-infeasible steps; largest v - V "
+              "at the inner nodes from %d %+.3f m/s (s = %.1f m), at x_N+1 %+.4f m/s; at rest at s = %.2f of %.2f m\n",
+              moving_plans, fallbacks, candidates_infeasible, cap_from, worst_inner, worst_s, worst_terminal, x.s,
+              bend_then_end.length());
+  EXPECT_GE(moving_plans, 100);
+  EXPECT_EQ(failsafe, 0);
+  EXPECT_LT(worst_terminal, 0.01);
+  EXPECT_LT(x.v, 1e-3);
+  EXPECT_LE(x.s, bend_then_end.length() + 1e-6);
+}
+
 }  // namespace
 }  // namespace advroad
