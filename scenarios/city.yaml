@@ -1,6 +1,7 @@
 # City road of the paper (SPEC section 7): two 90-degree bends, then a 45-degree
 # bend, 50 km/h, a priority junction with a side road; live background traffic.
-# Short horizon with the discriminating-domain terminal set and adaptive kmax.
+# Short horizon with the braking-envelope terminal set (SPEC 8.1), which is never
+# relaxed; the paper's five: --terminal, or advroad compare.
 # The paper's long-horizon setting: advroad run scenarios/city.yaml --horizon-s 9
 name: city
 sumo:
@@ -16,7 +17,7 @@ ego:
   vehicle: ../config/vehicle.yaml
   plant: ../config/plant.yaml
 controller:
-  terminal: dd-adaptive
+  terminal: dd-envelope
   horizon_s: 2.0
   long_horizon_s: 9.0       # the paper's long horizon (advroad compare)
   config: ../config/mpc.yaml

@@ -1,6 +1,7 @@
 # Country road of the paper (SPEC section 7): a town part at 50 km/h, then
 # 80 km/h with sweeping bends and one tight turn; live background traffic.
-# Short horizon with the discriminating-domain terminal set and adaptive kmax.
+# Short horizon with the braking-envelope terminal set (SPEC 8.1), which is never
+# relaxed; the paper's five: --terminal, or advroad compare.
 # The paper's long-horizon setting: advroad run scenarios/country.yaml --horizon-s 14
 name: country
 sumo:
@@ -16,7 +17,7 @@ ego:
   vehicle: ../config/vehicle.yaml
   plant: ../config/plant.yaml
 controller:
-  terminal: dd-adaptive
+  terminal: dd-envelope
   horizon_s: 2.0
   long_horizon_s: 14.0       # the paper's long horizon (advroad compare)
   config: ../config/mpc.yaml
