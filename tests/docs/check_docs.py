@@ -93,7 +93,7 @@ def demo_fixture(demo):
         write(os.path.join(demo, "compare", "city", folder, "metrics.json"), json.dumps(metrics))
         end = metrics["distance_m"]
         write(os.path.join(demo, "compare", "city", folder, "log.csv"),
-              "t,s,v\n" + "".join(f"{0.05 * i},{end * i / 20:.3f},{10 + i % 3}\n" for i in range(21)))
+              "t,s,v,a\n" + "".join(f"{0.05 * i},{end * i / 20:.3f},{10 + i % 3},{0.1 * (i % 2)}\n" for i in range(21)))
 
 
 def check_results(source, work, problems):
@@ -120,7 +120,7 @@ def check_results(source, work, problems):
             problems.append(f"the README's block lacks {needle!r}")
     if "| city | distance [m] |" in b:
         problems.append("the README's block has a row it leaves to results.md (distance)")
-    if "| city | 2 | yes | 81.0 | 80.0 | +1.2 % | 0 / 0 / 0 | 0 / 0 / 351 | 2.6 |" not in read(out):
+    if "| city | 2 | yes | 81.0 | 80.0 | +1.2 % | 0 / 0 / 0 | 0 / 0 / 351 | 2.6 | 2.00 / 2.00 | 12.0 / 12.0 |" not in read(out):
         problems.append("tools/results: results.md lacks dd-envelope beside dd-adaptive")
     if "| 0.475 |" not in read(out) or not os.path.isfile(os.path.join(work, "docs", "img", "city_speed.svg")):
         problems.append("tools/results: results.md or img/city_speed.svg not written from the fixture")
