@@ -264,7 +264,9 @@ def product(name, case):
                                         "jobs": 2, "restarts": 2, "dimension": 24, "evaluations": 2,
                                         "departures": 0, "collisions": 0, "start_infeasible": 1,
                                         "failed_evaluations": 0, "worst": worst, "runs": evaluations,
-                                        "errors": []})}
+                                        "errors": [],
+                                        # the build's own tree, which the tables name over run.json's
+                                        **({"provenance": {"source": "def5678"}} if space == "leader" else {})})}
 
 
 def figures_fixture(figures, runs):
@@ -287,10 +289,11 @@ EXPECTED = {"fleet": ["| 1 | 1 | 8.12 | 5.00 |", "| 5 | 2 | 1.50 | 9.50 | 0.133 
             "falsify": ["| road | dd-envelope | 2 | 24 | 2 | 0 | 0 | 1 | 0.123 | completed, exact | 2 / 0 / 0 / 5 | "
                         "2 / 0 / 0 / 5 | n/a |", "| leader | dd-envelope | 2 | 24 |", "| reactive | dd-adaptive | 9 | 24 |",
                         "| 4.500 |",
-                        "Evaluations per second of wall time: 0.03; CPU per evaluation: 50.0 s", "advroad falsify --space reactive", "| `abc1234` | 60.5 | 100.0 | 2 | 1.0 / 2.0 / 3.0 | 0 |"],
+                        "Evaluations per second of wall time: 0.03; CPU per evaluation: 50.0 s", "advroad falsify --space reactive", "| `abc1234` | 60.5 | 100.0 | 2 | 1.0 / 2.0 / 3.0 | 0 |",
+                        "--out out/figures/falsify/leader-dd-envelope-2s` | `def5678` |"],
             "falsify-summary": ["| dd-envelope | 2 | road | 2 | 0.123 | completed | fell back in 1 |",
                                 "| dd-adaptive | 9 | reactive | 2 | 0.123 | completed | fell back in 1 |",
-                                "source trees (`abc1234`)", "(docs/falsify.md#what-it-found)"],
+                                "source trees (`abc1234`, `def5678`)", "(docs/falsify.md#what-it-found)"],
             "nndk-model": ["| test (kmax 0.015 and 0.0035, 21 x 17 x 27) | 1,000 | **98.600** | **1.140** | **0.260** | "
                            "99.33 / 0.61 / 0.05 |", "| test, kmax 0.0035 | 400 | 98.000 | 1.500 | 0.500 | |",
                            "| validation (5 % of the training points) | 50 | **99.250** | **0.600** | **0.150** | "

@@ -22,6 +22,12 @@ class Run:
             self.source = self.info["source"]
         except (KeyError, TypeError) as e:
             raise InputError(f"{record}: no key {e}")
+        # The program's own record of the tree it was built from, where it writes one
+        # (falsify.json's provenance): run.json's is the checkout's at the run's start,
+        # which differs when --advroad is a build of another revision.
+        built = self.data.get("provenance", {}).get("source") if isinstance(self.data, dict) else None
+        if isinstance(built, str) and built:
+            self.source = built
         if self.info.get("exit_code") not in finished(name):
             raise InputError(f"{record}: the run did not finish as {PAGES[name]} shows it "
                              f"(exit code {self.info.get('exit_code', 'none')})")
