@@ -187,7 +187,7 @@ class EnvelopeTerminal final : public TerminalSet {
     data.brake_cap = brake_cap(choice);
     if (!at_rest && stop_line_ && std::isfinite(envelope_.stop_by())) {
       data.stop_line_s = envelope_.stop_by();
-      data.stop_line_brake = envelope_backup_brake(0.0, setup_.plan_car.a_comb_max, setup_.config->feasibility_brake_fraction);
+      data.stop_line_brake = straight_brake();
     }
   }
 
@@ -195,8 +195,7 @@ class EnvelopeTerminal final : public TerminalSet {
   // f a_plan; the rest set's are free (the car is stopping where it is).
   BrakeCap brake_cap(const TerminalChoice& choice) const override {
     if (choice.form == kRestForm || inner_brake_from_node_ > setup_.config->horizon_steps()) return {};
-    return {inner_brake_from_node_,
-            envelope_backup_brake(0.0, setup_.plan_car.a_comb_max, setup_.config->feasibility_brake_fraction)};
+    return {inner_brake_from_node_, straight_brake()};
   }
 
   // Stopped short of the envelope's 0 (the limit has moved on): the moving set first,
@@ -218,6 +217,11 @@ class EnvelopeTerminal final : public TerminalSet {
   }
 
  private:
+  // V's braking on a straight, f a_plan: the stop line's and the cap's rate.
+  double straight_brake() const {
+    return envelope_backup_brake(0.0, setup_.plan_car.a_comb_max, setup_.config->feasibility_brake_fraction);
+  }
+
   TerminalSetup setup_;
   BrakingEnvelope envelope_;
   BrakingEnvelope bends_;  // V of the road's bends and limits alone (inner_speed_bound)
